@@ -1,0 +1,160 @@
+"""The PDDL backend: IR → PDDL text through the Jinja2 templates in templates/pddl.
+
+Output is deterministic: it follows IR order only (no sets, no dict iteration over unordered
+data), so the same IR gives byte-identical files on every run and machine.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Iterable, Iterator
+
+import jinja2
+
+from tgc.ir import (
+    And,
+    Atom,
+    Constant,
+    Domain,
+    Effect,
+    Equals,
+    Exists,
+    Forall,
+    ForallEffect,
+    Formula,
+    Imply,
+    Literal,
+    Not,
+    Or,
+    Problem,
+    Term,
+    TypedName,
+    When,
+)
+from tgc.resources import templates_dir
+
+
+def term(t: Term) -> str:
+    return t.name if isinstance(t, Constant) else "?" + t.name
+
+
+def parameters(params: Iterable[TypedName], lead: str = "") -> str:
+    text = " ".join(f"?{p.name} - {p.type}" for p in params)
+    return lead + text if text else ""
+
+
+def formula(f: Formula, indent: int = 2) -> str:
+    """A formula as PDDL; conjunctions and disjunctions one operand a line."""
+    pad = " " * indent
+    if isinstance(f, Atom):
+        return "(" + " ".join([f.predicate, *map(term, f.args)]) + ")"
+    if isinstance(f, Equals):
+        return f"(= {term(f.left)} {term(f.right)})"
+    if isinstance(f, Not):
+        return f"(not {formula(f.operand, indent + 2)})"
+    if isinstance(f, (And, Or)):
+        word = "and" if isinstance(f, And) else "or"
+        if not f.operands:
+            return f"({word})"
+        return f"({word}\n" + "\n".join(pad + formula(o, indent + 2) for o in f.operands) + ")"
+    if isinstance(f, Imply):
+        return f"(imply\n{pad}{formula(f.condition, indent + 2)}\n{pad}{formula(f.consequence, indent + 2)})"
+    if isinstance(f, (Exists, Forall)):
+        word = "exists" if isinstance(f, Exists) else "forall"
+        return f"({word} ({parameters(f.variables)})\n{pad}{formula(f.body, indent + 2)})"
+    raise TypeError(f"not a formula: {f!r}")
+
+
+def effect(effects: tuple[Effect, ...] | Effect, indent: int = 2) -> str:
+    """Effects as PDDL: one effect bare, several under (and ...)."""
+    pad = " " * indent
+    if isinstance(effects, Literal):
+        atom = formula(effects.atom)
+        return f"(not {atom})" if effects.negated else atom
+    if isinstance(effects, When):
+        return f"(when {formula(effects.condition, indent + 2)}\n{pad}{effect(effects.effects, indent + 2)})"
+    if isinstance(effects, ForallEffect):
+        return f"(forall ({parameters(effects.variables)})\n{pad}{effect(effects.effects, indent + 2)})"
+    if len(effects) == 1:
+        return effect(effects[0], indent)
+    if not effects:
+        return "(and)"
+    return "(and\n" + "\n".join(pad + effect(e, indent + 2) for e in effects) + ")"
+
+
+def _walk_formula(f: Formula) -> Iterator[Formula]:
+    yield f
+    if isinstance(f, Not):
+        yield from _walk_formula(f.operand)
+    elif isinstance(f, (And, Or)):
+        for o in f.operands:
+            yield from _walk_formula(o)
+    elif isinstance(f, Imply):
+        yield from _walk_formula(f.condition)
+        yield from _walk_formula(f.consequence)
+    elif isinstance(f, (Exists, Forall)):
+        yield from _walk_formula(f.body)
+
+
+def _walk_effects(effects: Iterable[Effect]) -> Iterator[Effect]:
+    for e in effects:
+        yield e
+        if isinstance(e, (When, ForallEffect)):
+            yield from _walk_effects(e.effects)
+
+
+def requirements(domain: Domain) -> list[str]:
+    """The PDDL requirements the domain's constructs need, in a fixed order."""
+    formulas = [a.precondition for a in domain.actions] + [d.body for d in domain.derived]
+    effects = list(_walk_effects(e for a in domain.actions for e in a.effects))
+    formulas += [e.condition for e in effects if isinstance(e, When)]
+    nodes = [n for f in formulas for n in _walk_formula(f)]
+    has = lambda *kinds: any(isinstance(n, kinds) for n in nodes)  # noqa: E731
+    found = [":strips"]
+    if domain.types or any(p.type != "object" for a in domain.actions for p in a.parameters):
+        found.append(":typing")
+    if any(isinstance(n, Not) and isinstance(n.operand, Atom) for n in nodes):
+        found.append(":negative-preconditions")
+    if has(Or, Imply) or any(isinstance(n, Not) and not isinstance(n.operand, (Atom, Equals)) for n in nodes):
+        found.append(":disjunctive-preconditions")
+    if has(Equals):
+        found.append(":equality")
+    if has(Exists):
+        found.append(":existential-preconditions")
+    if has(Forall):
+        found.append(":universal-preconditions")
+    if any(isinstance(e, (When, ForallEffect)) for e in effects):
+        found.append(":conditional-effects")
+    if domain.derived:
+        found.append(":derived-predicates")
+    return found
+
+
+def _types_by_parent(domain: Domain) -> list[tuple[str, list[str]]]:
+    groups: dict[str, list[str]] = {}
+    for t in domain.types:
+        groups.setdefault(t.parent or "object", []).append(t.name)
+    return list(groups.items())
+
+
+@lru_cache(maxsize=1)
+def _environment() -> jinja2.Environment:
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(templates_dir() / "pddl")),
+        undefined=jinja2.StrictUndefined,
+        keep_trailing_newline=True,
+        autoescape=False,
+    )
+    env.filters.update(pddl_formula=formula, pddl_effect=effect, pddl_parameters=parameters)
+    return env
+
+
+def render_domain(domain: Domain) -> str:
+    predicates = list(domain.predicates) + [d.predicate for d in domain.derived]
+    return _environment().get_template("domain.pddl.j2").render(
+        domain=domain, requirements=requirements(domain), types_by_parent=_types_by_parent(domain),
+        predicates=predicates)
+
+
+def render_problem(problem: Problem) -> str:
+    return _environment().get_template("problem.pddl.j2").render(problem=problem)

@@ -1,0 +1,3 @@
+from tgc.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,257 @@
+"""The YAML domain DSL: a spec file → an IR `Domain`.
+
+A spec declares types, constants, predicates, derived predicates and actions; expressions are
+strings in tgc's expression language (expressions.lark). `parameters` make a spec a family:
+`--param max_item_slots=5` changes the compiled domain, and an entry with `foreach` is
+repeated for every value of its loop, its `{...}` name parts filled in.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from tgc.dsl.expressions import Builder, TextSpan, parse
+from tgc.dsl.yaml_source import Located, compose, fields
+from tgc.errors import Source, TgcError, did_you_mean
+from tgc.resources import builtin_domains
+from tgc.ir import (
+    OBJECT,
+    TRUE,
+    Action,
+    And,
+    DerivedPredicate,
+    Domain,
+    Effect,
+    Formula,
+    Predicate,
+    Type,
+    TypedName,
+    check_domain,
+    combine,
+)
+
+SPEC_KEYS = {"domain": True, "description": False, "extends": False, "parameters": False,
+             "types": False, "constants": False, "predicates": False, "derived": False,
+             "actions": False}
+SECTIONS = ("parameters", "types", "constants", "predicates", "derived", "actions")
+Entries = list[tuple[Located, Located | None]]
+
+
+def read_source(path: str | Path) -> Source:
+    path = Path(path)
+    try:
+        return Source(str(path), path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise TgcError(f"no such file: {path}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise TgcError(f"cannot read {path}: {exc}") from None
+
+
+def load_domain_spec(path: str | Path, params: dict[str, str] | None = None) -> Domain:
+    return read_domain_spec(read_source(path), params or {})
+
+
+def read_domain_spec(source: Source, params: dict[str, str]) -> Domain:
+    root = Located(source, compose(source))
+    top = fields(root, "a domain spec", SPEC_KEYS)
+    sections = _merged_sections(root, top, (source.name,))
+    env = _parameters(sections["parameters"], params)
+    reader = _SpecReader(env)
+    domain = Domain(
+        name=reader.name(top["domain"], "the domain name"),
+        types=tuple(reader.types(sections["types"])),
+        constants=tuple(reader.constants(sections["constants"])),
+        predicates=tuple(reader.predicates(sections["predicates"])),
+        derived=tuple(reader.derived(sections["derived"])),
+        actions=tuple(reader.actions(sections["actions"])),
+        span=root.span,
+    )
+    check_domain(domain)
+    return domain
+
+
+# ---------------------------------------------------------------- extends
+
+
+def _section_entries(node: Located | None, section: str) -> Entries:
+    if node is None:
+        return []
+    if section == "types" and node.kind == "list":
+        return [(item, None) for item in node.items("types")]
+    return node.mapping(section)
+
+
+def _merged_sections(root: Located, top: dict[str, Located], chain: tuple[str, ...]) -> dict[str, Entries]:
+    """The spec's sections after `extends`: parents' entries first, an entry of the same
+    name replaced in place by the later one, so a child overrides what it redefines."""
+    merged: dict[str, dict[str, tuple[Located, Located | None]]] = {s: {} for s in SECTIONS}
+    parents = top.get("extends")
+    for ref in (parents.items("extends") if parents and parents.kind == "list" else [parents] if parents else []):
+        parent_path = _resolve_parent(ref, root.source)
+        if str(parent_path) in chain:
+            raise ref.error("a spec cannot extend itself", "extends chain: " + " -> ".join(chain + (str(parent_path),)))
+        parent_source = read_source(parent_path)
+        parent_root = Located(parent_source, compose(parent_source))
+        parent_top = fields(parent_root, "a domain spec", SPEC_KEYS)
+        for section, entries in _merged_sections(parent_root, parent_top, chain + (str(parent_path),)).items():
+            merged[section].update((k.text("a name"), (k, v)) for k, v in entries)
+    for section in SECTIONS:
+        merged[section].update((k.text("a name"), (k, v)) for k, v in _section_entries(top.get(section), section))
+    return {section: list(entries.values()) for section, entries in merged.items()}
+
+
+def _resolve_parent(ref: Located, child: Source) -> Path:
+    name = ref.text("extends")
+    builtins = builtin_domains()
+    if name in builtins:
+        return builtins[name]
+    path = Path(child.name).parent / name
+    if path.is_file():
+        return path
+    raise ref.error(f"cannot find the spec '{name}' to extend",
+                    did_you_mean(name, builtins) or "give a built-in domain name or a path relative to this file")
+
+
+# ---------------------------------------------------------------- family parameters
+
+
+def _parameters(entries: Entries, overrides: dict[str, str]) -> dict[str, Any]:
+    declared: dict[str, dict[str, Any]] = {}
+    for key, value in entries:
+        name = key.text("a parameter name")
+        if value.kind == "mapping":
+            spec = {k: v.value() for k, v in fields(value, f"parameter '{name}'",
+                                                    {"default": True, "min": False, "max": False, "doc": False}).items()}
+        else:
+            spec = {"default": value.value()}
+        spec["span"] = key.span
+        declared[name] = spec
+    env = {name: spec["default"] for name, spec in declared.items()}
+    for name, text in overrides.items():
+        where = Source(f"--param {name}", f"{name}={text}")
+        if name not in declared:
+            hint = did_you_mean(name, declared) if declared else "this spec declares no parameters"
+            raise TgcError(f"this spec has no parameter '{name}'", TextSpan(where).span(0, len(name)), hint)
+        env[name] = _override(name, text, declared[name], where)
+    for name, spec in declared.items():
+        value = env[name]
+        if isinstance(value, int) and not isinstance(value, bool):
+            low, high = spec.get("min"), spec.get("max")
+            if (low is not None and value < low) or (high is not None and value > high):
+                raise TgcError(f"parameter '{name}' = {value} is outside {low}..{high}", spec["span"])
+    return env
+
+
+def _override(name: str, text: str, spec: dict[str, Any], where: Source) -> Any:
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError:
+        value = text
+    default = spec["default"]
+    expected = type(default)
+    ok = isinstance(value, expected) and isinstance(value, bool) == isinstance(default, bool)
+    if isinstance(default, list):
+        ok = isinstance(value, list) and all(isinstance(v, (str, int)) for v in value)
+    elif isinstance(default, str):
+        ok, value = True, str(value)
+    if not ok:
+        raise TgcError(f"parameter '{name}' takes a {expected.__name__} like {default!r}, not {text!r}",
+                       TextSpan(where).span(len(name) + 1, max(1, len(text))))
+    return value
+
+
+# ---------------------------------------------------------------- sections
+
+
+class _SpecReader:
+    def __init__(self, env: dict[str, Any]):
+        self.env = env
+
+    def _builder(self, node: Located, env: dict[str, Any], variables: frozenset[str] = frozenset()) -> Builder:
+        return Builder(node.locator(), env, variables)
+
+    def name(self, node: Located, what: str, env: dict[str, Any] | None = None) -> str:
+        env = self.env if env is None else env
+        text = node.text(what)
+        builder = self._builder(node, env)
+        return builder.name(parse(text, "name", builder.where).children[0])
+
+    def _entries(self, entries: Entries, what: str, keys: dict[str, bool], shorthand: str | None):
+        """(key node, fields, env) for each entry of a section, repeated over its `foreach`."""
+        for key, value in entries:
+            if value.kind == "mapping":
+                entry = fields(value, f"'{key.text('a name')}' in {what}", keys)
+            elif shorthand is not None:
+                entry = {shorthand: value}
+            else:
+                raise value.error(f"'{key.text('a name')}' in {what} must be a mapping",
+                                  "known keys: " + ", ".join(keys))
+            loop = entry.pop("foreach", None)
+            if loop is None:
+                yield key, entry, self.env
+                continue
+            builder = self._builder(loop, self.env)
+            for env in builder.foreach(parse(loop.text("foreach"), "foreach", builder.where)):
+                yield key, entry, env
+
+    def _params(self, node: Located | None, env: dict[str, Any]) -> tuple[TypedName, ...]:
+        if node is None or node.kind == "null":
+            return ()
+        builder = self._builder(node, env)
+        return builder.parameters(parse(node.text("parameters"), "parameters", builder.where))
+
+    def _formula(self, node: Located | None, env: dict[str, Any], variables: frozenset[str]) -> Formula:
+        if node is None or node.kind == "null":
+            return TRUE
+        parts = []
+        for part in (node.items("a formula list") if node.kind == "list" else [node]):
+            builder = self._builder(part, env, variables)
+            parts.append(builder.formula(parse(part.text("a formula"), "formula", builder.where)))
+        return combine(And, parts, node.span)
+
+    def _effects(self, node: Located | None, env: dict[str, Any], variables: frozenset[str]) -> tuple[Effect, ...]:
+        if node is None or node.kind == "null":
+            return ()
+        out: list[Effect] = []
+        for part in (node.items("an effect list") if node.kind == "list" else [node]):
+            builder = self._builder(part, env, variables)
+            out += builder.effects(parse(part.text("an effect"), "effect", builder.where))
+        return tuple(out)
+
+    def types(self, entries: Entries):
+        for key, value in entries:
+            parent = OBJECT if value is None or value.kind == "null" else self.name(value, "a supertype")
+            yield Type(self.name(key, "a type name"), parent, key.span)
+
+    def constants(self, entries: Entries):
+        for key, value in entries:
+            yield TypedName(self.name(key, "a constant"), self.name(value, "a type"), key.span)
+
+    def predicates(self, entries: Entries):
+        keys = {"parameters": False, "foreach": False, "doc": False}
+        for key, entry, env in self._entries(entries, "predicates", keys, "parameters"):
+            yield Predicate(self.name(key, "a predicate name", env), self._params(entry.get("parameters"), env), key.span)
+
+    def derived(self, entries: Entries):
+        keys = {"parameters": False, "body": True, "foreach": False, "doc": False}
+        for key, entry, env in self._entries(entries, "derived", keys, None):
+            params = self._params(entry.get("parameters"), env)
+            predicate = Predicate(self.name(key, "a predicate name", env), params, key.span)
+            body = self._formula(entry["body"], env, frozenset(p.name for p in params))
+            yield DerivedPredicate(predicate, body, key.span)
+
+    def actions(self, entries: Entries):
+        keys = {"parameters": False, "precondition": False, "effect": True, "foreach": False, "doc": False}
+        for key, entry, env in self._entries(entries, "actions", keys, None):
+            params = self._params(entry.get("parameters"), env)
+            variables = frozenset(p.name for p in params)
+            yield Action(
+                name=self.name(key, "an action name", env),
+                parameters=params,
+                precondition=self._formula(entry.get("precondition"), env, variables),
+                effects=self._effects(entry["effect"], env, variables),
+                span=key.span,
+            )

@@ -1,0 +1,84 @@
+"""Source positions and the one error type every frontend and pass raises.
+
+A `TgcError` carries a `Span` into the text it came from, so the CLI can print
+`file:line:col`, the offending line with a caret, and a hint, instead of a traceback.
+"""
+
+from __future__ import annotations
+
+import bisect
+import difflib
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Iterable
+
+
+@dataclass(frozen=True, eq=False)
+class Source:
+    """A text that IR nodes point into (a YAML spec, a PDDL file, a --param value)."""
+
+    name: str
+    text: str
+
+    @cached_property
+    def _line_starts(self) -> list[int]:
+        return [0] + [i + 1 for i, c in enumerate(self.text) if c == "\n"]
+
+    def position(self, index: int) -> tuple[int, int]:
+        """1-based line and column of a character index."""
+        line = bisect.bisect_right(self._line_starts, index) - 1
+        return line + 1, index - self._line_starts[line] + 1
+
+    def line(self, number: int) -> str:
+        lines = self.text.splitlines()
+        return lines[number - 1] if 0 < number <= len(lines) else ""
+
+
+@dataclass(frozen=True)
+class Span:
+    """A 1-based line and column in a `Source`, with the length to underline."""
+
+    source: Source = field(compare=False)
+    line: int
+    column: int
+    length: int = 1
+
+    def __str__(self) -> str:
+        return f"{self.source.name}:{self.line}:{self.column}"
+
+
+class TgcError(Exception):
+    """A problem in the user's input: shown as one message, never as a traceback."""
+
+    def __init__(self, message: str, span: Span | None = None, hint: str | None = None):
+        super().__init__(message)
+        self.message = message
+        self.span = span
+        self.hint = hint
+
+    def __str__(self) -> str:
+        return self.render()
+
+    def render(self) -> str:
+        where = f"{self.span}: " if self.span else ""
+        out = [f"{where}error: {self.message}"]
+        if self.span:
+            text = self.span.source.line(self.span.line)
+            if text:
+                expanded = text.expandtabs(1)
+                out.append(f"  {expanded}")
+                out.append("  " + " " * (self.span.column - 1) + "^" * max(1, min(self.span.length, len(expanded) - self.span.column + 1)))
+        if self.hint:
+            out.append(f"hint: {self.hint}")
+        return "\n".join(out)
+
+
+def did_you_mean(name: str, known: Iterable[str]) -> str | None:
+    """The hint for an unknown name: the nearest known names, or the known ones if few."""
+    known = sorted(set(known))
+    close = difflib.get_close_matches(name, known, n=3, cutoff=0.6)
+    if close:
+        return "did you mean " + " or ".join(close) + "?"
+    if 0 < len(known) <= 8:
+        return "known: " + ", ".join(known)
+    return None

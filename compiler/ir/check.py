@@ -1,0 +1,214 @@
+"""Well-formedness checks on the IR, shared by every frontend.
+
+The YAML DSL and the PDDL reader both build IR and then call `check_domain` /
+`check_problem`, so an unknown predicate, a wrong arity or a mistyped argument is reported
+the same way, at the span of the offending node, whatever the input language was.
+"""
+
+from __future__ import annotations
+
+from typing import Iterable
+
+from tgc.errors import Span, TgcError, did_you_mean
+from tgc.ir.nodes import (
+    OBJECT,
+    Action,
+    And,
+    Atom,
+    Constant,
+    Domain,
+    Effect,
+    Equals,
+    Exists,
+    Forall,
+    ForallEffect,
+    Formula,
+    Imply,
+    Literal,
+    Not,
+    Or,
+    Problem,
+    Term,
+    TypedName,
+    Variable,
+    When,
+)
+
+
+class TypeHierarchy:
+    """Supertype chains of a domain's types, with `object` at the root."""
+
+    def __init__(self, domain: Domain):
+        self.parent: dict[str, str | None] = {OBJECT: None}
+        for t in domain.types:
+            if t.name in self.parent and t.name != OBJECT:
+                raise TgcError(f"type '{t.name}' is declared twice", t.span)
+            self.parent[t.name] = None if t.name == OBJECT else (t.parent or OBJECT)
+        for t in domain.types:
+            if t.parent and t.parent not in self.parent:
+                raise TgcError(f"unknown supertype '{t.parent}' of type '{t.name}'", t.span,
+                               did_you_mean(t.parent, self.parent))
+        for t in domain.types:
+            seen = {t.name}
+            up = self.parent[t.name]
+            while up is not None:
+                if up in seen:
+                    raise TgcError(f"type '{t.name}' is its own supertype (cycle through '{up}')", t.span)
+                seen.add(up)
+                up = self.parent[up]
+
+    def require(self, name: str, span: Span | None) -> None:
+        if name not in self.parent:
+            raise TgcError(f"unknown type '{name}'", span, did_you_mean(name, self.parent))
+
+    def ancestors(self, name: str) -> list[str]:
+        """`name` and all its supertypes, nearest first."""
+        chain = []
+        current: str | None = name
+        while current is not None:
+            chain.append(current)
+            current = self.parent.get(current)
+        return chain
+
+    def is_subtype(self, name: str, of: str) -> bool:
+        return of in self.ancestors(name)
+
+
+class _Scope:
+    """Names a formula may use: bound variables and typed constants/objects."""
+
+    def __init__(self, domain: Domain, types: TypeHierarchy, objects: dict[str, str]):
+        self.domain = domain
+        self.types = types
+        self.objects = objects
+        self.variables: dict[str, str] = {}
+
+    def bind(self, params: Iterable[TypedName], what: str) -> "_Scope":
+        inner = _Scope(self.domain, self.types, self.objects)
+        inner.variables = dict(self.variables)
+        seen: set[str] = set()
+        for p in params:
+            self.types.require(p.type, p.span)
+            if p.name in seen:
+                raise TgcError(f"{what} '{p.name}' is declared twice", p.span)
+            seen.add(p.name)
+            inner.variables[p.name] = p.type
+        return inner
+
+    def type_of(self, term: Term) -> str:
+        if isinstance(term, Variable):
+            if term.name not in self.variables:
+                raise TgcError(f"unknown variable '{term.name}'", term.span,
+                               did_you_mean(term.name, self.variables))
+            return self.variables[term.name]
+        if term.name not in self.objects:
+            raise TgcError(f"unknown object or constant '{term.name}'", term.span,
+                           did_you_mean(term.name, self.objects))
+        return self.objects[term.name]
+
+    def atom(self, atom: Atom) -> None:
+        predicate = self.domain.predicate(atom.predicate)
+        if predicate is None:
+            known = [p.name for p in self.domain.predicates] + [d.predicate.name for d in self.domain.derived]
+            raise TgcError(f"unknown predicate '{atom.predicate}'", atom.span, did_you_mean(atom.predicate, known))
+        if len(atom.args) != predicate.arity:
+            signature = ", ".join(f"{p.name}: {p.type}" for p in predicate.parameters)
+            raise TgcError(
+                f"predicate '{atom.predicate}' takes {predicate.arity} argument(s), got {len(atom.args)}",
+                atom.span, f"it is declared as {atom.predicate}({signature})")
+        for arg, param in zip(atom.args, predicate.parameters):
+            arg_type = self.type_of(arg)
+            if not self.types.is_subtype(arg_type, param.type):
+                raise TgcError(
+                    f"argument '{arg.name}' of '{atom.predicate}' has type '{arg_type}', expected '{param.type}'",
+                    arg.span or atom.span, f"'{param.name}' of {atom.predicate} takes a {param.type}")
+
+    def formula(self, f: Formula) -> None:
+        if isinstance(f, Atom):
+            self.atom(f)
+        elif isinstance(f, Equals):
+            self.type_of(f.left)
+            self.type_of(f.right)
+        elif isinstance(f, Not):
+            self.formula(f.operand)
+        elif isinstance(f, (And, Or)):
+            for operand in f.operands:
+                self.formula(operand)
+        elif isinstance(f, Imply):
+            self.formula(f.condition)
+            self.formula(f.consequence)
+        elif isinstance(f, (Exists, Forall)):
+            self.bind(f.variables, "quantified variable").formula(f.body)
+        else:  # pragma: no cover - the IR has no other node
+            raise TypeError(f"not a formula: {f!r}")
+
+    def effect(self, e: Effect) -> None:
+        if isinstance(e, Literal):
+            self.atom(e.atom)
+            if any(d.predicate.name == e.atom.predicate for d in self.domain.derived):
+                raise TgcError(f"derived predicate '{e.atom.predicate}' cannot be changed by an effect", e.span or e.atom.span,
+                               "derived predicates follow from their definition; change the facts they are defined by")
+        elif isinstance(e, When):
+            self.formula(e.condition)
+            for inner in e.effects:
+                self.effect(inner)
+        elif isinstance(e, ForallEffect):
+            scope = self.bind(e.variables, "quantified variable")
+            for inner in e.effects:
+                scope.effect(inner)
+        else:  # pragma: no cover
+            raise TypeError(f"not an effect: {e!r}")
+
+
+def _declare(names: Iterable[TypedName], what: str, types: TypeHierarchy, into: dict[str, str]) -> dict[str, str]:
+    for n in names:
+        types.require(n.type, n.span)
+        if n.name in into:
+            raise TgcError(f"{what} '{n.name}' is declared twice (or clashes with a constant)", n.span)
+        into[n.name] = n.type
+    return into
+
+
+def check_domain(domain: Domain) -> TypeHierarchy:
+    """Raise a `TgcError` at the first ill-formed declaration of `domain`."""
+    types = TypeHierarchy(domain)
+    constants = _declare(domain.constants, "constant", types, {})
+    scope = _Scope(domain, types, constants)
+    seen: set[str] = set()
+    for p in [*domain.predicates, *(d.predicate for d in domain.derived)]:
+        if p.name in seen:
+            raise TgcError(f"predicate '{p.name}' is declared twice", p.span)
+        seen.add(p.name)
+        scope.bind(p.parameters, f"parameter of '{p.name}'")
+    for axiom in domain.derived:
+        scope.bind(axiom.predicate.parameters, "parameter").formula(axiom.body)
+    action_names: set[str] = set()
+    for action in domain.actions:
+        _check_action(action, scope, action_names)
+    return types
+
+
+def _check_action(action: Action, scope: _Scope, seen: set[str]) -> None:
+    if action.name in seen:
+        raise TgcError(f"action '{action.name}' is declared twice", action.span)
+    seen.add(action.name)
+    inner = scope.bind(action.parameters, f"parameter of '{action.name}'")
+    inner.formula(action.precondition)
+    for e in action.effects:
+        inner.effect(e)
+
+
+def check_problem(problem: Problem, domain: Domain) -> None:
+    """Raise a `TgcError` at the first object, fact or goal of `problem` that `domain` rejects."""
+    types = TypeHierarchy(domain)
+    objects = _declare(domain.constants, "constant", types, {})
+    _declare(problem.objects, "object", types, objects)
+    scope = _Scope(domain, types, objects)
+    derived = {d.predicate.name for d in domain.derived}
+    for fact in problem.init:
+        if fact.predicate in derived:
+            raise TgcError(f"derived predicate '{fact.predicate}' cannot be set in the initial state", fact.span)
+        scope.atom(fact)
+        if any(isinstance(a, Variable) for a in fact.args):
+            raise TgcError("initial facts take objects, not variables", fact.span)
+    scope.formula(problem.goal)

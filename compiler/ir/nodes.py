@@ -1,0 +1,228 @@
+"""The typed IR every frontend builds and every pass and backend reads.
+
+Small frozen dataclasses, compared structurally; spans are kept for error messages but left
+out of equality so a PDDL → IR → PDDL → IR round trip compares equal. Names are lower case
+(PDDL is case-insensitive); variables are stored without the leading `?`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Union
+
+from tgc.errors import Span
+
+OBJECT = "object"
+
+
+def _span() -> Span | None:
+    return field(default=None, compare=False, repr=False)
+
+
+# ---------------------------------------------------------------- terms
+
+
+@dataclass(frozen=True)
+class Variable:
+    """A parameter of an action, predicate or quantifier (`?x` in PDDL)."""
+
+    name: str
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True)
+class Constant:
+    """A domain constant or problem object used as an argument."""
+
+    name: str
+    span: Span | None = _span()
+
+
+Term = Union[Variable, Constant]
+
+
+@dataclass(frozen=True)
+class TypedName:
+    """A declared name with its type: a parameter, an object or a constant."""
+
+    name: str
+    type: str = OBJECT
+    span: Span | None = _span()
+
+
+# ---------------------------------------------------------------- formulas
+
+
+@dataclass(frozen=True)
+class Atom:
+    predicate: str
+    args: tuple[Term, ...] = ()
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True)
+class Equals:
+    left: Term
+    right: Term
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True)
+class Not:
+    operand: "Formula"
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True)
+class And:
+    operands: tuple["Formula", ...]
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True)
+class Or:
+    operands: tuple["Formula", ...]
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True)
+class Imply:
+    condition: "Formula"
+    consequence: "Formula"
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True)
+class Exists:
+    variables: tuple[TypedName, ...]
+    body: "Formula"
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True)
+class Forall:
+    variables: tuple[TypedName, ...]
+    body: "Formula"
+    span: Span | None = _span()
+
+
+Formula = Union[Atom, Equals, Not, And, Or, Imply, Exists, Forall]
+TRUE = And(())
+FALSE = Or(())
+
+
+def combine(kind: type, parts: list, span: Span | None = None) -> Formula:
+    """`kind` (And or Or) of `parts`, nested ones of the same kind merged in, one part unwrapped.
+
+    Every frontend builds conjunctions and disjunctions through this, so the same formula
+    always has the same IR whichever way it was written.
+    """
+    flat: list = []
+    for part in parts:
+        flat.extend(part.operands if isinstance(part, kind) else (part,))
+    if len(flat) == 1:
+        return flat[0]
+    return kind(tuple(flat), span)
+
+
+# ---------------------------------------------------------------- effects
+
+
+@dataclass(frozen=True)
+class Literal:
+    """Make an atom true (`negated=False`) or false (`negated=True`)."""
+
+    atom: Atom
+    negated: bool = False
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True)
+class When:
+    """Conditional effect: `effects` happen only where `condition` holds before the action."""
+
+    condition: Formula
+    effects: tuple["Effect", ...]
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True)
+class ForallEffect:
+    variables: tuple[TypedName, ...]
+    effects: tuple["Effect", ...]
+    span: Span | None = _span()
+
+
+Effect = Union[Literal, When, ForallEffect]
+
+
+# ---------------------------------------------------------------- declarations
+
+
+@dataclass(frozen=True)
+class Type:
+    name: str
+    parent: str | None = OBJECT
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True)
+class Predicate:
+    name: str
+    parameters: tuple[TypedName, ...] = ()
+    span: Span | None = _span()
+
+    @property
+    def arity(self) -> int:
+        return len(self.parameters)
+
+
+@dataclass(frozen=True)
+class Action:
+    name: str
+    parameters: tuple[TypedName, ...]
+    precondition: Formula
+    effects: tuple[Effect, ...]
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True)
+class DerivedPredicate:
+    """An axiom: `predicate(parameters)` holds exactly where `body` holds."""
+
+    predicate: Predicate
+    body: Formula
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True)
+class Domain:
+    name: str
+    types: tuple[Type, ...] = ()
+    constants: tuple[TypedName, ...] = ()
+    predicates: tuple[Predicate, ...] = ()
+    actions: tuple[Action, ...] = ()
+    derived: tuple[DerivedPredicate, ...] = ()
+    span: Span | None = _span()
+
+    def predicate(self, name: str) -> Predicate | None:
+        for predicate in self.predicates:
+            if predicate.name == name:
+                return predicate
+        for axiom in self.derived:
+            if axiom.predicate.name == name:
+                return axiom.predicate
+        return None
+
+    def action(self, name: str) -> Action | None:
+        return next((a for a in self.actions if a.name == name), None)
+
+
+@dataclass(frozen=True)
+class Problem:
+    name: str
+    domain_name: str
+    objects: tuple[TypedName, ...] = ()
+    init: tuple[Atom, ...] = ()
+    goal: Formula = TRUE
+    span: Span | None = _span()
