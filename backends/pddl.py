@@ -7,7 +7,7 @@ data), so the same IR gives byte-identical files on every run and machine.
 from __future__ import annotations
 
 from functools import lru_cache
-from typing import Iterable, Iterator
+from typing import Iterable
 
 import jinja2
 
@@ -30,6 +30,8 @@ from tgc.ir import (
     Term,
     TypedName,
     When,
+    walk,
+    walk_effects,
 )
 from tgc.resources import templates_dir
 
@@ -82,33 +84,12 @@ def effect(effects: tuple[Effect, ...] | Effect, indent: int = 2) -> str:
     return "(and\n" + "\n".join(pad + effect(e, indent + 2) for e in effects) + ")"
 
 
-def _walk_formula(f: Formula) -> Iterator[Formula]:
-    yield f
-    if isinstance(f, Not):
-        yield from _walk_formula(f.operand)
-    elif isinstance(f, (And, Or)):
-        for o in f.operands:
-            yield from _walk_formula(o)
-    elif isinstance(f, Imply):
-        yield from _walk_formula(f.condition)
-        yield from _walk_formula(f.consequence)
-    elif isinstance(f, (Exists, Forall)):
-        yield from _walk_formula(f.body)
-
-
-def _walk_effects(effects: Iterable[Effect]) -> Iterator[Effect]:
-    for e in effects:
-        yield e
-        if isinstance(e, (When, ForallEffect)):
-            yield from _walk_effects(e.effects)
-
-
 def requirements(domain: Domain) -> list[str]:
     """The PDDL requirements the domain's constructs need, in a fixed order."""
     formulas = [a.precondition for a in domain.actions] + [d.body for d in domain.derived]
-    effects = list(_walk_effects(e for a in domain.actions for e in a.effects))
+    effects = list(walk_effects(e for a in domain.actions for e in a.effects))
     formulas += [e.condition for e in effects if isinstance(e, When)]
-    nodes = [n for f in formulas for n in _walk_formula(f)]
+    nodes = [n for f in formulas for n in walk(f)]
     has = lambda *kinds: any(isinstance(n, kinds) for n in nodes)  # noqa: E731
     found = [":strips"]
     if domain.types or any(p.type != "object" for a in domain.actions for p in a.parameters):

@@ -8,7 +8,7 @@ out of equality so a PDDL → IR → PDDL → IR round trip compares equal. Name
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Union
+from typing import Iterable, Iterator, Union
 
 from tgc.errors import Span
 
@@ -226,3 +226,34 @@ class Problem:
     init: tuple[Atom, ...] = ()
     goal: Formula = TRUE
     span: Span | None = _span()
+
+
+# ---------------------------------------------------------------- traversal
+
+
+def subformulas(f: Formula) -> tuple[Formula, ...]:
+    """The direct operands of a formula node."""
+    if isinstance(f, Not):
+        return (f.operand,)
+    if isinstance(f, (And, Or)):
+        return f.operands
+    if isinstance(f, Imply):
+        return (f.condition, f.consequence)
+    if isinstance(f, (Exists, Forall)):
+        return (f.body,)
+    return ()
+
+
+def walk(f: Formula) -> Iterator[Formula]:
+    """`f` and every formula inside it, outermost first."""
+    yield f
+    for sub in subformulas(f):
+        yield from walk(sub)
+
+
+def walk_effects(effects: Iterable[Effect]) -> Iterator[Effect]:
+    """Every effect, conditional and universal ones' inner effects included."""
+    for e in effects:
+        yield e
+        if isinstance(e, (When, ForallEffect)):
+            yield from walk_effects(e.effects)

@@ -1,0 +1,47 @@
+"""From what a user names on the command line to checked IR.
+
+A DOMAIN is a built-in spec name, a YAML spec file or a PDDL domain file; a problem is a
+PDDL file checked against that domain and renamed to point at it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+from tgc.dsl.spec import read_domain_spec, read_source
+from tgc.errors import TgcError, did_you_mean
+from tgc.ir import Domain, Problem
+from tgc.pddl.reader import parse_domain, parse_problem
+from tgc.resources import builtin_domains
+
+
+def _looks_like_pddl(text: str) -> bool:
+    for line in text.splitlines():
+        stripped = line.strip()
+        if stripped and not stripped.startswith(";"):
+            return stripped.startswith("(")
+    return False
+
+
+def load_domain(ref: str, params: dict[str, str] | None = None) -> Domain:
+    params = params or {}
+    builtins = builtin_domains()
+    if ref in builtins:
+        return read_domain_spec(read_source(builtins[ref]), params)
+    path = Path(ref)
+    if not path.is_file():
+        raise TgcError(f"'{ref}' is neither a built-in domain nor a file",
+                       hint=did_you_mean(ref, builtins) or "built-in domains: " + ", ".join(builtins))
+    source = read_source(path)
+    if path.suffix.lower() == ".pddl" or (path.suffix.lower() not in (".yaml", ".yml") and _looks_like_pddl(source.text)):
+        if params:
+            raise TgcError("--param applies to YAML specs; a PDDL domain has no parameters",
+                           hint=f"drop --param {next(iter(params))}=...")
+        return parse_domain(source)
+    return read_domain_spec(source, params)
+
+
+def load_problem(path: str | Path, domain: Domain) -> Problem:
+    problem = parse_problem(read_source(path), domain)
+    return dataclasses.replace(problem, domain_name=domain.name)

@@ -1,0 +1,1 @@
+"""Passes: plain functions from IR to IR (bind, scrub, ground, ...), one module each."""
