@@ -28,9 +28,13 @@ def compose(source: Source) -> yaml.Node:
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         span = Span(source, mark.line + 1, mark.column + 1) if mark else None
-        raise TgcError(f"YAML syntax error: {exc.problem or exc.context}", span,
-                       "check the indentation and quoting near this point; strings with "
-                       "'{', ':' or '#' need quotes") from None
+        problem = exc.problem or exc.context or ""
+        hint = ("an expression with ': ' in it (typed variables, quantifiers, when) must be quoted "
+                "or written as a block scalar (key: |, then the expression on the next lines)"
+                if "mapping values are not allowed" in problem else
+                "check the indentation and quoting near this point; strings that start with '{' "
+                "or hold ': ' or ' #' need quotes")
+        raise TgcError(f"YAML syntax error: {problem}", span, hint) from None
     except yaml.YAMLError as exc:
         raise TgcError(f"cannot read YAML: {exc}", Span(source, 1, 1)) from None
     if node is None:

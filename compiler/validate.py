@@ -1,0 +1,165 @@
+"""Plans: reading them and checking them against a domain and problem in the IR.
+
+The checker simulates the plan with PDDL's semantics (closed world, effects evaluated in the
+state before the action, deletes applied before adds) and reports the first step that fails
+and why, so every plan tgc hands out is validated against the full problem.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from typing import Iterable
+
+from tgc.errors import Source, Span, TgcError
+from tgc.ir import (
+    And,
+    Atom,
+    Constant,
+    Domain,
+    Effect,
+    Equals,
+    Exists,
+    Forall,
+    ForallEffect,
+    Formula,
+    Imply,
+    Literal,
+    Not,
+    Or,
+    Problem,
+    Term,
+    TypeHierarchy,
+    When,
+)
+from tgc.passes.inline_derived import inline_derived
+
+GroundAtom = tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Step:
+    action: str
+    args: tuple[str, ...]
+
+    def __str__(self) -> str:
+        return "(" + " ".join((self.action, *self.args)) + ")"
+
+
+def parse_plan(source: Source) -> list[Step]:
+    """A plan in the planners' usual format: one `(action arg ...)` a line, `;` comments."""
+    steps = []
+    for number, line in enumerate(source.text.splitlines(), 1):
+        text = line.split(";", 1)[0].strip()
+        if not text:
+            continue
+        m = re.fullmatch(r"(?:\d+(?:\.\d+)?\s*:\s*)?\(\s*([^()\s]+)((?:\s+[^()\s]+)*)\s*\)(?:\s*\[[\d.]+\])?", text)
+        if not m:
+            raise TgcError("a plan step must look like (action arg1 arg2 ...)", Span(source, number, 1, len(line)))
+        steps.append(Step(m.group(1).lower(), tuple(a.lower() for a in m.group(2).split())))
+    return steps
+
+
+@dataclass
+class Validation:
+    valid: bool
+    message: str
+    failed_step: int | None = None  # 0-based index into the plan; None when the plan ran
+
+    def __bool__(self) -> bool:
+        return self.valid
+
+
+class _Simulator:
+    def __init__(self, domain: Domain, problem: Problem):
+        self.domain, self.problem = inline_derived(domain, problem)
+        self.types = TypeHierarchy(self.domain)
+        self.object_type = {o.name: o.type for o in (*self.domain.constants, *self.problem.objects)}
+        self.of_type: dict[str, list[str]] = {}
+        for name, t in self.object_type.items():
+            for ancestor in self.types.ancestors(t):
+                self.of_type.setdefault(ancestor, []).append(name)
+
+    def value(self, t: Term, binding: dict[str, str]) -> str:
+        return t.name if isinstance(t, Constant) else binding[t.name]
+
+    def ground(self, a: Atom, binding: dict[str, str]) -> GroundAtom:
+        return (a.predicate, *(self.value(t, binding) for t in a.args))
+
+    def holds(self, f: Formula, state: set[GroundAtom], binding: dict[str, str]) -> bool:
+        if isinstance(f, Atom):
+            return self.ground(f, binding) in state
+        if isinstance(f, Equals):
+            return self.value(f.left, binding) == self.value(f.right, binding)
+        if isinstance(f, Not):
+            return not self.holds(f.operand, state, binding)
+        if isinstance(f, And):
+            return all(self.holds(o, state, binding) for o in f.operands)
+        if isinstance(f, Or):
+            return any(self.holds(o, state, binding) for o in f.operands)
+        if isinstance(f, Imply):
+            return not self.holds(f.condition, state, binding) or self.holds(f.consequence, state, binding)
+        if isinstance(f, (Exists, Forall)):
+            test = any if isinstance(f, Exists) else all
+            return test(self.holds(f.body, state, b) for b in self.bindings(f.variables, binding))
+        raise TypeError(f"not a formula: {f!r}")
+
+    def bindings(self, variables, binding: dict[str, str]) -> Iterable[dict[str, str]]:
+        if not variables:
+            yield binding
+            return
+        first, rest = variables[0], variables[1:]
+        for obj in self.of_type.get(first.type, []):
+            yield from self.bindings(rest, {**binding, first.name: obj})
+
+    def changes(self, effects: tuple[Effect, ...], state, binding, adds: set, deletes: set) -> None:
+        for e in effects:
+            if isinstance(e, Literal):
+                (deletes if e.negated else adds).add(self.ground(e.atom, binding))
+            elif isinstance(e, When):
+                if self.holds(e.condition, state, binding):
+                    self.changes(e.effects, state, binding, adds, deletes)
+            elif isinstance(e, ForallEffect):
+                for b in self.bindings(e.variables, binding):
+                    self.changes(e.effects, state, b, adds, deletes)
+
+    def failing_part(self, f: Formula, state, binding) -> Formula:
+        """The first conjunct of a failed precondition that is false, for the message."""
+        if isinstance(f, And):
+            return next((o for o in f.operands if not self.holds(o, state, binding)), f)
+        return f
+
+    def run(self, plan: list[Step]) -> Validation:
+        from tgc.backends.pddl import formula as pddl_formula
+
+        state: set[GroundAtom] = {self.ground(a, {}) for a in self.problem.init}
+        for index, step in enumerate(plan):
+            action = self.domain.action(step.action)
+            where = f"step {index + 1} {step}"
+            if action is None:
+                return Validation(False, f"{where}: unknown action '{step.action}'", index)
+            if len(step.args) != len(action.parameters):
+                return Validation(False, f"{where}: '{action.name}' takes {len(action.parameters)} arguments", index)
+            for arg, param in zip(step.args, action.parameters):
+                if arg not in self.object_type:
+                    return Validation(False, f"{where}: unknown object '{arg}'", index)
+                if not self.types.is_subtype(self.object_type[arg], param.type):
+                    return Validation(False, f"{where}: '{arg}' is a {self.object_type[arg]}, "
+                                             f"'{param.name}' needs a {param.type}", index)
+            binding = {p.name: a for p, a in zip(action.parameters, step.args)}
+            if not self.holds(action.precondition, state, binding):
+                part = self.failing_part(action.precondition, state, binding)
+                return Validation(False, f"{where}: precondition {pddl_formula(part)} is false "
+                                         f"(with {', '.join(f'?{k}={v}' for k, v in binding.items())})", index)
+            adds: set[GroundAtom] = set()
+            deletes: set[GroundAtom] = set()
+            self.changes(action.effects, state, binding, adds, deletes)
+            state = (state - deletes) | adds
+        if not self.holds(self.problem.goal, state, {}):
+            part = self.failing_part(self.problem.goal, state, {})
+            return Validation(False, f"the goal is not reached: {pddl_formula(part)} is false after the plan")
+        return Validation(True, f"valid plan of {len(plan)} steps")
+
+
+def validate_plan(domain: Domain, problem: Problem, plan: list[Step]) -> Validation:
+    return _Simulator(domain, problem).run(plan)

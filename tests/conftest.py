@@ -1,0 +1,43 @@
+"""Shared fixtures: where the official benchmark is, and how to run tgc and Fast Downward."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SHARED = ROOT.parent / "shared" / "benchmark"
+OFFICIAL_PDDL = SHARED / "taskography-pddl"
+OFFICIAL_DOMAINS = SHARED / "taskography-domains"
+
+needs_official = pytest.mark.skipif(
+    not OFFICIAL_PDDL.is_dir(),
+    reason=f"the official Taskography benchmark is not at {OFFICIAL_PDDL} (it comes with ../shared)")
+
+
+def run_tgc(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    """Run the `tgc` CLI in a fresh interpreter, as a user would."""
+    return subprocess.run([sys.executable, "-m", "tgc", *map(str, args)], capture_output=True, text=True,
+                          cwd=cwd, timeout=300)
+
+
+def fast_downward_driver() -> Path:
+    import up_fast_downward
+
+    return Path(up_fast_downward.__file__).parent / "downward" / "fast-downward.py"
+
+
+def solve_lama_first(domain: Path, problem: Path, workdir: Path, timeout: float = 120) -> str:
+    """Fast Downward's own driver (bundled with up-fast-downward); the plan text."""
+    workdir.mkdir(parents=True, exist_ok=True)
+    result = subprocess.run(
+        [sys.executable, str(fast_downward_driver()), "--plan-file", "plan", "--alias", "lama-first",
+         str(domain), str(problem)],
+        cwd=workdir, capture_output=True, text=True, timeout=timeout, env={**os.environ, "PYTHONHASHSEED": "0"})
+    plan = workdir / "plan"
+    assert plan.is_file(), f"lama-first found no plan for {problem}:\n{result.stdout[-2000:]}"
+    return plan.read_text()
