@@ -143,6 +143,7 @@ def _word(n: int) -> str:
     return words[n]
 
 
+LOOP_LIMIT = 10_000
 FUNCTIONS: dict[str, Callable[[Any], Any]] = {"word": _word, "len": len, "str": str}
 
 
@@ -205,7 +206,8 @@ class Builder:
         if kind == "ref_value":
             if ch[0].value not in self.env:
                 raise fail(f"unknown name '{ch[0].value}' in a compile-time value",
-                           did_you_mean(ch[0].value, self.env))
+                           did_you_mean(ch[0].value, self.env) or
+                           "declare it under 'parameters:' or loop over it with 'foreach: for NAME in A..B'")
             return self.env[ch[0].value]
         if kind == "call_value":
             function = FUNCTIONS.get(ch[0].value)
@@ -242,18 +244,24 @@ class Builder:
     def loops(self, comprehension: Tree) -> Iterator[dict[str, Any]]:
         """Every compile-time environment of a `for k in a..b for ...` comprehension."""
         ch = comprehension.children
+        produced = 0
+
+        def bound(tree: Tree, env: dict[str, Any]) -> int:
+            inner = self._with(env)
+            return inner._number(tree, self.where, lambda m, h=None: TgcError(m, inner.span(tree), h))
 
         def expand(i: int, env: dict[str, Any]) -> Iterator[dict[str, Any]]:
+            nonlocal produced
             if i == len(ch):
+                produced += 1
+                if produced > LOOP_LIMIT:
+                    raise TgcError(f"this loop makes more than {LOOP_LIMIT} copies", self.span(comprehension),
+                                   "compile-time loops are for small families; check the ranges")
                 yield env
                 return
             var, rng = ch[i], ch[i + 1]
-            inner = self._with(env)
-            low, high = (inner._number(v, self.where, lambda m, h=None, v=v: TgcError(m, inner.span(v), h))
-                         for v in rng.children)
-            if high - low > 10_000:
-                raise TgcError(f"the range {low}..{high} is too long for a compile-time loop", self.span(rng))
-            for k in range(low, high + 1):
+            low, high = (bound(v, env) for v in rng.children)
+            for k in range(low, min(high, low + LOOP_LIMIT) + 1):
                 yield from expand(i + 2, {**env, var.value: k})
 
         yield from expand(0, self.env)
@@ -277,7 +285,7 @@ class Builder:
         for group in tree.children:
             names, type_token = group.children
             type_name = self.name(type_token)
-            out += [TypedName(self.name(n), type_name, self.span(n)) for n in names.children]
+            out += [TypedName(self.name(n), type_name, self.span(n), self.span(type_token)) for n in names.children]
         return tuple(out)
 
     def formula(self, tree: Tree | Token) -> Formula:
@@ -339,5 +347,6 @@ class Builder:
             for env in envs:
                 inner = self._with(env)
                 type_name = inner.name(type_token)
-                out += [TypedName(inner.name(n), type_name, inner.span(n)) for n in names.children]
+                out += [TypedName(inner.name(n), type_name, inner.span(n), inner.span(type_token))
+                        for n in names.children]
         return tuple(out)

@@ -88,7 +88,7 @@ class _Scope:
         inner.variables = dict(self.variables)
         seen: set[str] = set()
         for p in params:
-            self.types.require(p.type, p.span)
+            self.types.require(p.type, p.type_span or p.span)
             if p.name in seen:
                 raise TgcError(f"{what} '{p.name}' is declared twice", p.span)
             seen.add(p.name)
@@ -102,8 +102,9 @@ class _Scope:
                                did_you_mean(term.name, self.variables))
             return self.variables[term.name]
         if term.name not in self.objects:
-            raise TgcError(f"unknown object or constant '{term.name}'", term.span,
-                           did_you_mean(term.name, self.objects))
+            what = "variable or constant" if self.variables else "object or constant"
+            raise TgcError(f"unknown {what} '{term.name}'", term.span,
+                           did_you_mean(term.name, [*self.objects, *self.variables]))
         return self.objects[term.name]
 
     def atom(self, atom: Atom) -> None:
@@ -162,7 +163,7 @@ class _Scope:
 
 def _declare(names: Iterable[TypedName], what: str, types: TypeHierarchy, into: dict[str, str]) -> dict[str, str]:
     for n in names:
-        types.require(n.type, n.span)
+        types.require(n.type, n.type_span or n.span)
         if n.name in into:
             raise TgcError(f"{what} '{n.name}' is declared twice (or clashes with a constant)", n.span)
         into[n.name] = n.type

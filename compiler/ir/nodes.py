@@ -48,6 +48,7 @@ class TypedName:
     name: str
     type: str = OBJECT
     span: Span | None = _span()
+    type_span: Span | None = _span()
 
 
 # ---------------------------------------------------------------- formulas

@@ -62,13 +62,14 @@ class _ToIR(Transformer):
             if isinstance(item, Token):
                 pending.append(item)
             else:
-                out += [TypedName(t.value.lower().lstrip("?"), item, self._span(t)) for t in pending]
+                type_name, type_span = item
+                out += [TypedName(t.value.lower().lstrip("?"), type_name, self._span(t), type_span) for t in pending]
                 pending = []
         return out + [TypedName(t.value.lower().lstrip("?"), OBJECT, self._span(t)) for t in pending]
 
     # declarations
     def type(self, children):
-        return children[0].value.lower()
+        return children[0].value.lower(), self._span(children[0])
 
     def either(self, children):
         raise TgcError("(either ...) types are not supported", self._span(children[0]),
@@ -84,7 +85,7 @@ class _ToIR(Transformer):
         return ("requirements", [c.value.lower() for c in children])
 
     def types(self, children):
-        return ("types", [Type(t.name, t.type, t.span) for t in children[0]])
+        return ("types", [Type(t.name, t.type, t.type_span or t.span) for t in children[0]])
 
     def constants(self, children):
         return ("constants", children[0])
@@ -246,7 +247,8 @@ def _syntax_error(exc: UnexpectedInput, source: Source) -> TgcError:
     message = f"PDDL syntax error: unexpected {found}"
     if readable:
         message += "; expected " + ", ".join(readable)
-    hint = "is a parenthesis missing or extra?" if found in ("end of file", "')'", "'('") else (
+    section = isinstance(exc, UnexpectedToken) and exc.token.value.startswith(":")
+    hint = "is a parenthesis missing or extra?" if section or found in ("end of file", "')'", "'('") else (
         "tgc reads STRIPS/ADL PDDL with typing, quantifiers, conditional effects and derived "
         "predicates; numeric fluents and durative actions are not supported")
     if isinstance(exc, UnexpectedEOF):

@@ -1,0 +1,127 @@
+"""Our compiled domains plan like the official ones.
+
+For official problems of every Taskography domain (v1's problems are v2 problems restricted
+to v1's vocabulary, since the benchmark ships none for v1), Fast Downward lama-first solves
+the problem against our compiled domain, and that plan is valid for the official domain;
+lama-first's plan for the official domain is valid for ours. Validity is checked three
+ways: tgc's validator, unified-planning's PlanValidator on the official files read by UP's
+own PDDL reader, and PlanValidator on the UP problem tgc builds from its IR.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import pytest
+
+from conftest import OFFICIAL_DOMAINS, OFFICIAL_PDDL, needs_official, solve_lama_first
+from tgc.backends.pddl import render_domain, render_problem
+from tgc.backends.up import to_up
+from tgc.dsl.spec import read_source
+from tgc.errors import Source
+from tgc.ir import Domain, Problem
+from tgc.loading import load_domain, load_problem
+from tgc.pddl.reader import parse_domain, parse_problem
+from tgc.validate import parse_plan, validate_plan
+
+# (benchmark folder, problem numbers): small official problems lama-first solves in seconds
+CASES = [
+    ("taskographyv2tiny1scrub_test", (90, 92, 94)),
+    ("taskographyv2tiny2scrub_test", (90, 93, 94)),
+    ("taskographyv3tiny10bagslots3scrub_test", (90, 91, 93)),
+    ("taskographyv3tiny10bagslots5scrub_test", (90, 91)),
+    ("taskographyv3tiny10bagslots7scrub_test", (90, 91)),
+    ("taskographyv4tiny5scrub_test", (96, 97, 98)),
+    ("taskographyv5tiny5bagslots5scrub_test", (96, 97, 98)),
+]
+FLAT_CASES = [("taskographyv2tiny1scrub_test", (90, 92, 94))]  # v1 problems made from these
+BUILTIN = {"2": "rearrangement", "3": "courier", "4": "lifted-rearrangement", "5": "lifted-courier"}
+
+
+def restrict(problem: Problem, domain: Domain) -> Problem:
+    """The problem in a smaller domain's vocabulary: objects of its types, facts of its predicates.
+    (Fast Downward insists the problem names its domain, so it names `domain`.)"""
+    types = {t.name for t in domain.types}
+    objects = tuple(o for o in problem.objects if o.type in types)
+    names = {o.name for o in objects}
+    init = tuple(f for f in problem.init if domain.predicate(f.predicate) and all(a.name in names for a in f.args))
+    return dataclasses.replace(problem, objects=objects, init=init, domain_name=domain.name)
+
+
+def up_validates(up_problem, plan_text: str) -> bool:
+    from unified_planning.shortcuts import PlanValidator
+    from unified_planning.plans import ActionInstance, SequentialPlan
+
+    actions = {a.name.lower(): a for a in up_problem.actions}
+    objects = {o.name.lower(): o for o in up_problem.all_objects}
+    steps = [ActionInstance(actions[s.action], [objects[a] for a in s.args])
+             for s in parse_plan(Source("plan", plan_text))]
+    with PlanValidator(problem_kind=up_problem.kind) as validator:
+        return validator.validate(up_problem, SequentialPlan(steps)).status.name == "VALID"
+
+
+def up_read(domain_file: Path, problem_file: Path):
+    from unified_planning.io import PDDLReader
+
+    return PDDLReader().parse_problem(str(domain_file), str(problem_file))
+
+
+def check_both_ways(ours: Domain, official_domain_file: Path, official_problem_file: Path, tmp_path: Path):
+    official = parse_domain(read_source(official_domain_file))
+    problem = load_problem(official_problem_file, ours)
+    (tmp_path / "domain.pddl").write_text(render_domain(ours))
+    (tmp_path / "problem.pddl").write_text(render_problem(problem))
+
+    our_plan = solve_lama_first(tmp_path / "domain.pddl", tmp_path / "problem.pddl", tmp_path / "ours")
+    official_problem = parse_problem(read_source(official_problem_file), official)
+    verdict = validate_plan(official, official_problem, parse_plan(Source("plan", our_plan)))
+    assert verdict, verdict.message
+    assert up_validates(up_read(official_domain_file, official_problem_file), our_plan)
+
+    their_plan = solve_lama_first(official_domain_file, official_problem_file, tmp_path / "official")
+    verdict = validate_plan(ours, problem, parse_plan(Source("plan", their_plan)))
+    assert verdict, verdict.message
+    assert up_validates(to_up(ours, problem), their_plan)
+
+
+@needs_official
+@pytest.mark.parametrize("folder,number", [(f, n) for f, ns in CASES for n in ns])
+def test_official_problem_plans_agree(folder, number, tmp_path):
+    ours = load_domain(BUILTIN[folder[len("taskographyv")]])
+    domain_file = OFFICIAL_PDDL / (folder.removesuffix("_test") + ".pddl")
+    check_both_ways(ours, domain_file, OFFICIAL_PDDL / folder / f"problem{number}.pddl", tmp_path)
+
+
+@needs_official
+@pytest.mark.parametrize("folder,number", [(f, n) for f, ns in FLAT_CASES for n in ns])
+def test_flat_rearrangement_plans_agree(folder, number, tmp_path):
+    ours = load_domain("flat-rearrangement")
+    v1 = parse_domain(read_source(OFFICIAL_DOMAINS / "taskographyv1.pddl"))
+    v2 = parse_domain(read_source(OFFICIAL_PDDL / (folder.removesuffix("_test") + ".pddl")))
+    v2_problem = parse_problem(read_source(OFFICIAL_PDDL / folder / f"problem{number}.pddl"), v2)
+    flat_problem = tmp_path / "flat-problem.pddl"
+    flat_problem.write_text(render_problem(restrict(v2_problem, v1)))
+    check_both_ways(ours, OFFICIAL_DOMAINS / "taskographyv1.pddl", flat_problem, tmp_path)
+
+
+def test_validator_rejects_a_broken_plan():
+    """The checks above could not pass with a validator that accepts everything."""
+    domain = load_domain("rearrangement")
+    text = """(define (problem p) (:domain rearrangement)
+      (:objects robot - agent r1 r2 - room p1 p2 - place l1 l2 - location i - item c - receptacle)
+      (:init (inroom robot r1) (inplace robot p1) (atlocation robot l1)
+             (roomplace p1 r1) (placeinroom p1 r1) (placelocation l1 p1) (locationinplace l1 p1)
+             (roomplace p2 r2) (placeinroom p2 r2) (placelocation l2 p2) (locationinplace l2 p2)
+             (roomsconnected r1 r2) (itematlocation i l1) (receptacleatlocation c l2))
+      (:goal (inreceptacle i c)))"""
+    problem = parse_problem(Source("p.pddl", text), domain)
+    good = ["(pickupitemnoreceptacle robot i l1)", "(gotoroom robot r1 r2 p1 p2 l1 l2)",
+            "(putiteminreceptacle robot i c l2)"]
+    assert validate_plan(domain, problem, parse_plan(Source("plan", "\n".join(good))))
+    assert up_validates(to_up(domain, problem), "\n".join(good))
+    skipped = validate_plan(domain, problem, parse_plan(Source("plan", "\n".join(good[1:]))))
+    assert not skipped and skipped.failed_step == 1 and "(holds ?a ?i)" in skipped.message
+    assert not up_validates(to_up(domain, problem), "\n".join(good[1:]))
+    short = validate_plan(domain, problem, parse_plan(Source("plan", "\n".join(good[:2]))))
+    assert not short and "goal" in short.message
