@@ -1,0 +1,69 @@
+"""`tgc compile` and `tgc --help` as a user runs them."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+from conftest import ROOT, run_tgc
+from tgc.loading import load_domain, load_problem
+from tgc.resources import builtin_domains
+
+EXAMPLE = ROOT / "examples" / "apartment" / "problem.pddl"
+
+
+def test_help_describes_every_option():
+    top = run_tgc("--help")
+    assert top.returncode == 0 and "compile" in top.stdout
+    sub = run_tgc("compile", "--help")
+    assert sub.returncode == 0
+    for option in ("DOMAIN", "--problem", "--param", "--to", "--out"):
+        assert option in sub.stdout
+
+
+def test_compile_builtin_to_pddl(tmp_path):
+    result = run_tgc("compile", "rearrangement", "--problem", EXAMPLE, "--out", tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert (tmp_path / "domain.pddl").read_text().startswith("(define (domain rearrangement)")
+    problem = (tmp_path / "problem.pddl").read_text()
+    assert "(:domain rearrangement)" in problem
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["domain.pddl", "problem.pddl"]
+
+
+def test_compile_every_builtin_by_name(tmp_path):
+    for name in builtin_domains():
+        out = tmp_path / name
+        assert run_tgc("compile", name, "--out", out).returncode == 0
+        assert f"(define (domain {name})" in (out / "domain.pddl").read_text()
+
+
+def test_compile_yaml_path_and_pddl_path(tmp_path):
+    spec = ROOT / "examples" / "authoring" / "carry.yaml"
+    assert run_tgc("compile", spec, "--param", "hands=3", "--out", tmp_path / "yaml").returncode == 0
+    compiled = tmp_path / "yaml" / "domain.pddl"
+    assert "(:action pick3" in compiled.read_text()
+    again = run_tgc("compile", compiled, "--out", tmp_path / "pddl")
+    assert again.returncode == 0
+    assert (tmp_path / "pddl" / "domain.pddl").read_text() == compiled.read_text()
+
+
+def test_compile_to_up_prints_a_summary(tmp_path):
+    result = run_tgc("compile", "rearrangement", "--problem", EXAMPLE, "--to", "up", "--out", tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert "kind:" in result.stdout and "NEGATIVE_CONDITIONS" in result.stdout
+    info = json.loads((tmp_path / "up-summary.json").read_text())
+    problem = load_problem(EXAMPLE, load_domain("rearrangement"))
+    assert info["actions"] == 10 and info["goals"] == 1
+    assert info["objects"] == len(problem.objects) == 22
+    assert info["initial_facts"] == len(problem.init) == 39
+
+
+def test_pddl_commands_do_not_import_unified_planning(tmp_path):
+    code = ("import sys; from tgc.cli import main; "
+            f"main(['compile', 'courier', '--problem', {str(EXAMPLE)!r}, '--out', {str(tmp_path)!r}]); "
+            "print('unified_planning' in sys.modules)")
+    # the apartment has no bag slots, but it is a valid courier problem (its facts are rearrangement's)
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip().splitlines()[-1] == "False"
