@@ -10,72 +10,50 @@ from functools import lru_cache
 from typing import Iterable
 
 import jinja2
-
-from tgc.ir import (
-    And,
-    Atom,
-    Constant,
-    Domain,
-    Effect,
-    Equals,
-    Exists,
-    Forall,
-    ForallEffect,
-    Formula,
-    Imply,
-    Literal,
-    Not,
-    Or,
-    Problem,
-    Term,
-    TypedName,
-    When,
-    walk,
-    walk_effects,
-)
+from tgc import ir
 from tgc.resources import templates_dir
 
 
-def term(t: Term) -> str:
-    return t.name if isinstance(t, Constant) else "?" + t.name
+def term(t: ir.Term) -> str:
+    return t.name if isinstance(t, ir.Constant) else "?" + t.name
 
 
-def parameters(params: Iterable[TypedName], lead: str = "") -> str:
+def parameters(params: Iterable[ir.TypedName], lead: str = "") -> str:
     text = " ".join(f"?{p.name} - {p.type}" for p in params)
     return lead + text if text else ""
 
 
-def formula(f: Formula, indent: int = 2) -> str:
+def formula(f: ir.Formula, indent: int = 2) -> str:
     """A formula as PDDL; conjunctions and disjunctions one operand a line."""
     pad = " " * indent
-    if isinstance(f, Atom):
+    if isinstance(f, ir.Atom):
         return "(" + " ".join([f.predicate, *map(term, f.args)]) + ")"
-    if isinstance(f, Equals):
+    if isinstance(f, ir.Equals):
         return f"(= {term(f.left)} {term(f.right)})"
-    if isinstance(f, Not):
+    if isinstance(f, ir.Not):
         return f"(not {formula(f.operand, indent + 2)})"
-    if isinstance(f, (And, Or)):
-        word = "and" if isinstance(f, And) else "or"
+    if isinstance(f, (ir.And, ir.Or)):
+        word = "and" if isinstance(f, ir.And) else "or"
         if not f.operands:
             return f"({word})"
         return f"({word}\n" + "\n".join(pad + formula(o, indent + 2) for o in f.operands) + ")"
-    if isinstance(f, Imply):
+    if isinstance(f, ir.Imply):
         return f"(imply\n{pad}{formula(f.condition, indent + 2)}\n{pad}{formula(f.consequence, indent + 2)})"
-    if isinstance(f, (Exists, Forall)):
-        word = "exists" if isinstance(f, Exists) else "forall"
+    if isinstance(f, (ir.Exists, ir.Forall)):
+        word = "exists" if isinstance(f, ir.Exists) else "forall"
         return f"({word} ({parameters(f.variables)})\n{pad}{formula(f.body, indent + 2)})"
     raise TypeError(f"not a formula: {f!r}")
 
 
-def effect(effects: tuple[Effect, ...] | Effect, indent: int = 2) -> str:
+def effect(effects: tuple[ir.Effect, ...] | ir.Effect, indent: int = 2) -> str:
     """Effects as PDDL: one effect bare, several under (and ...)."""
     pad = " " * indent
-    if isinstance(effects, Literal):
+    if isinstance(effects, ir.Literal):
         atom = formula(effects.atom)
         return f"(not {atom})" if effects.negated else atom
-    if isinstance(effects, When):
+    if isinstance(effects, ir.When):
         return f"(when {formula(effects.condition, indent + 2)}\n{pad}{effect(effects.effects, indent + 2)})"
-    if isinstance(effects, ForallEffect):
+    if isinstance(effects, ir.ForallEffect):
         return f"(forall ({parameters(effects.variables)})\n{pad}{effect(effects.effects, indent + 2)})"
     if len(effects) == 1:
         return effect(effects[0], indent)
@@ -84,34 +62,36 @@ def effect(effects: tuple[Effect, ...] | Effect, indent: int = 2) -> str:
     return "(and\n" + "\n".join(pad + effect(e, indent + 2) for e in effects) + ")"
 
 
-def requirements(domain: Domain) -> list[str]:
+def requirements(domain: ir.Domain) -> list[str]:
     """The PDDL requirements the domain's constructs need, in a fixed order."""
     formulas = [a.precondition for a in domain.actions] + [d.body for d in domain.derived]
-    effects = list(walk_effects(e for a in domain.actions for e in a.effects))
-    formulas += [e.condition for e in effects if isinstance(e, When)]
-    nodes = [n for f in formulas for n in walk(f)]
+    effects = list(ir.walk_effects(e for a in domain.actions for e in a.effects))
+    formulas += [e.condition for e in effects if isinstance(e, ir.When)]
+    nodes = [n for f in formulas for n in ir.walk(f)]
     has = lambda *kinds: any(isinstance(n, kinds) for n in nodes)  # noqa: E731
     found = [":strips"]
     if domain.types or any(p.type != "object" for a in domain.actions for p in a.parameters):
         found.append(":typing")
-    if any(isinstance(n, Not) and isinstance(n.operand, Atom) for n in nodes):
+    if any(isinstance(n, ir.Not) and isinstance(n.operand, ir.Atom) for n in nodes):
         found.append(":negative-preconditions")
-    if has(Or, Imply) or any(isinstance(n, Not) and not isinstance(n.operand, (Atom, Equals)) for n in nodes):
+    if has(ir.Or, ir.Imply) or any(
+        isinstance(n, ir.Not) and not isinstance(n.operand, (ir.Atom, ir.Equals)) for n in nodes
+    ):
         found.append(":disjunctive-preconditions")
-    if has(Equals):
+    if has(ir.Equals):
         found.append(":equality")
-    if has(Exists):
+    if has(ir.Exists):
         found.append(":existential-preconditions")
-    if has(Forall):
+    if has(ir.Forall):
         found.append(":universal-preconditions")
-    if any(isinstance(e, (When, ForallEffect)) for e in effects):
+    if any(isinstance(e, (ir.When, ir.ForallEffect)) for e in effects):
         found.append(":conditional-effects")
     if domain.derived:
         found.append(":derived-predicates")
     return found
 
 
-def _types_by_parent(domain: Domain) -> list[tuple[str, list[str]]]:
+def _types_by_parent(domain: ir.Domain) -> list[tuple[str, list[str]]]:
     groups: dict[str, list[str]] = {}
     for t in domain.types:
         groups.setdefault(t.parent or "object", []).append(t.name)
@@ -130,12 +110,19 @@ def _environment() -> jinja2.Environment:
     return env
 
 
-def render_domain(domain: Domain) -> str:
+def render_domain(domain: ir.Domain) -> str:
     predicates = list(domain.predicates) + [d.predicate for d in domain.derived]
-    return _environment().get_template("domain.pddl.j2").render(
-        domain=domain, requirements=requirements(domain), types_by_parent=_types_by_parent(domain),
-        predicates=predicates)
+    return (
+        _environment()
+        .get_template("domain.pddl.j2")
+        .render(
+            domain=domain,
+            requirements=requirements(domain),
+            types_by_parent=_types_by_parent(domain),
+            predicates=predicates,
+        )
+    )
 
 
-def render_problem(problem: Problem) -> str:
+def render_problem(problem: ir.Problem) -> str:
     return _environment().get_template("problem.pddl.j2").render(problem=problem)

@@ -13,7 +13,6 @@ from pathlib import Path
 
 from tgc.backends.pddl import render_domain, render_problem
 from tgc.backends.up import to_up
-from tgc.dsl.spec import read_source
 from tgc.loading import load_domain, load_problem
 
 DEFAULT = Path(__file__).resolve().parents[2] / "shared" / "benchmark" / "taskography-pddl" / "taskographyv2medium1"
@@ -34,8 +33,9 @@ def main() -> None:
 
     domain_file = args.folder.parent / (args.folder.name.removesuffix("_test") + ".pddl")
     domain = load_domain("rearrangement" if "v2" in args.folder.name else str(domain_file))
-    rows: dict[str, list[float]] = {k: [] for k in ("tgc read+check", "tgc render PDDL", "tgc build UP",
-                                                     "UP PDDLReader")}
+    rows: dict[str, list[float]] = {
+        k: [] for k in ("tgc read+check", "tgc render PDDL", "tgc build UP", "UP PDDLReader")
+    }
     facts = []
     for path in sorted(args.folder.glob("problem*.pddl"))[: args.count]:
         problem, t = timed(load_problem, path, domain)

@@ -77,25 +77,41 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="tgc",
         description="tgc, the Taskography compiler: planning domains in YAML or PDDL, compiled through "
-                    "one IR to PDDL and unified-planning problems.")
+        "one IR to PDDL and unified-planning problems.",
+    )
     parser.add_argument("--version", action="version", version=f"tgc {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
     commands.required = True
 
     compile_ = commands.add_parser(
-        "compile", help="compile a domain (and a problem) to PDDL or a unified-planning problem",
-        description="Compile DOMAIN (and PROBLEM) through tgc's IR. Exit code 0 on success, 2 on bad input.")
-    compile_.add_argument("domain", metavar="DOMAIN",
-                          help="a built-in domain (flat-rearrangement, rearrangement, courier, lifted-rearrangement, "
-                               "lifted-courier), a YAML spec file or a PDDL domain file")
+        "compile",
+        help="compile a domain (and a problem) to PDDL or a unified-planning problem",
+        description="Compile DOMAIN (and PROBLEM) through tgc's IR. Exit code 0 on success, 2 on bad input.",
+    )
+    compile_.add_argument(
+        "domain",
+        metavar="DOMAIN",
+        help="a built-in domain (flat-rearrangement, rearrangement, courier, lifted-rearrangement, "
+        "lifted-courier), a YAML spec file or a PDDL domain file",
+    )
     compile_.add_argument("--problem", metavar="PROBLEM.pddl", help="a PDDL problem of the domain")
-    compile_.add_argument("--param", metavar="NAME=VALUE", action="append", default=[],
-                          help="set a parameter of a YAML spec family (repeatable), e.g. max_item_slots=4")
-    compile_.add_argument("--to", choices=["pddl", "up"], default="pddl",
-                          help="pddl: write DIR/domain.pddl (and DIR/problem.pddl); "
-                               "up: build a unified-planning problem and print its kind and counts (default: pddl)")
-    compile_.add_argument("--out", metavar="DIR", help="output folder (required for --to pddl; "
-                                                       "--to up writes DIR/up-summary.json)")
+    compile_.add_argument(
+        "--param",
+        metavar="NAME=VALUE",
+        action="append",
+        default=[],
+        help="set a parameter of a YAML spec family (repeatable), e.g. max_item_slots=4",
+    )
+    compile_.add_argument(
+        "--to",
+        choices=["pddl", "up"],
+        default="pddl",
+        help="pddl: write DIR/domain.pddl (and DIR/problem.pddl); "
+        "up: build a unified-planning problem and print its kind and counts (default: pddl)",
+    )
+    compile_.add_argument(
+        "--out", metavar="DIR", help="output folder (required for --to pddl; --to up writes DIR/up-summary.json)"
+    )
     compile_.set_defaults(run=cmd_compile)
     return parser
 

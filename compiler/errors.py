@@ -67,7 +67,11 @@ class TgcError(Exception):
             if text:
                 expanded = text.expandtabs(1)
                 out.append(f"  {expanded}")
-                out.append("  " + " " * (self.span.column - 1) + "^" * max(1, min(self.span.length, len(expanded) - self.span.column + 1)))
+                out.append(
+                    "  "
+                    + " " * (self.span.column - 1)
+                    + "^" * max(1, min(self.span.length, len(expanded) - self.span.column + 1))
+                )
         if self.hint:
             out.append(f"hint: {self.hint}")
         return "\n".join(out)

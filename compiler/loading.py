@@ -31,13 +31,19 @@ def load_domain(ref: str, params: dict[str, str] | None = None) -> Domain:
         return read_domain_spec(read_source(builtins[ref]), params)
     path = Path(ref)
     if not path.is_file():
-        raise TgcError(f"'{ref}' is neither a built-in domain nor a file",
-                       hint=did_you_mean(ref, builtins) or "built-in domains: " + ", ".join(builtins))
+        raise TgcError(
+            f"'{ref}' is neither a built-in domain nor a file",
+            hint=did_you_mean(ref, builtins) or "built-in domains: " + ", ".join(builtins),
+        )
     source = read_source(path)
-    if path.suffix.lower() == ".pddl" or (path.suffix.lower() not in (".yaml", ".yml") and _looks_like_pddl(source.text)):
+    if path.suffix.lower() == ".pddl" or (
+        path.suffix.lower() not in (".yaml", ".yml") and _looks_like_pddl(source.text)
+    ):
         if params:
-            raise TgcError("--param applies to YAML specs; a PDDL domain has no parameters",
-                           hint=f"drop --param {next(iter(params))}=...")
+            raise TgcError(
+                "--param applies to YAML specs; a PDDL domain has no parameters",
+                hint=f"drop --param {next(iter(params))}=...",
+            )
         return parse_domain(source)
     return read_domain_spec(source, params)
 

@@ -11,27 +11,8 @@ import re
 from dataclasses import dataclass
 from typing import Iterable
 
+from tgc import ir
 from tgc.errors import Source, Span, TgcError
-from tgc.ir import (
-    And,
-    Atom,
-    Constant,
-    Domain,
-    Effect,
-    Equals,
-    Exists,
-    Forall,
-    ForallEffect,
-    Formula,
-    Imply,
-    Literal,
-    Not,
-    Or,
-    Problem,
-    Term,
-    TypeHierarchy,
-    When,
-)
 from tgc.passes.inline_derived import inline_derived
 
 GroundAtom = tuple[str, ...]
@@ -71,36 +52,36 @@ class Validation:
 
 
 class _Simulator:
-    def __init__(self, domain: Domain, problem: Problem):
+    def __init__(self, domain: ir.Domain, problem: ir.Problem):
         self.domain, self.problem = inline_derived(domain, problem)
-        self.types = TypeHierarchy(self.domain)
+        self.types = ir.TypeHierarchy(self.domain)
         self.object_type = {o.name: o.type for o in (*self.domain.constants, *self.problem.objects)}
         self.of_type: dict[str, list[str]] = {}
         for name, t in self.object_type.items():
             for ancestor in self.types.ancestors(t):
                 self.of_type.setdefault(ancestor, []).append(name)
 
-    def value(self, t: Term, binding: dict[str, str]) -> str:
-        return t.name if isinstance(t, Constant) else binding[t.name]
+    def value(self, t: ir.Term, binding: dict[str, str]) -> str:
+        return t.name if isinstance(t, ir.Constant) else binding[t.name]
 
-    def ground(self, a: Atom, binding: dict[str, str]) -> GroundAtom:
+    def ground(self, a: ir.Atom, binding: dict[str, str]) -> GroundAtom:
         return (a.predicate, *(self.value(t, binding) for t in a.args))
 
-    def holds(self, f: Formula, state: set[GroundAtom], binding: dict[str, str]) -> bool:
-        if isinstance(f, Atom):
+    def holds(self, f: ir.Formula, state: set[GroundAtom], binding: dict[str, str]) -> bool:
+        if isinstance(f, ir.Atom):
             return self.ground(f, binding) in state
-        if isinstance(f, Equals):
+        if isinstance(f, ir.Equals):
             return self.value(f.left, binding) == self.value(f.right, binding)
-        if isinstance(f, Not):
+        if isinstance(f, ir.Not):
             return not self.holds(f.operand, state, binding)
-        if isinstance(f, And):
+        if isinstance(f, ir.And):
             return all(self.holds(o, state, binding) for o in f.operands)
-        if isinstance(f, Or):
+        if isinstance(f, ir.Or):
             return any(self.holds(o, state, binding) for o in f.operands)
-        if isinstance(f, Imply):
+        if isinstance(f, ir.Imply):
             return not self.holds(f.condition, state, binding) or self.holds(f.consequence, state, binding)
-        if isinstance(f, (Exists, Forall)):
-            test = any if isinstance(f, Exists) else all
+        if isinstance(f, (ir.Exists, ir.Forall)):
+            test = any if isinstance(f, ir.Exists) else all
             return test(self.holds(f.body, state, b) for b in self.bindings(f.variables, binding))
         raise TypeError(f"not a formula: {f!r}")
 
@@ -112,20 +93,20 @@ class _Simulator:
         for obj in self.of_type.get(first.type, []):
             yield from self.bindings(rest, {**binding, first.name: obj})
 
-    def changes(self, effects: tuple[Effect, ...], state, binding, adds: set, deletes: set) -> None:
+    def changes(self, effects: tuple[ir.Effect, ...], state, binding, adds: set, deletes: set) -> None:
         for e in effects:
-            if isinstance(e, Literal):
+            if isinstance(e, ir.Literal):
                 (deletes if e.negated else adds).add(self.ground(e.atom, binding))
-            elif isinstance(e, When):
+            elif isinstance(e, ir.When):
                 if self.holds(e.condition, state, binding):
                     self.changes(e.effects, state, binding, adds, deletes)
-            elif isinstance(e, ForallEffect):
+            elif isinstance(e, ir.ForallEffect):
                 for b in self.bindings(e.variables, binding):
                     self.changes(e.effects, state, b, adds, deletes)
 
-    def failing_part(self, f: Formula, state, binding) -> Formula:
+    def failing_part(self, f: ir.Formula, state, binding) -> ir.Formula:
         """The first conjunct of a failed precondition that is false, for the message."""
-        if isinstance(f, And):
+        if isinstance(f, ir.And):
             return next((o for o in f.operands if not self.holds(o, state, binding)), f)
         return f
 
@@ -144,13 +125,20 @@ class _Simulator:
                 if arg not in self.object_type:
                     return Validation(False, f"{where}: unknown object '{arg}'", index)
                 if not self.types.is_subtype(self.object_type[arg], param.type):
-                    return Validation(False, f"{where}: '{arg}' is a {self.object_type[arg]}, "
-                                             f"'{param.name}' needs a {param.type}", index)
+                    return Validation(
+                        False,
+                        f"{where}: '{arg}' is a {self.object_type[arg]}, '{param.name}' needs a {param.type}",
+                        index,
+                    )
             binding = {p.name: a for p, a in zip(action.parameters, step.args)}
             if not self.holds(action.precondition, state, binding):
                 part = self.failing_part(action.precondition, state, binding)
-                return Validation(False, f"{where}: precondition {pddl_formula(part)} is false "
-                                         f"(with {', '.join(f'?{k}={v}' for k, v in binding.items())})", index)
+                return Validation(
+                    False,
+                    f"{where}: precondition {pddl_formula(part)} is false "
+                    f"(with {', '.join(f'?{k}={v}' for k, v in binding.items())})",
+                    index,
+                )
             adds: set[GroundAtom] = set()
             deletes: set[GroundAtom] = set()
             self.changes(action.effects, state, binding, adds, deletes)
@@ -161,5 +149,5 @@ class _Simulator:
         return Validation(True, f"valid plan of {len(plan)} steps")
 
 
-def validate_plan(domain: Domain, problem: Problem, plan: list[Step]) -> Validation:
+def validate_plan(domain: ir.Domain, problem: ir.Problem, plan: list[Step]) -> Validation:
     return _Simulator(domain, problem).run(plan)

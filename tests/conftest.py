@@ -16,13 +16,15 @@ OFFICIAL_DOMAINS = SHARED / "taskography-domains"
 
 needs_official = pytest.mark.skipif(
     not OFFICIAL_PDDL.is_dir(),
-    reason=f"the official Taskography benchmark is not at {OFFICIAL_PDDL} (it comes with ../shared)")
+    reason=f"the official Taskography benchmark is not at {OFFICIAL_PDDL} (it comes with ../shared)",
+)
 
 
 def run_tgc(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
     """Run the `tgc` CLI in a fresh interpreter, as a user would."""
-    return subprocess.run([sys.executable, "-m", "tgc", *map(str, args)], capture_output=True, text=True,
-                          cwd=cwd, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "tgc", *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=300
+    )
 
 
 def fast_downward_driver() -> Path:
@@ -35,9 +37,22 @@ def solve_lama_first(domain: Path, problem: Path, workdir: Path, timeout: float 
     """Fast Downward's own driver (bundled with up-fast-downward); the plan text."""
     workdir.mkdir(parents=True, exist_ok=True)
     result = subprocess.run(
-        [sys.executable, str(fast_downward_driver()), "--plan-file", "plan", "--alias", "lama-first",
-         str(domain), str(problem)],
-        cwd=workdir, capture_output=True, text=True, timeout=timeout, env={**os.environ, "PYTHONHASHSEED": "0"})
+        [
+            sys.executable,
+            str(fast_downward_driver()),
+            "--plan-file",
+            "plan",
+            "--alias",
+            "lama-first",
+            str(domain),
+            str(problem),
+        ],
+        cwd=workdir,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env={**os.environ, "PYTHONHASHSEED": "0"},
+    )
     plan = workdir / "plan"
     assert plan.is_file(), f"lama-first found no plan for {problem}:\n{result.stdout[-2000:]}"
     return plan.read_text()

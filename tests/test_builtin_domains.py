@@ -10,15 +10,13 @@ from __future__ import annotations
 import dataclasses
 
 import pytest
-
 from conftest import OFFICIAL_DOMAINS, OFFICIAL_PDDL, needs_official
 from tgc.dsl.spec import read_source
 from tgc.ir import Action, And, Domain, Variable
 from tgc.loading import load_domain
 from tgc.pddl.reader import parse_domain
 
-VERSIONS = {1: "flat-rearrangement", 2: "rearrangement", 3: "courier", 4: "lifted-rearrangement",
-            5: "lifted-courier"}
+VERSIONS = {1: "flat-rearrangement", 2: "rearrangement", 3: "courier", 4: "lifted-rearrangement", 5: "lifted-courier"}
 
 
 def positional(action: Action) -> Action:
@@ -31,8 +29,9 @@ def positional(action: Action) -> Action:
         if isinstance(node, tuple):
             return tuple(rename(n) for n in node)
         if dataclasses.is_dataclass(node):
-            return dataclasses.replace(node, **{f.name: rename(getattr(node, f.name))
-                                                for f in dataclasses.fields(node) if f.name != "span"})
+            return dataclasses.replace(
+                node, **{f.name: rename(getattr(node, f.name)) for f in dataclasses.fields(node) if f.name != "span"}
+            )
         return node
 
     return rename(action)
@@ -46,8 +45,10 @@ def signature(domain: Domain):
     return (
         frozenset((t.name, t.parent) for t in domain.types),
         frozenset((p.name, tuple(x.type for x in p.parameters)) for p in domain.predicates),
-        {name: (tuple(p.type for p in a.parameters), conjuncts(a.precondition), frozenset(a.effects))
-         for name, a in actions.items()},
+        {
+            name: (tuple(p.type for p in a.parameters), conjuncts(a.precondition), frozenset(a.effects))
+            for name, a in actions.items()
+        },
     )
 
 
@@ -59,8 +60,9 @@ def test_same_as_original_domain_file(version):
 
 
 @needs_official
-@pytest.mark.parametrize("path", sorted(OFFICIAL_PDDL.glob("*.pddl")) if OFFICIAL_PDDL.is_dir() else [],
-                         ids=lambda p: p.stem)
+@pytest.mark.parametrize(
+    "path", sorted(OFFICIAL_PDDL.glob("*.pddl")) if OFFICIAL_PDDL.is_dir() else [], ids=lambda p: p.stem
+)
 def test_same_as_every_benchmark_domain_file(path):
     version = int(path.stem[len("taskographyv")])
     assert signature(load_domain(VERSIONS[version])) == signature(parse_domain(read_source(path)))

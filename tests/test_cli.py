@@ -60,9 +60,11 @@ def test_compile_to_up_prints_a_summary(tmp_path):
 
 
 def test_pddl_commands_do_not_import_unified_planning(tmp_path):
-    code = ("import sys; from tgc.cli import main; "
-            f"main(['compile', 'courier', '--problem', {str(EXAMPLE)!r}, '--out', {str(tmp_path)!r}]); "
-            "print('unified_planning' in sys.modules)")
+    code = (
+        "import sys; from tgc.cli import main; "
+        f"main(['compile', 'courier', '--problem', {str(EXAMPLE)!r}, '--out', {str(tmp_path)!r}]); "
+        "print('unified_planning' in sys.modules)"
+    )
     # the apartment has no bag slots, but it is a valid courier problem (its facts are rearrangement's)
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr

@@ -3,13 +3,24 @@
 from __future__ import annotations
 
 import pytest
-
 from tgc.backends.pddl import render_domain
 from tgc.dsl.spec import read_domain_spec
 from tgc.errors import Source, TgcError
 from tgc.ir import (
-    And, Atom, Constant, DerivedPredicate, Equals, Exists, Forall, ForallEffect, Imply, Literal, Not, Or,
-    Variable, When,
+    And,
+    Atom,
+    Constant,
+    DerivedPredicate,
+    Equals,
+    Exists,
+    Forall,
+    ForallEffect,
+    Imply,
+    Literal,
+    Not,
+    Or,
+    Variable,
+    When,
 )
 from tgc.loading import load_domain
 
@@ -65,18 +76,31 @@ def test_types_constants_predicates():
 def test_expression_constructs():
     move = demo().action("move")
     r, frm, to, t = Variable("r"), Variable("from"), Variable("to"), Variable("t")
-    assert move.precondition == And((
-        Atom("at", (r, frm)),
-        Not(Equals(frm, to)),
-        Or((Atom("big", (frm,)), Not(Atom("occupied", (to,))))),
-        Imply(Atom("big", (to,)), Atom("at", (r, Constant("home")))),
-    ))
+    assert move.precondition == And(
+        (
+            Atom("at", (r, frm)),
+            Not(Equals(frm, to)),
+            Or((Atom("big", (frm,)), Not(Atom("occupied", (to,))))),
+            Imply(Atom("big", (to,)), Atom("at", (r, Constant("home")))),
+        )
+    )
     assert move.effects == (
         Literal(Atom("at", (r, to))),
         Literal(Atom("at", (r, frm)), negated=True),
-        When(Atom("big", (to,)), (ForallEffect(
-            (move.effects[2].effects[0].variables[0],),
-            (When(Atom("inside", (t, frm)), (Literal(Atom("inside", (t, to))), Literal(Atom("inside", (t, frm)), True))),)),)),
+        When(
+            Atom("big", (to,)),
+            (
+                ForallEffect(
+                    (move.effects[2].effects[0].variables[0],),
+                    (
+                        When(
+                            Atom("inside", (t, frm)),
+                            (Literal(Atom("inside", (t, to))), Literal(Atom("inside", (t, frm)), True)),
+                        ),
+                    ),
+                ),
+            ),
+        ),
     )
     assert move.effects[2].effects[0].variables[0].type == "thing"
 
@@ -110,8 +134,10 @@ def test_parameter_bounds_and_types():
 
 def test_compiled_pddl_requirements():
     text = render_domain(demo())
-    assert "(:requirements :strips :typing :negative-preconditions :disjunctive-preconditions :equality " \
-           ":existential-preconditions :universal-preconditions :conditional-effects :derived-predicates)" in text
+    assert (
+        "(:requirements :strips :typing :negative-preconditions :disjunctive-preconditions :equality "
+        ":existential-preconditions :universal-preconditions :conditional-effects :derived-predicates)" in text
+    )
     assert "(:derived (occupied ?b - box)" in text
 
 

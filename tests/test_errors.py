@@ -7,7 +7,6 @@ import re
 from pathlib import Path
 
 import pytest
-
 from conftest import run_tgc
 
 GOOD_ACTION = """\
@@ -25,30 +24,78 @@ actions:
 # (what is wrong, spec text, expected message, expected line:col, a word the hint contains)
 YAML_CASES = [
     ("YAML syntax", GOOD_ACTION.replace("  move:\n", "  move\n  : x: y\n"), "YAML syntax error", None, ""),
-    ("expression syntax", GOOD_ACTION.replace("inroom(a, r1)\n", "inroom(a, r1) and and\n"),
-     "syntax error in formula", "8:37", "keyword"),
-    ("unknown predicate", GOOD_ACTION.replace("precondition: inroom(a, r1)", "precondition: inrom(a, r1)"),
-     "unknown predicate 'inrom'", "8:19", "did you mean inroom?"),
-    ("unknown type", GOOD_ACTION.replace('"a: agent, r1, r2: room"', '"a: agnet, r1, r2: room"'),
-     "unknown type 'agnet'", "7:21", "did you mean agent?"),
-    ("unknown variable", GOOD_ACTION.replace("effect: inroom(a, r2)", "effect: inroom(a, r3)"),
-     "unknown variable or constant 'r3'", "9:23", "r1, r2"),
-    ("wrong arity", GOOD_ACTION.replace("precondition: inroom(a, r1)", "precondition: inroom(a)"),
-     "takes 2 argument(s), got 1", "8:19", "inroom(a: agent, r: room)"),
-    ("wrong argument type", GOOD_ACTION.replace("precondition: inroom(a, r1)", "precondition: inroom(r1, a)"),
-     "has type 'room', expected 'agent'", "8:26", "takes a agent"),
-    ("undeclared family parameter", GOOD_ACTION.replace('  inroom: "a: agent, r: room"\n',
-                                                        '  inroom: "a: agent, r: room"\n  "p{n}": "a: agent"\n'),
-     "unknown name 'n' in a compile-time value", "5:6", "foreach"),
-    ("unknown key", GOOD_ACTION.replace("    effect:", "    efect:"), "unknown key 'efect'", "9:5",
-     "did you mean effect?"),
-    ("duplicate key", GOOD_ACTION + "  move:\n    effect: inroom(a, r1)\n", "'move' appears twice", "10:3",
-     "line 6"),
-    ("python tag", GOOD_ACTION.replace("domain: d", "domain: !!python/object/apply:os.system [echo hi]"),
-     "YAML tag 'tag:yaml.org,2002:python/object/apply:os.system' is not allowed", "1:9", "plain"),
+    (
+        "expression syntax",
+        GOOD_ACTION.replace("inroom(a, r1)\n", "inroom(a, r1) and and\n"),
+        "syntax error in formula",
+        "8:37",
+        "keyword",
+    ),
+    (
+        "unknown predicate",
+        GOOD_ACTION.replace("precondition: inroom(a, r1)", "precondition: inrom(a, r1)"),
+        "unknown predicate 'inrom'",
+        "8:19",
+        "did you mean inroom?",
+    ),
+    (
+        "unknown type",
+        GOOD_ACTION.replace('"a: agent, r1, r2: room"', '"a: agnet, r1, r2: room"'),
+        "unknown type 'agnet'",
+        "7:21",
+        "did you mean agent?",
+    ),
+    (
+        "unknown variable",
+        GOOD_ACTION.replace("effect: inroom(a, r2)", "effect: inroom(a, r3)"),
+        "unknown variable or constant 'r3'",
+        "9:23",
+        "r1, r2",
+    ),
+    (
+        "wrong arity",
+        GOOD_ACTION.replace("precondition: inroom(a, r1)", "precondition: inroom(a)"),
+        "takes 2 argument(s), got 1",
+        "8:19",
+        "inroom(a: agent, r: room)",
+    ),
+    (
+        "wrong argument type",
+        GOOD_ACTION.replace("precondition: inroom(a, r1)", "precondition: inroom(r1, a)"),
+        "has type 'room', expected 'agent'",
+        "8:26",
+        "takes a agent",
+    ),
+    (
+        "undeclared family parameter",
+        GOOD_ACTION.replace('  inroom: "a: agent, r: room"\n', '  inroom: "a: agent, r: room"\n  "p{n}": "a: agent"\n'),
+        "unknown name 'n' in a compile-time value",
+        "5:6",
+        "foreach",
+    ),
+    (
+        "unknown key",
+        GOOD_ACTION.replace("    effect:", "    efect:"),
+        "unknown key 'efect'",
+        "9:5",
+        "did you mean effect?",
+    ),
+    ("duplicate key", GOOD_ACTION + "  move:\n    effect: inroom(a, r1)\n", "'move' appears twice", "10:3", "line 6"),
+    (
+        "python tag",
+        GOOD_ACTION.replace("domain: d", "domain: !!python/object/apply:os.system [echo hi]"),
+        "YAML tag 'tag:yaml.org,2002:python/object/apply:os.system' is not allowed",
+        "1:9",
+        "plain",
+    ),
     ("keyword as a name", GOOD_ACTION.replace("  move:", "  forall:"), "unexpected 'forall'", "6:3", "keyword"),
-    ("variable written PDDL-style", GOOD_ACTION.replace("inroom(a, r1)\n", "inroom(?a, r1)\n"),
-     "syntax error", "8:26", "without '?'"),
+    (
+        "variable written PDDL-style",
+        GOOD_ACTION.replace("inroom(a, r1)\n", "inroom(?a, r1)\n"),
+        "syntax error",
+        "8:26",
+        "without '?'",
+    ),
 ]
 
 
@@ -86,14 +133,34 @@ PROBLEM = """(define (problem p) (:domain d)
 """
 
 PDDL_CASES = [
-    ("unbalanced parenthesis", PROBLEM.replace("(inroom robot kitchen))", "(inroom robot kitchen)"),
-     "PDDL syntax error", "4:4", "parenthesis"),
-    ("unknown object", PROBLEM.replace("(inroom robot hall)", "(inroom robot hal)"),
-     "unknown object or constant 'hal'", "4:24", "did you mean hall?"),
-    ("unknown predicate in problem", PROBLEM.replace("(:init (inroom", "(:init (inrom"),
-     "unknown predicate 'inrom'", "3:11", "did you mean inroom?"),
-    ("numeric fluents", PROBLEM.replace("(:init (inroom robot kitchen))", "(:init (= (cost) 3))"),
-     "PDDL syntax error", "3:11", "numeric"),
+    (
+        "unbalanced parenthesis",
+        PROBLEM.replace("(inroom robot kitchen))", "(inroom robot kitchen)"),
+        "PDDL syntax error",
+        "4:4",
+        "parenthesis",
+    ),
+    (
+        "unknown object",
+        PROBLEM.replace("(inroom robot hall)", "(inroom robot hal)"),
+        "unknown object or constant 'hal'",
+        "4:24",
+        "did you mean hall?",
+    ),
+    (
+        "unknown predicate in problem",
+        PROBLEM.replace("(:init (inroom", "(:init (inrom"),
+        "unknown predicate 'inrom'",
+        "3:11",
+        "did you mean inroom?",
+    ),
+    (
+        "numeric fluents",
+        PROBLEM.replace("(:init (inroom robot kitchen))", "(:init (= (cost) 3))"),
+        "PDDL syntax error",
+        "3:11",
+        "numeric",
+    ),
 ]
 
 
@@ -107,8 +174,10 @@ def test_pddl_problem_errors(what, text, message, where, hint, tmp_path):
 
 
 def test_malformed_pddl_domain(tmp_path):
-    (tmp_path / "d.pddl").write_text("(define (domain d)\n  (:predicates (p ?x))\n  (:action a :parameters (?x)\n"
-                                     "   :precondition (and (p ?x) (q ?x))\n   :effect (not (p ?x))))\n")
+    (tmp_path / "d.pddl").write_text(
+        "(define (domain d)\n  (:predicates (p ?x))\n  (:action a :parameters (?x)\n"
+        "   :precondition (and (p ?x) (q ?x))\n   :effect (not (p ?x))))\n"
+    )
     out = tmp_path / "out"
     result = run_tgc("compile", "d.pddl", "--out", "out", cwd=tmp_path)
     _check(result, out, "unknown predicate 'q'", "4:31", "known: p", "d.pddl")

@@ -9,23 +9,39 @@ import tempfile
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings, strategies as st
-
 from conftest import OFFICIAL_PDDL, needs_official
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from tgc.cli import main
 from tgc.resources import builtin_domains
 
-INTERESTING = list("()[]{}:,;#?-=!\"' \n\t.") + ["and", "not", "forall(x: item): ", "{n}", "for k in 1..n",
-                                                  "&a", "*a", "!!python/name:os.system", "(either a b)",
-                                                  "- object", "?x", "0", "-1", "99999"]
+INTERESTING = list("()[]{}:,;#?-=!\"' \n\t.") + [
+    "and",
+    "not",
+    "forall(x: item): ",
+    "{n}",
+    "for k in 1..n",
+    "&a",
+    "*a",
+    "!!python/name:os.system",
+    "(either a b)",
+    "- object",
+    "?x",
+    "0",
+    "-1",
+    "99999",
+]
 HANG_SECONDS = 20
 
 
 def mutations():
     """A list of edits: (position fraction, kind, payload)."""
-    edit = st.tuples(st.floats(0, 1), st.sampled_from(["insert", "delete", "replace", "duplicate-line",
-                                                       "swap-words"]),
-                     st.sampled_from(INTERESTING), st.integers(1, 12))
+    edit = st.tuples(
+        st.floats(0, 1),
+        st.sampled_from(["insert", "delete", "replace", "duplicate-line", "swap-words"]),
+        st.sampled_from(INTERESTING),
+        st.integers(1, 12),
+    )
     return st.lists(edit, min_size=1, max_size=4)
 
 
@@ -35,9 +51,9 @@ def mutate(text: str, edits) -> str:
         if kind == "insert":
             text = text[:at] + payload + text[at:]
         elif kind == "delete":
-            text = text[:at] + text[at + size:]
+            text = text[:at] + text[at + size :]
         elif kind == "replace":
-            text = text[:at] + payload + text[at + size:]
+            text = text[:at] + payload + text[at + size :]
         elif kind == "duplicate-line":
             lines = text.splitlines(keepends=True)
             i = min(int(fraction * len(lines)), len(lines) - 1)
@@ -54,6 +70,7 @@ def mutate(text: str, edits) -> str:
 
 def compile_and_check(args: list[str], out: Path) -> None:
     """Run `tgc compile` in-process: exit 0 with output, or exit 2 with a located message."""
+
     def hang(*_):
         raise TimeoutError(f"tgc compile did not finish in {HANG_SECONDS} s")
 
@@ -75,8 +92,12 @@ def compile_and_check(args: list[str], out: Path) -> None:
         assert (out / "domain.pddl").is_file()
 
 
-FUZZ = settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture,
-                                                                        HealthCheck.too_slow], derandomize=True)
+FUZZ = settings(
+    max_examples=120,
+    deadline=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+    derandomize=True,
+)
 
 
 @pytest.mark.parametrize("name", sorted(builtin_domains()))
@@ -109,5 +130,7 @@ def test_mutated_official_problem(edits):
     with tempfile.TemporaryDirectory() as tmp:
         problem = Path(tmp) / "problem.pddl"
         problem.write_text(text)
-        compile_and_check(["compile", str(OFFICIAL_PDDL / "taskographyv2tiny1scrub.pddl"), "--problem", str(problem)],
-                          Path(tmp) / "out")
+        compile_and_check(
+            ["compile", str(OFFICIAL_PDDL / "taskographyv2tiny1scrub.pddl"), "--problem", str(problem)],
+            Path(tmp) / "out",
+        )

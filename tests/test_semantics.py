@@ -14,7 +14,6 @@ import dataclasses
 from pathlib import Path
 
 import pytest
-
 from conftest import OFFICIAL_DOMAINS, OFFICIAL_PDDL, needs_official, solve_lama_first
 from tgc.backends.pddl import render_domain, render_problem
 from tgc.backends.up import to_up
@@ -50,13 +49,14 @@ def restrict(problem: Problem, domain: Domain) -> Problem:
 
 
 def up_validates(up_problem, plan_text: str) -> bool:
-    from unified_planning.shortcuts import PlanValidator
     from unified_planning.plans import ActionInstance, SequentialPlan
+    from unified_planning.shortcuts import PlanValidator
 
     actions = {a.name.lower(): a for a in up_problem.actions}
     objects = {o.name.lower(): o for o in up_problem.all_objects}
-    steps = [ActionInstance(actions[s.action], [objects[a] for a in s.args])
-             for s in parse_plan(Source("plan", plan_text))]
+    steps = [
+        ActionInstance(actions[s.action], [objects[a] for a in s.args]) for s in parse_plan(Source("plan", plan_text))
+    ]
     with PlanValidator(problem_kind=up_problem.kind) as validator:
         return validator.validate(up_problem, SequentialPlan(steps)).status.name == "VALID"
 
@@ -116,8 +116,11 @@ def test_validator_rejects_a_broken_plan():
              (roomsconnected r1 r2) (itematlocation i l1) (receptacleatlocation c l2))
       (:goal (inreceptacle i c)))"""
     problem = parse_problem(Source("p.pddl", text), domain)
-    good = ["(pickupitemnoreceptacle robot i l1)", "(gotoroom robot r1 r2 p1 p2 l1 l2)",
-            "(putiteminreceptacle robot i c l2)"]
+    good = [
+        "(pickupitemnoreceptacle robot i l1)",
+        "(gotoroom robot r1 r2 p1 p2 l1 l2)",
+        "(putiteminreceptacle robot i c l2)",
+    ]
     assert validate_plan(domain, problem, parse_plan(Source("plan", "\n".join(good))))
     assert up_validates(to_up(domain, problem), "\n".join(good))
     skipped = validate_plan(domain, problem, parse_plan(Source("plan", "\n".join(good[1:]))))

@@ -14,40 +14,23 @@ from pathlib import Path
 from typing import Any, Callable, Iterator, Protocol
 
 from lark import Lark, Token, Tree
-from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
-
+from lark.exceptions import UnexpectedEOF, UnexpectedInput, UnexpectedToken
+from tgc import ir
 from tgc.errors import Source, Span, TgcError, did_you_mean
-from tgc.ir import (
-    FALSE,
-    TRUE,
-    And,
-    Atom,
-    Constant,
-    Effect,
-    Equals,
-    Exists,
-    Forall,
-    ForallEffect,
-    Formula,
-    Imply,
-    Literal,
-    Not,
-    Or,
-    TypedName,
-    Variable,
-    When,
-    combine,
-)
 
-KEYWORDS = ("and", "or", "not", "implies", "forall", "exists", "when", "all", "any", "for", "in",
-            "true", "false")
+KEYWORDS = ("and", "or", "not", "implies", "forall", "exists", "when", "all", "any", "for", "in", "true", "false")
 
 
 @lru_cache(maxsize=1)
 def _parser() -> Lark:
     grammar = (Path(__file__).with_name("expressions.lark")).read_text()
-    return Lark(grammar, parser="lalr", lexer="basic", propagate_positions=True,
-                start=["formula", "effect", "parameters", "foreach", "value", "name"])
+    return Lark(
+        grammar,
+        parser="lalr",
+        lexer="basic",
+        propagate_positions=True,
+        start=["formula", "effect", "parameters", "foreach", "value", "name"],
+    )
 
 
 class Locator(Protocol):
@@ -75,9 +58,21 @@ class Shifted:
         return self.outer.span(self.shift + offset, length)
 
 
-_READABLE = {"LPAR": "'('", "RPAR": "')'", "COMMA": "','", "COLON": "':'", "NAME": "a name",
-             "INT": "a number", "STRING": "a string", "$END": "the end", "LSQB": "'['",
-             "RSQB": "']'", "__ANON_0": "'->'", "EQUAL": "'=='", "NOTEQUAL": "'!='"}
+_READABLE = {
+    "LPAR": "'('",
+    "RPAR": "')'",
+    "COMMA": "','",
+    "COLON": "':'",
+    "NAME": "a name",
+    "INT": "a number",
+    "STRING": "a string",
+    "$END": "the end",
+    "LSQB": "'['",
+    "RSQB": "']'",
+    "__ANON_0": "'->'",
+    "EQUAL": "'=='",
+    "NOTEQUAL": "'!='",
+}
 
 
 def _describe_expected(expected: set[str]) -> str:
@@ -97,7 +92,7 @@ def _syntax_error(exc: UnexpectedInput, text: str, where: Locator, what: str) ->
         offset = offset or 0
         found = f"character '{text[offset]}'" if offset < len(text) else "the end"
     hint = None
-    near = text[offset:offset + 2]
+    near = text[offset : offset + 2]
     if near.startswith("?"):
         hint = "variables are written without '?' in YAML specs: inroom(a, r)"
     elif near.startswith("=") and not near.startswith("=="):
@@ -136,8 +131,10 @@ def parse(text: str, start: str, where: Locator) -> Tree:
 
 
 def _word(n: int) -> str:
-    words = ("zero one two three four five six seven eight nine ten eleven twelve thirteen "
-             "fourteen fifteen sixteen seventeen eighteen nineteen twenty").split()
+    words = (
+        "zero one two three four five six seven eight nine ten eleven twelve thirteen "
+        "fourteen fifteen sixteen seventeen eighteen nineteen twenty"
+    ).split()
     if not isinstance(n, int) or not 0 <= n < len(words):
         raise ValueError(f"word() knows the numbers 0..{len(words) - 1}, not {n!r}")
     return words[n]
@@ -156,8 +153,7 @@ class Builder:
         self.variables = variables
 
     def _with(self, env: dict[str, Any] | None = None, variables: frozenset[str] | None = None) -> "Builder":
-        return Builder(self.where, self.env if env is None else env,
-                       self.variables if variables is None else variables)
+        return Builder(self.where, self.env if env is None else env, self.variables if variables is None else variables)
 
     def span(self, node: Tree | Token) -> Span | None:
         if isinstance(node, Token):
@@ -176,12 +172,14 @@ class Builder:
             return text.lower()
         out, index = [], 0
         for m in re.finditer(r"\{([^{}]*)\}", text):
-            out.append(text[index:m.start()])
+            out.append(text[index : m.start()])
             inner = Shifted(self.where, token.start_pos + m.start() + 1)
             value = self._with().value(parse(m.group(1), "value", inner), inner)
             if isinstance(value, bool) or not isinstance(value, (int, str)):
-                raise TgcError(f"'{{{m.group(1)}}}' gives {value!r}; a name part must be a number or a string",
-                               inner.span(0, len(m.group(1))))
+                raise TgcError(
+                    f"'{{{m.group(1)}}}' gives {value!r}; a name part must be a number or a string",
+                    inner.span(0, len(m.group(1))),
+                )
             out.append(str(value))
             index = m.end()
         out.append(text[index:])
@@ -205,9 +203,11 @@ class Builder:
             return ch[0][1:-1]
         if kind == "ref_value":
             if ch[0].value not in self.env:
-                raise fail(f"unknown name '{ch[0].value}' in a compile-time value",
-                           did_you_mean(ch[0].value, self.env) or
-                           "declare it under 'parameters:' or loop over it with 'foreach: for NAME in A..B'")
+                raise fail(
+                    f"unknown name '{ch[0].value}' in a compile-time value",
+                    did_you_mean(ch[0].value, self.env)
+                    or "declare it under 'parameters:' or loop over it with 'foreach: for NAME in A..B'",
+                )
             return self.env[ch[0].value]
         if kind == "call_value":
             function = FUNCTIONS.get(ch[0].value)
@@ -222,8 +222,10 @@ class Builder:
             if not isinstance(sequence, (list, str)) or not isinstance(index, int):
                 raise fail("only a list can be indexed, and only by a number")
             if not -len(sequence) <= index < len(sequence):
-                raise fail(f"index {index} is out of range: the list has {len(sequence)} entries",
-                           "give the list more entries, e.g. with --param NAME=[a, b, c, d]")
+                raise fail(
+                    f"index {index} is out of range: the list has {len(sequence)} entries",
+                    "give the list more entries, e.g. with --param NAME=[a, b, c, d]",
+                )
             return sequence[index]
         if kind == "neg_value":
             return -self._number(ch[0], where, fail)
@@ -231,8 +233,7 @@ class Builder:
             a, b = self._number(ch[0], where, fail), self._number(ch[1], where, fail)
             if kind == "div_value" and b == 0:
                 raise fail("division by zero")
-            return {"add_value": a + b, "sub_value": a - b, "mul_value": a * b,
-                    "div_value": a // b if b else 0}[kind]
+            return {"add_value": a + b, "sub_value": a - b, "mul_value": a * b, "div_value": a // b if b else 0}[kind]
         raise fail("not a value")  # pragma: no cover - the grammar has no other value
 
     def _number(self, tree: Tree, where: Locator, fail: Callable[..., TgcError]) -> int:
@@ -255,8 +256,11 @@ class Builder:
             if i == len(ch):
                 produced += 1
                 if produced > LOOP_LIMIT:
-                    raise TgcError(f"this loop makes more than {LOOP_LIMIT} copies", self.span(comprehension),
-                                   "compile-time loops are for small families; check the ranges")
+                    raise TgcError(
+                        f"this loop makes more than {LOOP_LIMIT} copies",
+                        self.span(comprehension),
+                        "compile-time loops are for small families; check the ranges",
+                    )
                 yield env
                 return
             var, rng = ch[i], ch[i + 1]
@@ -274,71 +278,71 @@ class Builder:
     def term(self, tree: Tree):
         token = tree.children[0]
         name, span = self.name(token), self.span(token)
-        return Variable(name, span) if name in self.variables else Constant(name, span)
+        return ir.Variable(name, span) if name in self.variables else ir.Constant(name, span)
 
-    def atom(self, tree: Tree) -> Atom:
+    def atom(self, tree: Tree) -> ir.Atom:
         head, *args = tree.children
-        return Atom(self.name(head), tuple(self.term(a) for a in args if a is not None), self.span(tree))
+        return ir.Atom(self.name(head), tuple(self.term(a) for a in args if a is not None), self.span(tree))
 
-    def binders(self, tree: Tree) -> tuple[TypedName, ...]:
+    def binders(self, tree: Tree) -> tuple[ir.TypedName, ...]:
         out = []
         for group in tree.children:
             names, type_token = group.children
             type_name = self.name(type_token)
-            out += [TypedName(self.name(n), type_name, self.span(n), self.span(type_token)) for n in names.children]
+            out += [ir.TypedName(self.name(n), type_name, self.span(n), self.span(type_token)) for n in names.children]
         return tuple(out)
 
-    def formula(self, tree: Tree | Token) -> Formula:
+    def formula(self, tree: Tree | Token) -> ir.Formula:
         kind, ch, span = tree.data, tree.children, self.span(tree)
         if kind in ("atom", "bare_atom"):
             return self.atom(tree)
         if kind == "conjunction":
-            return combine(And, [self.formula(c) for c in ch], span)
+            return ir.combine(ir.And, [self.formula(c) for c in ch], span)
         if kind == "disjunction":
-            return combine(Or, [self.formula(c) for c in ch], span)
+            return ir.combine(ir.Or, [self.formula(c) for c in ch], span)
         if kind == "negation":
-            return Not(self.formula(ch[0]), span)
+            return ir.Not(self.formula(ch[0]), span)
         if kind == "imply":
-            return Imply(self.formula(ch[0]), self.formula(ch[1]), span)
+            return ir.Imply(self.formula(ch[0]), self.formula(ch[1]), span)
         if kind == "equals":
-            return Equals(self.term(ch[0]), self.term(ch[1]), span)
+            return ir.Equals(self.term(ch[0]), self.term(ch[1]), span)
         if kind == "not_equals":
-            return Not(Equals(self.term(ch[0]), self.term(ch[1]), span), span)
+            return ir.Not(ir.Equals(self.term(ch[0]), self.term(ch[1]), span), span)
         if kind == "true":
-            return TRUE
+            return ir.TRUE
         if kind == "false":
-            return FALSE
+            return ir.FALSE
         if kind in ("forall", "exists"):
             bound = self.binders(ch[0])
             body = self._with(variables=self.variables | {b.name for b in bound}).formula(ch[1])
-            return (Forall if kind == "forall" else Exists)(bound, body, span)
+            return (ir.Forall if kind == "forall" else ir.Exists)(bound, body, span)
         if kind in ("repeat_all", "repeat_any"):
             parts = [self._with(env).formula(ch[0]) for env in self.loops(ch[1])]
-            return combine(And if kind == "repeat_all" else Or, parts, span)
+            return ir.combine(ir.And if kind == "repeat_all" else ir.Or, parts, span)
         raise TgcError(f"'{kind}' is not a formula", span)  # pragma: no cover
 
     # -------------------------------------------------------- effects and parameters
 
-    def effects(self, tree: Tree) -> tuple[Effect, ...]:
+    def effects(self, tree: Tree) -> tuple[ir.Effect, ...]:
         kind, ch, span = tree.data, tree.children, self.span(tree)
         if kind == "effect":
             return tuple(e for c in ch for e in self.effects(c))
         if kind == "add":
-            return (Literal(self.atom(ch[0]), False, span),)
+            return (ir.Literal(self.atom(ch[0]), False, span),)
         if kind == "delete":
-            return (Literal(self.atom(ch[0]), True, span),)
+            return (ir.Literal(self.atom(ch[0]), True, span),)
         if kind == "when":
-            return (When(self.formula(ch[0]), self.effects(ch[1]), span),)
+            return (ir.When(self.formula(ch[0]), self.effects(ch[1]), span),)
         if kind == "forall_effect":
             bound = self.binders(ch[0])
             inner = self._with(variables=self.variables | {b.name for b in bound})
-            return (ForallEffect(bound, inner.effects(ch[1]), span),)
+            return (ir.ForallEffect(bound, inner.effects(ch[1]), span),)
         if kind == "repeat_effect":
             return tuple(e for env in self.loops(ch[1]) for e in self._with(env).effects(ch[0]))
         raise TgcError(f"'{kind}' is not an effect", span)  # pragma: no cover
 
-    def parameters(self, tree: Tree) -> tuple[TypedName, ...]:
-        out: list[TypedName] = []
+    def parameters(self, tree: Tree) -> tuple[ir.TypedName, ...]:
+        out: list[ir.TypedName] = []
         for group in tree.children:
             if group is None:
                 continue
@@ -347,6 +351,8 @@ class Builder:
             for env in envs:
                 inner = self._with(env)
                 type_name = inner.name(type_token)
-                out += [TypedName(inner.name(n), type_name, inner.span(n), inner.span(type_token))
-                        for n in names.children]
+                out += [
+                    ir.TypedName(inner.name(n), type_name, inner.span(n), inner.span(type_token))
+                    for n in names.children
+                ]
         return tuple(out)

@@ -12,30 +12,23 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-
+from tgc import ir
 from tgc.dsl.expressions import Builder, TextSpan, parse
 from tgc.dsl.yaml_source import Located, compose, fields
 from tgc.errors import Source, TgcError, did_you_mean
 from tgc.resources import builtin_domains
-from tgc.ir import (
-    OBJECT,
-    TRUE,
-    Action,
-    And,
-    DerivedPredicate,
-    Domain,
-    Effect,
-    Formula,
-    Predicate,
-    Type,
-    TypedName,
-    check_domain,
-    combine,
-)
 
-SPEC_KEYS = {"domain": True, "description": False, "extends": False, "parameters": False,
-             "types": False, "constants": False, "predicates": False, "derived": False,
-             "actions": False}
+SPEC_KEYS = {
+    "domain": True,
+    "description": False,
+    "extends": False,
+    "parameters": False,
+    "types": False,
+    "constants": False,
+    "predicates": False,
+    "derived": False,
+    "actions": False,
+}
 SECTIONS = ("parameters", "types", "constants", "predicates", "derived", "actions")
 Entries = list[tuple[Located, Located | None]]
 
@@ -50,17 +43,17 @@ def read_source(path: str | Path) -> Source:
         raise TgcError(f"cannot read {path}: {exc}") from None
 
 
-def load_domain_spec(path: str | Path, params: dict[str, str] | None = None) -> Domain:
+def load_domain_spec(path: str | Path, params: dict[str, str] | None = None) -> ir.Domain:
     return read_domain_spec(read_source(path), params or {})
 
 
-def read_domain_spec(source: Source, params: dict[str, str]) -> Domain:
+def read_domain_spec(source: Source, params: dict[str, str]) -> ir.Domain:
     root = Located(source, compose(source))
     top = fields(root, "a domain spec", SPEC_KEYS)
     sections = _merged_sections(root, top, (source.name,))
     env = _parameters(sections["parameters"], params)
     reader = _SpecReader(env)
-    domain = Domain(
+    domain = ir.Domain(
         name=reader.name(top["domain"], "the domain name"),
         types=tuple(reader.types(sections["types"])),
         constants=tuple(reader.constants(sections["constants"])),
@@ -69,7 +62,7 @@ def read_domain_spec(source: Source, params: dict[str, str]) -> Domain:
         actions=tuple(reader.actions(sections["actions"])),
         span=root.span,
     )
-    check_domain(domain)
+    ir.check_domain(domain)
     return domain
 
 
@@ -89,7 +82,7 @@ def _merged_sections(root: Located, top: dict[str, Located], chain: tuple[str, .
     name replaced in place by the later one, so a child overrides what it redefines."""
     merged: dict[str, dict[str, tuple[Located, Located | None]]] = {s: {} for s in SECTIONS}
     parents = top.get("extends")
-    for ref in (parents.items("extends") if parents and parents.kind == "list" else [parents] if parents else []):
+    for ref in parents.items("extends") if parents and parents.kind == "list" else [parents] if parents else []:
         parent_path = _resolve_parent(ref, root.source)
         if str(parent_path) in chain:
             raise ref.error("a spec cannot extend itself", "extends chain: " + " -> ".join(chain + (str(parent_path),)))
@@ -111,8 +104,10 @@ def _resolve_parent(ref: Located, child: Source) -> Path:
     path = Path(child.name).parent / name
     if path.is_file():
         return path
-    raise ref.error(f"cannot find the spec '{name}' to extend",
-                    did_you_mean(name, builtins) or "give a built-in domain name or a path relative to this file")
+    raise ref.error(
+        f"cannot find the spec '{name}' to extend",
+        did_you_mean(name, builtins) or "give a built-in domain name or a path relative to this file",
+    )
 
 
 # ---------------------------------------------------------------- family parameters
@@ -123,8 +118,12 @@ def _parameters(entries: Entries, overrides: dict[str, str]) -> dict[str, Any]:
     for key, value in entries:
         name = key.text("a parameter name")
         if value.kind == "mapping":
-            spec = {k: v.value() for k, v in fields(value, f"parameter '{name}'",
-                                                    {"default": True, "min": False, "max": False, "doc": False}).items()}
+            spec = {
+                k: v.value()
+                for k, v in fields(
+                    value, f"parameter '{name}'", {"default": True, "min": False, "max": False, "doc": False}
+                ).items()
+            }
         else:
             spec = {"default": value.value()}
         spec["span"] = key.span
@@ -158,8 +157,10 @@ def _override(name: str, text: str, spec: dict[str, Any], where: Source) -> Any:
     elif isinstance(default, str):
         ok, value = True, str(value)
     if not ok:
-        raise TgcError(f"parameter '{name}' takes a {expected.__name__} like {default!r}, not {text!r}",
-                       TextSpan(where).span(len(name) + 1, max(1, len(text))))
+        raise TgcError(
+            f"parameter '{name}' takes a {expected.__name__} like {default!r}, not {text!r}",
+            TextSpan(where).span(len(name) + 1, max(1, len(text))),
+        )
     return value
 
 
@@ -187,8 +188,9 @@ class _SpecReader:
             elif shorthand is not None:
                 entry = {shorthand: value}
             else:
-                raise value.error(f"'{key.text('a name')}' in {what} must be a mapping",
-                                  "known keys: " + ", ".join(keys))
+                raise value.error(
+                    f"'{key.text('a name')}' in {what} must be a mapping", "known keys: " + ", ".join(keys)
+                )
             loop = entry.pop("foreach", None)
             if loop is None:
                 yield key, entry, self.env
@@ -197,58 +199,60 @@ class _SpecReader:
             for env in builder.foreach(parse(loop.text("foreach"), "foreach", builder.where)):
                 yield key, entry, env
 
-    def _params(self, node: Located | None, env: dict[str, Any]) -> tuple[TypedName, ...]:
+    def _params(self, node: Located | None, env: dict[str, Any]) -> tuple[ir.TypedName, ...]:
         if node is None or node.kind == "null":
             return ()
         builder = self._builder(node, env)
         return builder.parameters(parse(node.text("parameters"), "parameters", builder.where))
 
-    def _formula(self, node: Located | None, env: dict[str, Any], variables: frozenset[str]) -> Formula:
+    def _formula(self, node: Located | None, env: dict[str, Any], variables: frozenset[str]) -> ir.Formula:
         if node is None or node.kind == "null":
-            return TRUE
+            return ir.TRUE
         parts = []
-        for part in (node.items("a formula list") if node.kind == "list" else [node]):
+        for part in node.items("a formula list") if node.kind == "list" else [node]:
             builder = self._builder(part, env, variables)
             parts.append(builder.formula(parse(part.text("a formula"), "formula", builder.where)))
-        return combine(And, parts, node.span)
+        return ir.combine(ir.And, parts, node.span)
 
-    def _effects(self, node: Located | None, env: dict[str, Any], variables: frozenset[str]) -> tuple[Effect, ...]:
+    def _effects(self, node: Located | None, env: dict[str, Any], variables: frozenset[str]) -> tuple[ir.Effect, ...]:
         if node is None or node.kind == "null":
             return ()
-        out: list[Effect] = []
-        for part in (node.items("an effect list") if node.kind == "list" else [node]):
+        out: list[ir.Effect] = []
+        for part in node.items("an effect list") if node.kind == "list" else [node]:
             builder = self._builder(part, env, variables)
             out += builder.effects(parse(part.text("an effect"), "effect", builder.where))
         return tuple(out)
 
     def types(self, entries: Entries):
         for key, value in entries:
-            parent = OBJECT if value is None or value.kind == "null" else self.name(value, "a supertype")
-            yield Type(self.name(key, "a type name"), parent, key.span)
+            parent = ir.OBJECT if value is None or value.kind == "null" else self.name(value, "a supertype")
+            yield ir.Type(self.name(key, "a type name"), parent, key.span)
 
     def constants(self, entries: Entries):
         for key, value in entries:
-            yield TypedName(self.name(key, "a constant"), self.name(value, "a type"), key.span)
+            yield ir.TypedName(self.name(key, "a constant"), self.name(value, "a type"), key.span)
 
     def predicates(self, entries: Entries):
         keys = {"parameters": False, "foreach": False, "doc": False}
         for key, entry, env in self._entries(entries, "predicates", keys, "parameters"):
-            yield Predicate(self.name(key, "a predicate name", env), self._params(entry.get("parameters"), env), key.span)
+            yield ir.Predicate(
+                self.name(key, "a predicate name", env), self._params(entry.get("parameters"), env), key.span
+            )
 
     def derived(self, entries: Entries):
         keys = {"parameters": False, "body": True, "foreach": False, "doc": False}
         for key, entry, env in self._entries(entries, "derived", keys, None):
             params = self._params(entry.get("parameters"), env)
-            predicate = Predicate(self.name(key, "a predicate name", env), params, key.span)
+            predicate = ir.Predicate(self.name(key, "a predicate name", env), params, key.span)
             body = self._formula(entry["body"], env, frozenset(p.name for p in params))
-            yield DerivedPredicate(predicate, body, key.span)
+            yield ir.DerivedPredicate(predicate, body, key.span)
 
     def actions(self, entries: Entries):
         keys = {"parameters": False, "precondition": False, "effect": True, "foreach": False, "doc": False}
         for key, entry, env in self._entries(entries, "actions", keys, None):
             params = self._params(entry.get("parameters"), env)
             variables = frozenset(p.name for p in params)
-            yield Action(
+            yield ir.Action(
                 name=self.name(key, "an action name", env),
                 parameters=params,
                 precondition=self._formula(entry.get("precondition"), env, variables),

@@ -12,12 +12,9 @@ from dataclasses import dataclass
 from typing import Any
 
 import yaml
-
 from tgc.errors import Source, Span, TgcError, did_you_mean
 
-_STANDARD_TAGS = {
-    "tag:yaml.org,2002:" + t for t in ("str", "int", "float", "bool", "null", "seq", "map")
-}
+_STANDARD_TAGS = {"tag:yaml.org,2002:" + t for t in ("str", "int", "float", "bool", "null", "seq", "map")}
 _NODE_BUDGET = 200_000  # anchors can make a small file expand without bound
 
 
@@ -29,11 +26,13 @@ def compose(source: Source) -> yaml.Node:
         mark = exc.problem_mark or exc.context_mark
         span = Span(source, mark.line + 1, mark.column + 1) if mark else None
         problem = exc.problem or exc.context or ""
-        hint = ("an expression with ': ' in it (typed variables, quantifiers, when) must be quoted "
-                "or written as a block scalar (key: |, then the expression on the next lines)"
-                if "mapping values are not allowed" in problem else
-                "check the indentation and quoting near this point; strings that start with '{' "
-                "or hold ': ' or ' #' need quotes")
+        hint = (
+            "an expression with ': ' in it (typed variables, quantifiers, when) must be quoted "
+            "or written as a block scalar (key: |, then the expression on the next lines)"
+            if "mapping values are not allowed" in problem
+            else "check the indentation and quoting near this point; strings that start with '{' "
+            "or hold ': ' or ' #' need quotes"
+        )
         raise TgcError(f"YAML syntax error: {problem}", span, hint) from None
     except yaml.YAMLError as exc:
         raise TgcError(f"cannot read YAML: {exc}", Span(source, 1, 1)) from None
@@ -51,8 +50,11 @@ def _check_tags(source: Source, root: yaml.Node) -> None:
         if seen > _NODE_BUDGET:
             raise TgcError("the YAML document is too large (aliases expanding?)", span_of(source, root))
         if node.tag not in _STANDARD_TAGS:
-            raise TgcError(f"YAML tag '{node.tag}' is not allowed in a spec", span_of(source, node),
-                           "specs hold plain mappings, lists and scalars only")
+            raise TgcError(
+                f"YAML tag '{node.tag}' is not allowed in a spec",
+                span_of(source, node),
+                "specs hold plain mappings, lists and scalars only",
+            )
         if isinstance(node, yaml.MappingNode):
             for key, value in node.value:
                 stack += [key, value]

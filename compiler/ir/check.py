@@ -10,44 +10,23 @@ from __future__ import annotations
 from typing import Iterable
 
 from tgc.errors import Span, TgcError, did_you_mean
-from tgc.ir.nodes import (
-    OBJECT,
-    Action,
-    And,
-    Atom,
-    Constant,
-    Domain,
-    Effect,
-    Equals,
-    Exists,
-    Forall,
-    ForallEffect,
-    Formula,
-    Imply,
-    Literal,
-    Not,
-    Or,
-    Problem,
-    Term,
-    TypedName,
-    Variable,
-    When,
-)
+from tgc.ir import nodes as ir
 
 
 class TypeHierarchy:
     """Supertype chains of a domain's types, with `object` at the root."""
 
-    def __init__(self, domain: Domain):
-        self.parent: dict[str, str | None] = {OBJECT: None}
+    def __init__(self, domain: ir.Domain):
+        self.parent: dict[str, str | None] = {ir.OBJECT: None}
         for t in domain.types:
-            if t.name in self.parent and t.name != OBJECT:
+            if t.name in self.parent and t.name != ir.OBJECT:
                 raise TgcError(f"type '{t.name}' is declared twice", t.span)
-            self.parent[t.name] = None if t.name == OBJECT else (t.parent or OBJECT)
+            self.parent[t.name] = None if t.name == ir.OBJECT else (t.parent or ir.OBJECT)
         for t in domain.types:
             if t.parent and t.parent not in self.parent:
-                raise TgcError(f"unknown supertype '{t.parent}' of type '{t.name}'", t.span,
-                               did_you_mean(t.parent, self.parent))
+                raise TgcError(
+                    f"unknown supertype '{t.parent}' of type '{t.name}'", t.span, did_you_mean(t.parent, self.parent)
+                )
         for t in domain.types:
             seen = {t.name}
             up = self.parent[t.name]
@@ -77,13 +56,13 @@ class TypeHierarchy:
 class _Scope:
     """Names a formula may use: bound variables and typed constants/objects."""
 
-    def __init__(self, domain: Domain, types: TypeHierarchy, objects: dict[str, str]):
+    def __init__(self, domain: ir.Domain, types: TypeHierarchy, objects: dict[str, str]):
         self.domain = domain
         self.types = types
         self.objects = objects
         self.variables: dict[str, str] = {}
 
-    def bind(self, params: Iterable[TypedName], what: str) -> "_Scope":
+    def bind(self, params: Iterable[ir.TypedName], what: str) -> "_Scope":
         inner = _Scope(self.domain, self.types, self.objects)
         inner.variables = dict(self.variables)
         seen: set[str] = set()
@@ -95,19 +74,19 @@ class _Scope:
             inner.variables[p.name] = p.type
         return inner
 
-    def type_of(self, term: Term) -> str:
-        if isinstance(term, Variable):
+    def type_of(self, term: ir.Term) -> str:
+        if isinstance(term, ir.Variable):
             if term.name not in self.variables:
-                raise TgcError(f"unknown variable '{term.name}'", term.span,
-                               did_you_mean(term.name, self.variables))
+                raise TgcError(f"unknown variable '{term.name}'", term.span, did_you_mean(term.name, self.variables))
             return self.variables[term.name]
         if term.name not in self.objects:
             what = "variable or constant" if self.variables else "object or constant"
-            raise TgcError(f"unknown {what} '{term.name}'", term.span,
-                           did_you_mean(term.name, [*self.objects, *self.variables]))
+            raise TgcError(
+                f"unknown {what} '{term.name}'", term.span, did_you_mean(term.name, [*self.objects, *self.variables])
+            )
         return self.objects[term.name]
 
-    def atom(self, atom: Atom) -> None:
+    def atom(self, atom: ir.Atom) -> None:
         predicate = self.domain.predicate(atom.predicate)
         if predicate is None:
             known = [p.name for p in self.domain.predicates] + [d.predicate.name for d in self.domain.derived]
@@ -116,44 +95,51 @@ class _Scope:
             signature = ", ".join(f"{p.name}: {p.type}" for p in predicate.parameters)
             raise TgcError(
                 f"predicate '{atom.predicate}' takes {predicate.arity} argument(s), got {len(atom.args)}",
-                atom.span, f"it is declared as {atom.predicate}({signature})")
+                atom.span,
+                f"it is declared as {atom.predicate}({signature})",
+            )
         for arg, param in zip(atom.args, predicate.parameters):
             arg_type = self.type_of(arg)
             if not self.types.is_subtype(arg_type, param.type):
                 raise TgcError(
                     f"argument '{arg.name}' of '{atom.predicate}' has type '{arg_type}', expected '{param.type}'",
-                    arg.span or atom.span, f"'{param.name}' of {atom.predicate} takes a {param.type}")
+                    arg.span or atom.span,
+                    f"'{param.name}' of {atom.predicate} takes a {param.type}",
+                )
 
-    def formula(self, f: Formula) -> None:
-        if isinstance(f, Atom):
+    def formula(self, f: ir.Formula) -> None:
+        if isinstance(f, ir.Atom):
             self.atom(f)
-        elif isinstance(f, Equals):
+        elif isinstance(f, ir.Equals):
             self.type_of(f.left)
             self.type_of(f.right)
-        elif isinstance(f, Not):
+        elif isinstance(f, ir.Not):
             self.formula(f.operand)
-        elif isinstance(f, (And, Or)):
+        elif isinstance(f, (ir.And, ir.Or)):
             for operand in f.operands:
                 self.formula(operand)
-        elif isinstance(f, Imply):
+        elif isinstance(f, ir.Imply):
             self.formula(f.condition)
             self.formula(f.consequence)
-        elif isinstance(f, (Exists, Forall)):
+        elif isinstance(f, (ir.Exists, ir.Forall)):
             self.bind(f.variables, "quantified variable").formula(f.body)
         else:  # pragma: no cover - the IR has no other node
             raise TypeError(f"not a formula: {f!r}")
 
-    def effect(self, e: Effect) -> None:
-        if isinstance(e, Literal):
+    def effect(self, e: ir.Effect) -> None:
+        if isinstance(e, ir.Literal):
             self.atom(e.atom)
             if any(d.predicate.name == e.atom.predicate for d in self.domain.derived):
-                raise TgcError(f"derived predicate '{e.atom.predicate}' cannot be changed by an effect", e.span or e.atom.span,
-                               "derived predicates follow from their definition; change the facts they are defined by")
-        elif isinstance(e, When):
+                raise TgcError(
+                    f"derived predicate '{e.atom.predicate}' cannot be changed by an effect",
+                    e.span or e.atom.span,
+                    "derived predicates follow from their definition; change the facts they are defined by",
+                )
+        elif isinstance(e, ir.When):
             self.formula(e.condition)
             for inner in e.effects:
                 self.effect(inner)
-        elif isinstance(e, ForallEffect):
+        elif isinstance(e, ir.ForallEffect):
             scope = self.bind(e.variables, "quantified variable")
             for inner in e.effects:
                 scope.effect(inner)
@@ -161,7 +147,7 @@ class _Scope:
             raise TypeError(f"not an effect: {e!r}")
 
 
-def _declare(names: Iterable[TypedName], what: str, types: TypeHierarchy, into: dict[str, str]) -> dict[str, str]:
+def _declare(names: Iterable[ir.TypedName], what: str, types: TypeHierarchy, into: dict[str, str]) -> dict[str, str]:
     for n in names:
         types.require(n.type, n.type_span or n.span)
         if n.name in into:
@@ -170,7 +156,7 @@ def _declare(names: Iterable[TypedName], what: str, types: TypeHierarchy, into: 
     return into
 
 
-def check_domain(domain: Domain) -> TypeHierarchy:
+def check_domain(domain: ir.Domain) -> TypeHierarchy:
     """Raise a `TgcError` at the first ill-formed declaration of `domain`."""
     types = TypeHierarchy(domain)
     constants = _declare(domain.constants, "constant", types, {})
@@ -189,7 +175,7 @@ def check_domain(domain: Domain) -> TypeHierarchy:
     return types
 
 
-def _check_action(action: Action, scope: _Scope, seen: set[str]) -> None:
+def _check_action(action: ir.Action, scope: _Scope, seen: set[str]) -> None:
     if action.name in seen:
         raise TgcError(f"action '{action.name}' is declared twice", action.span)
     seen.add(action.name)
@@ -199,7 +185,7 @@ def _check_action(action: Action, scope: _Scope, seen: set[str]) -> None:
         inner.effect(e)
 
 
-def check_problem(problem: Problem, domain: Domain) -> None:
+def check_problem(problem: ir.Problem, domain: ir.Domain) -> None:
     """Raise a `TgcError` at the first object, fact or goal of `problem` that `domain` rejects."""
     types = TypeHierarchy(domain)
     objects = _declare(domain.constants, "constant", types, {})
@@ -210,6 +196,6 @@ def check_problem(problem: Problem, domain: Domain) -> None:
         if fact.predicate in derived:
             raise TgcError(f"derived predicate '{fact.predicate}' cannot be set in the initial state", fact.span)
         scope.atom(fact)
-        if any(isinstance(a, Variable) for a in fact.args):
+        if any(isinstance(a, ir.Variable) for a in fact.args):
             raise TgcError("initial facts take objects, not variables", fact.span)
     scope.formula(problem.goal)

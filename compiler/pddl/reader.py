@@ -13,35 +13,8 @@ from pathlib import Path
 
 from lark import Lark, Token, Transformer
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
-
+from tgc import ir
 from tgc.errors import Source, Span, TgcError
-from tgc.ir import (
-    OBJECT,
-    TRUE,
-    Action,
-    And,
-    Atom,
-    Constant,
-    DerivedPredicate,
-    Domain,
-    Equals,
-    Exists,
-    Forall,
-    ForallEffect,
-    Imply,
-    Literal,
-    Not,
-    Or,
-    Predicate,
-    Problem,
-    Type,
-    TypedName,
-    Variable,
-    When,
-    check_domain,
-    check_problem,
-    combine,
-)
 
 
 class _ToIR(Transformer):
@@ -54,38 +27,41 @@ class _ToIR(Transformer):
     def _span(self, token: Token) -> Span:
         return Span(self.source, token.line, token.column, len(token.value))
 
-    def _typed(self, items: list) -> list[TypedName]:
+    def _typed(self, items: list) -> list[ir.TypedName]:
         """`a b - t c` → a: t, b: t, c: object."""
-        out: list[TypedName] = []
+        out: list[ir.TypedName] = []
         pending: list[Token] = []
         for item in items:
             if isinstance(item, Token):
                 pending.append(item)
             else:
                 type_name, type_span = item
-                out += [TypedName(t.value.lower().lstrip("?"), type_name, self._span(t), type_span) for t in pending]
+                out += [ir.TypedName(t.value.lower().lstrip("?"), type_name, self._span(t), type_span) for t in pending]
                 pending = []
-        return out + [TypedName(t.value.lower().lstrip("?"), OBJECT, self._span(t)) for t in pending]
+        return out + [ir.TypedName(t.value.lower().lstrip("?"), ir.OBJECT, self._span(t)) for t in pending]
 
     # declarations
     def type(self, children):
         return children[0].value.lower(), self._span(children[0])
 
     def either(self, children):
-        raise TgcError("(either ...) types are not supported", self._span(children[0]),
-                       "declare a common supertype and use it instead")
+        raise TgcError(
+            "(either ...) types are not supported",
+            self._span(children[0]),
+            "declare a common supertype and use it instead",
+        )
 
     typed_list = typed_variables = _typed
 
     def predicate_decl(self, children):
         name, params = children
-        return Predicate(name.value.lower(), tuple(params), self._span(name))
+        return ir.Predicate(name.value.lower(), tuple(params), self._span(name))
 
     def requirements(self, children):
         return ("requirements", [c.value.lower() for c in children])
 
     def types(self, children):
-        return ("types", [Type(t.name, t.type, t.type_span or t.span) for t in children[0]])
+        return ("types", [ir.Type(t.name, t.type, t.type_span or t.span) for t in children[0]])
 
     def constants(self, children):
         return ("constants", children[0])
@@ -105,13 +81,25 @@ class _ToIR(Transformer):
     def action(self, children):
         name, *parts = children
         found = dict(parts)
-        return ("actions", Action(name.value.lower(), found.get("parameters", ()), found.get("precondition", TRUE),
-                                  found.get("effect", ()), self._span(name)))
+        return (
+            "actions",
+            ir.Action(
+                name.value.lower(),
+                found.get("parameters", ()),
+                found.get("precondition", ir.TRUE),
+                found.get("effect", ()),
+                self._span(name),
+            ),
+        )
 
     def derived(self, children):
         name, params, body = children
-        return ("derived", DerivedPredicate(Predicate(name.value.lower(), tuple(params), self._span(name)), body,
-                                            self._span(name)))
+        return (
+            "derived",
+            ir.DerivedPredicate(
+                ir.Predicate(name.value.lower(), tuple(params), self._span(name)), body, self._span(name)
+            ),
+        )
 
     def domain(self, children):
         name, *parts = children
@@ -121,9 +109,9 @@ class _ToIR(Transformer):
                 continue
             found[key] += value if isinstance(value, list) else [value]
         derived_names = {d.predicate.name for d in found["derived"]}
-        return Domain(
+        return ir.Domain(
             name=name.value.lower(),
-            types=tuple(t for t in found["types"] if t.name != OBJECT),
+            types=tuple(t for t in found["types"] if t.name != ir.OBJECT),
             constants=tuple(found["constants"]),
             predicates=tuple(p for p in found["predicates"] if p.name not in derived_names),
             actions=tuple(found["actions"]),
@@ -134,39 +122,39 @@ class _ToIR(Transformer):
     # formulas
     def constant(self, children):
         t = children[0]
-        return Constant(t.value.lower(), self._span(t))
+        return ir.Constant(t.value.lower(), self._span(t))
 
     def variable(self, children):
         t = children[0]
-        return Variable(t.value[1:].lower(), self._span(t))
+        return ir.Variable(t.value[1:].lower(), self._span(t))
 
     def atomic_formula(self, children):
         name, *args = children
-        return Atom(name.value.lower(), tuple(args), self._span(name))
+        return ir.Atom(name.value.lower(), tuple(args), self._span(name))
 
     def empty_and(self, _):
-        return TRUE
+        return ir.TRUE
 
     def and_(self, children):
-        return combine(And, children)
+        return ir.combine(ir.And, children)
 
     def or_(self, children):
-        return combine(Or, children)
+        return ir.combine(ir.Or, children)
 
     def not_(self, children):
-        return Not(children[0])
+        return ir.Not(children[0])
 
     def imply(self, children):
-        return Imply(children[0], children[1])
+        return ir.Imply(children[0], children[1])
 
     def exists(self, children):
-        return Exists(tuple(children[0]), children[1])
+        return ir.Exists(tuple(children[0]), children[1])
 
     def forall(self, children):
-        return Forall(tuple(children[0]), children[1])
+        return ir.Forall(tuple(children[0]), children[1])
 
     def equals(self, children):
-        return Equals(children[0], children[1])
+        return ir.Equals(children[0], children[1])
 
     # effects (each callback gives a tuple of effects)
     def empty_effect(self, _):
@@ -176,16 +164,16 @@ class _ToIR(Transformer):
         return tuple(e for c in children for e in c)
 
     def add(self, children):
-        return (Literal(children[0], False, children[0].span),)
+        return (ir.Literal(children[0], False, children[0].span),)
 
     def delete(self, children):
-        return (Literal(children[0], True, children[0].span),)
+        return (ir.Literal(children[0], True, children[0].span),)
 
     def forall_effect(self, children):
-        return (ForallEffect(tuple(children[0]), children[1]),)
+        return (ir.ForallEffect(tuple(children[0]), children[1]),)
 
     def when(self, children):
-        return (When(children[0], children[1]),)
+        return (ir.When(children[0], children[1]),)
 
     # problems
     def problem_domain(self, children):
@@ -203,8 +191,14 @@ class _ToIR(Transformer):
     def problem(self, children):
         name, *parts = children
         found = dict(p for p in parts if p[0] != "requirements")
-        return Problem(name.value.lower(), found.get("domain", ""), found.get("objects", ()),
-                       found.get("init", ()), found.get("goal", TRUE), self._span(name))
+        return ir.Problem(
+            name.value.lower(),
+            found.get("domain", ""),
+            found.get("objects", ()),
+            found.get("init", ()),
+            found.get("goal", ir.TRUE),
+            self._span(name),
+        )
 
     def start(self, children):
         return children[0]
@@ -248,9 +242,14 @@ def _syntax_error(exc: UnexpectedInput, source: Source) -> TgcError:
     if readable:
         message += "; expected " + ", ".join(readable)
     section = isinstance(exc, UnexpectedToken) and exc.token.value.startswith(":")
-    hint = "is a parenthesis missing or extra?" if section or found in ("end of file", "')'", "'('") else (
-        "tgc reads STRIPS/ADL PDDL with typing, quantifiers, conditional effects and derived "
-        "predicates; numeric fluents and durative actions are not supported")
+    hint = (
+        "is a parenthesis missing or extra?"
+        if section or found in ("end of file", "')'", "'('")
+        else (
+            "tgc reads STRIPS/ADL PDDL with typing, quantifiers, conditional effects and derived "
+            "predicates; numeric fluents and durative actions are not supported"
+        )
+    )
     if isinstance(exc, UnexpectedEOF):
         hint = "a parenthesis is not closed"
     return TgcError(message, span, hint)
@@ -261,18 +260,21 @@ def read_pddl(source: Source):
     return _parse(source)
 
 
-def parse_domain(source: Source) -> Domain:
+def parse_domain(source: Source) -> ir.Domain:
     domain = _parse(source)
-    if not isinstance(domain, Domain):
-        raise TgcError(f"{source.name} defines a problem, not a domain", domain.span,
-                       "give the domain file first and the problem with --problem")
-    check_domain(domain)
+    if not isinstance(domain, ir.Domain):
+        raise TgcError(
+            f"{source.name} defines a problem, not a domain",
+            domain.span,
+            "give the domain file first and the problem with --problem",
+        )
+    ir.check_domain(domain)
     return domain
 
 
-def parse_problem(source: Source, domain: Domain) -> Problem:
+def parse_problem(source: Source, domain: ir.Domain) -> ir.Problem:
     problem = _parse(source)
-    if not isinstance(problem, Problem):
+    if not isinstance(problem, ir.Problem):
         raise TgcError(f"{source.name} defines a domain, not a problem", problem.span)
-    check_problem(problem, domain)
+    ir.check_problem(problem, domain)
     return problem
