@@ -10,6 +10,7 @@ from functools import lru_cache
 from typing import Iterable
 
 import jinja2
+
 from tgc import ir
 from tgc.resources import templates_dir
 
@@ -91,13 +92,6 @@ def requirements(domain: ir.Domain) -> list[str]:
     return found
 
 
-def _types_by_parent(domain: ir.Domain) -> list[tuple[str, list[str]]]:
-    groups: dict[str, list[str]] = {}
-    for t in domain.types:
-        groups.setdefault(t.parent or "object", []).append(t.name)
-    return list(groups.items())
-
-
 @lru_cache(maxsize=1)
 def _environment() -> jinja2.Environment:
     env = jinja2.Environment(
@@ -118,7 +112,6 @@ def render_domain(domain: ir.Domain) -> str:
         .render(
             domain=domain,
             requirements=requirements(domain),
-            types_by_parent=_types_by_parent(domain),
             predicates=predicates,
         )
     )

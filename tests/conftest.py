@@ -9,6 +9,9 @@ from pathlib import Path
 
 import pytest
 
+from tgc.errors import Source
+from tgc.validate import parse_plan
+
 ROOT = Path(__file__).resolve().parent.parent
 SHARED = ROOT.parent / "shared" / "benchmark"
 OFFICIAL_PDDL = SHARED / "taskography-pddl"
@@ -56,3 +59,17 @@ def solve_lama_first(domain: Path, problem: Path, workdir: Path, timeout: float 
     plan = workdir / "plan"
     assert plan.is_file(), f"lama-first found no plan for {problem}:\n{result.stdout[-2000:]}"
     return plan.read_text()
+
+
+def up_validates(up_problem, plan_text: str) -> bool:
+    """unified-planning's PlanValidator on a plan in the planners' text format."""
+    from unified_planning.plans import ActionInstance, SequentialPlan
+    from unified_planning.shortcuts import PlanValidator
+
+    actions = {a.name.lower(): a for a in up_problem.actions}
+    objects = {o.name.lower(): o for o in up_problem.all_objects}
+    steps = [
+        ActionInstance(actions[s.action], [objects[a] for a in s.args]) for s in parse_plan(Source("plan", plan_text))
+    ]
+    with PlanValidator(problem_kind=up_problem.kind) as validator:
+        return validator.validate(up_problem, SequentialPlan(steps)).status.name == "VALID"

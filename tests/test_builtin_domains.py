@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 
 import pytest
+
 from conftest import OFFICIAL_DOMAINS, OFFICIAL_PDDL, needs_official
 from tgc.dsl.spec import read_source
 from tgc.ir import Action, And, Domain, Variable

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from tgc.backends.pddl import render_domain
 from tgc.dsl.spec import read_domain_spec
 from tgc.errors import Source, TgcError

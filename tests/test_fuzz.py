@@ -9,9 +9,10 @@ import tempfile
 from pathlib import Path
 
 import pytest
-from conftest import OFFICIAL_PDDL, needs_official
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+
+from conftest import OFFICIAL_PDDL, needs_official
 from tgc.cli import main
 from tgc.resources import builtin_domains
 

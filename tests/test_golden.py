@@ -10,6 +10,7 @@ import os
 from pathlib import Path
 
 import pytest
+
 from conftest import ROOT
 from tgc.backends.pddl import render_domain, render_problem
 from tgc.loading import load_domain, load_problem

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+
 from conftest import OFFICIAL_DOMAINS, OFFICIAL_PDDL, needs_official
 from tgc.backends.pddl import render_domain, render_problem
 from tgc.dsl.spec import read_source

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import re
 
-from conftest import ROOT, solve_lama_first
+from conftest import ROOT, solve_lama_first, up_validates
 from tgc.backends.pddl import render_domain, render_problem
+from tgc.backends.up import to_up
 from tgc.errors import Source
 from tgc.loading import load_domain, load_problem
 from tgc.validate import parse_plan, validate_plan
@@ -36,6 +37,8 @@ def test_example_domain_plans(tmp_path):
     steps = parse_plan(Source("plan", plan))
     assert validate_plan(domain, problem, steps)
     assert any(s.action == "recharge" for s in steps)
+    # the UP problem (derived predicate inlined, universal conditional effect) agrees
+    assert up_validates(to_up(domain, problem), plan)
     # without charging, the goal is not reached: the validator looks at the conditional effect
     assert not validate_plan(domain, problem, [s for s in steps if s.action != "recharge"])
 

@@ -14,7 +14,8 @@ import dataclasses
 from pathlib import Path
 
 import pytest
-from conftest import OFFICIAL_DOMAINS, OFFICIAL_PDDL, needs_official, solve_lama_first
+
+from conftest import OFFICIAL_DOMAINS, OFFICIAL_PDDL, needs_official, solve_lama_first, up_validates
 from tgc.backends.pddl import render_domain, render_problem
 from tgc.backends.up import to_up
 from tgc.dsl.spec import read_source
@@ -46,19 +47,6 @@ def restrict(problem: Problem, domain: Domain) -> Problem:
     names = {o.name for o in objects}
     init = tuple(f for f in problem.init if domain.predicate(f.predicate) and all(a.name in names for a in f.args))
     return dataclasses.replace(problem, objects=objects, init=init, domain_name=domain.name)
-
-
-def up_validates(up_problem, plan_text: str) -> bool:
-    from unified_planning.plans import ActionInstance, SequentialPlan
-    from unified_planning.shortcuts import PlanValidator
-
-    actions = {a.name.lower(): a for a in up_problem.actions}
-    objects = {o.name.lower(): o for o in up_problem.all_objects}
-    steps = [
-        ActionInstance(actions[s.action], [objects[a] for a in s.args]) for s in parse_plan(Source("plan", plan_text))
-    ]
-    with PlanValidator(problem_kind=up_problem.kind) as validator:
-        return validator.validate(up_problem, SequentialPlan(steps)).status.name == "VALID"
 
 
 def up_read(domain_file: Path, problem_file: Path):

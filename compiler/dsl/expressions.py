@@ -15,6 +15,7 @@ from typing import Any, Callable, Iterator, Protocol
 
 from lark import Lark, Token, Tree
 from lark.exceptions import UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
 from tgc import ir
 from tgc.errors import Source, Span, TgcError, did_you_mean
 

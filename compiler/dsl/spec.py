@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+
 from tgc import ir
 from tgc.dsl.expressions import Builder, TextSpan, parse
 from tgc.dsl.yaml_source import Located, compose, fields

@@ -13,6 +13,7 @@ from pathlib import Path
 
 from lark import Lark, Token, Transformer
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
 from tgc import ir
 from tgc.errors import Source, Span, TgcError
 

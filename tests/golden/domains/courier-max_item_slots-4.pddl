@@ -1,7 +1,13 @@
 (define (domain courier)
   (:requirements :strips :typing :negative-preconditions :equality)
   (:types
-    agent location receptacle item room place bagslot - object
+    agent - object
+    location - object
+    receptacle - object
+    item - object
+    room - object
+    place - object
+    bagslot - object
   )
   (:predicates
     (atlocation ?a - agent ?l - location)

@@ -1,7 +1,10 @@
 (define (domain flat-rearrangement)
   (:requirements :strips :typing :negative-preconditions)
   (:types
-    agent location receptacle item - object
+    agent - object
+    location - object
+    receptacle - object
+    item - object
   )
   (:predicates
     (atlocation ?a - agent ?l - location)

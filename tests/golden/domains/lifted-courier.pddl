@@ -1,7 +1,15 @@
 (define (domain lifted-courier)
   (:requirements :strips :typing :negative-preconditions :equality)
   (:types
-    agent location receptacle item room place bagslot rclass iclass - object
+    agent - object
+    location - object
+    receptacle - object
+    item - object
+    room - object
+    place - object
+    bagslot - object
+    rclass - object
+    iclass - object
   )
   (:predicates
     (atlocation ?a - agent ?l - location)

@@ -1,7 +1,14 @@
 (define (domain lifted-rearrangement)
   (:requirements :strips :typing :negative-preconditions)
   (:types
-    agent location receptacle item room place rclass iclass - object
+    agent - object
+    location - object
+    receptacle - object
+    item - object
+    room - object
+    place - object
+    rclass - object
+    iclass - object
   )
   (:predicates
     (atlocation ?a - agent ?l - location)

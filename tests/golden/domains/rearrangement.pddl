@@ -1,7 +1,12 @@
 (define (domain rearrangement)
   (:requirements :strips :typing :negative-preconditions)
   (:types
-    agent location receptacle item room place - object
+    agent - object
+    location - object
+    receptacle - object
+    item - object
+    room - object
+    place - object
   )
   (:predicates
     (atlocation ?a - agent ?l - location)

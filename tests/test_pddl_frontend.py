@@ -1,0 +1,101 @@
+"""The PDDL frontend reads every construct the DSL has into the same IR."""
+
+from __future__ import annotations
+
+import pytest
+
+from conftest import ROOT
+from tgc import ir
+from tgc.backends.pddl import render_domain
+from tgc.errors import Source, TgcError
+from tgc.loading import load_domain
+from tgc.passes.inline_derived import inline_derived
+from tgc.pddl.reader import parse_domain, parse_problem
+
+ADL = """; every construct, in mixed case as PDDL allows
+(define (domain Doors)
+  (:requirements :adl :derived-predicates)
+  (:types room key - object  gold-key - key)
+  (:constants hall - room)
+  (:predicates (at ?r - room) (door ?a ?b - room) (open ?a ?b - room) (has ?k - key) (lit ?r - room)
+               (safe))
+  (:derived (safe) (forall (?r - room) (imply (at ?r) (lit ?r))))
+  (:action Walk
+    :parameters (?FROM ?to - room)
+    :precondition (and (AT ?from) (not (= ?from ?to)) (or (open ?from ?to) (exists (?k - gold-key) (has ?k))))
+    :effect (and (at ?to) (not (at ?from))
+                 (forall (?r - room) (when (door ?to ?r) (lit ?r)))))
+  (:action wait :parameters () :precondition () :effect ()))
+"""
+
+
+def test_reads_every_construct():
+    d = parse_domain(Source("doors.pddl", ADL))
+    assert d.name == "doors"
+    assert [(t.name, t.parent) for t in d.types] == [("room", "object"), ("key", "object"), ("gold-key", "key")]
+    assert [c.name for c in d.constants] == ["hall"]
+    assert [p.name for p in d.predicates] == ["at", "door", "open", "has", "lit"]  # safe is derived
+    assert d.derived[0].predicate.name == "safe" and isinstance(d.derived[0].body, ir.Forall)
+    walk = d.action("walk")
+    assert [p.name for p in walk.parameters] == ["from", "to"]
+    f, t = ir.Variable("from"), ir.Variable("to")
+    assert walk.precondition.operands[:2] == (ir.Atom("at", (f,)), ir.Not(ir.Equals(f, t)))
+    assert isinstance(walk.precondition.operands[2], ir.Or)
+    assert isinstance(walk.effects[2], ir.ForallEffect) and isinstance(walk.effects[2].effects[0], ir.When)
+    wait = d.action("wait")
+    assert wait.precondition == ir.TRUE and wait.effects == ()
+
+
+def test_round_trip_of_every_construct():
+    d = parse_domain(Source("doors.pddl", ADL))
+    text = render_domain(d)
+    assert parse_domain(Source("again", text)) == d
+    assert (
+        "(:requirements :strips :typing :disjunctive-preconditions :equality :existential-preconditions "
+        ":universal-preconditions :conditional-effects :derived-predicates)"
+    ) in text
+
+
+def test_dsl_and_pddl_give_the_same_ir():
+    spec = load_domain(str(ROOT / "examples" / "authoring" / "carry.yaml"))
+    assert parse_domain(Source("carry.pddl", render_domain(spec))) == spec
+
+
+def test_problem_with_untyped_objects_and_constants():
+    d = parse_domain(Source("doors.pddl", ADL))
+    p = parse_problem(
+        Source(
+            "p.pddl",
+            "(define (problem P) (:domain doors) (:objects kitchen - room k - gold-key)"
+            " (:init (AT hall) (door hall kitchen)) (:goal (and (at kitchen) (safe))))",
+        ),
+        d,
+    )
+    assert p.init[0] == ir.Atom("at", (ir.Constant("hall"),))
+    assert [o.type for o in p.objects] == ["room", "gold-key"]
+
+
+def test_recursive_derived_predicates_cannot_be_inlined():
+    text = ADL.replace(
+        "(:derived (safe) (forall (?r - room) (imply (at ?r) (lit ?r))))",
+        "(:derived (reach ?a ?b - room) (or (door ?a ?b) (exists (?c - room) (and (door ?a ?c) (reach ?c ?b)))))",
+    ).replace("(safe))", "(reach ?a ?b - room))")
+    d = parse_domain(Source("reach.pddl", text))
+    with pytest.raises(TgcError, match=r"derived predicate 'reach' is recursive \(reach -> reach\)"):
+        inline_derived(d)
+
+
+def test_inlining_renames_bound_variables():
+    d = parse_domain(
+        Source(
+            "doors.pddl",
+            ADL.replace(
+                "(:action wait :parameters () :precondition ()",
+                "(:action wait :parameters (?r - room) :precondition (safe)",
+            ),
+        )
+    )
+    inlined, _ = inline_derived(d)
+    body = inlined.action("wait").precondition
+    assert isinstance(body, ir.Forall) and body.variables[0].name != "r"
+    assert not inlined.derived
