@@ -10,6 +10,7 @@ import bisect
 import difflib
 from dataclasses import dataclass, field
 from functools import cached_property
+from pathlib import Path
 from typing import Iterable
 
 
@@ -32,6 +33,16 @@ class Source:
     def line(self, number: int) -> str:
         lines = self.text.splitlines()
         return lines[number - 1] if 0 < number <= len(lines) else ""
+
+
+def read_source(path: str | Path) -> Source:
+    path = Path(path)
+    try:
+        return Source(str(path), path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise TgcError(f"no such file: {path}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise TgcError(f"cannot read {path}: {exc}") from None
 
 
 @dataclass(frozen=True)

@@ -9,8 +9,8 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-from tgc.dsl.spec import read_domain_spec, read_source
-from tgc.errors import TgcError, did_you_mean
+from tgc.dsl.spec import read_domain_spec
+from tgc.errors import TgcError, did_you_mean, read_source
 from tgc.ir import Domain, Problem
 from tgc.pddl.reader import parse_domain, parse_problem
 from tgc.resources import builtin_domains

@@ -12,7 +12,7 @@ import dataclasses
 import pytest
 
 from conftest import OFFICIAL_DOMAINS, OFFICIAL_PDDL, needs_official
-from tgc.dsl.spec import read_source
+from tgc.errors import read_source
 from tgc.ir import Action, And, Domain, Variable
 from tgc.loading import load_domain
 from tgc.pddl.reader import parse_domain

@@ -8,8 +8,7 @@ import pytest
 
 from conftest import OFFICIAL_DOMAINS, OFFICIAL_PDDL, needs_official
 from tgc.backends.pddl import render_domain, render_problem
-from tgc.dsl.spec import read_source
-from tgc.errors import Source
+from tgc.errors import Source, read_source
 from tgc.pddl.reader import parse_domain, parse_problem
 
 

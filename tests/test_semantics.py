@@ -18,8 +18,7 @@ import pytest
 from conftest import OFFICIAL_DOMAINS, OFFICIAL_PDDL, needs_official, solve_lama_first, up_validates
 from tgc.backends.pddl import render_domain, render_problem
 from tgc.backends.up import to_up
-from tgc.dsl.spec import read_source
-from tgc.errors import Source
+from tgc.errors import Source, read_source
 from tgc.ir import Domain, Problem
 from tgc.loading import load_domain, load_problem
 from tgc.pddl.reader import parse_domain, parse_problem

@@ -8,6 +8,7 @@ repeated for every value of its loop, its `{...}` name parts filled in.
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 from typing import Any
 
@@ -16,7 +17,8 @@ import yaml
 from tgc import ir
 from tgc.dsl.expressions import Builder, TextSpan, parse
 from tgc.dsl.yaml_source import Located, compose, fields
-from tgc.errors import Source, TgcError, did_you_mean
+from tgc.errors import Source, TgcError, did_you_mean, read_source
+from tgc.passes.bind import check_binding
 from tgc.resources import builtin_domains
 
 SPEC_KEYS = {
@@ -29,19 +31,13 @@ SPEC_KEYS = {
     "predicates": False,
     "derived": False,
     "actions": False,
+    "scene": False,
 }
-SECTIONS = ("parameters", "types", "constants", "predicates", "derived", "actions")
+SCENE_KEYS = {"inputs": False, "objects": False, "facts": False}
+SECTIONS = ("parameters", "types", "constants", "predicates", "derived", "actions") + tuple(
+    f"scene.{key}" for key in SCENE_KEYS
+)
 Entries = list[tuple[Located, Located | None]]
-
-
-def read_source(path: str | Path) -> Source:
-    path = Path(path)
-    try:
-        return Source(str(path), path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise TgcError(f"no such file: {path}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise TgcError(f"cannot read {path}: {exc}") from None
 
 
 def load_domain_spec(path: str | Path, params: dict[str, str] | None = None) -> ir.Domain:
@@ -64,13 +60,26 @@ def read_domain_spec(source: Source, params: dict[str, str]) -> ir.Domain:
         span=root.span,
     )
     ir.check_domain(domain)
+    if any(sections[f"scene.{key}"] for key in SCENE_KEYS):
+        binding = ir.SceneBinding(
+            inputs=tuple(reader.scene_inputs(sections["scene.inputs"])),
+            objects=tuple(reader.scene_objects(sections["scene.objects"])),
+            facts=tuple(reader.scene_facts(sections["scene.facts"])),
+        )
+        domain = dataclasses.replace(domain, scene=binding)
+        check_binding(domain)
     return domain
 
 
 # ---------------------------------------------------------------- extends
 
 
-def _section_entries(node: Located | None, section: str) -> Entries:
+def _section_entries(top: dict[str, Located], section: str) -> Entries:
+    if section.startswith("scene."):
+        scene = top.get("scene")
+        node = fields(scene, "the scene binding", SCENE_KEYS).get(section[6:]) if scene else None
+    else:
+        node = top.get(section)
     if node is None:
         return []
     if section == "types" and node.kind == "list":
@@ -93,7 +102,7 @@ def _merged_sections(root: Located, top: dict[str, Located], chain: tuple[str, .
         for section, entries in _merged_sections(parent_root, parent_top, chain + (str(parent_path),)).items():
             merged[section].update((k.text("a name"), (k, v)) for k, v in entries)
     for section in SECTIONS:
-        merged[section].update((k.text("a name"), (k, v)) for k, v in _section_entries(top.get(section), section))
+        merged[section].update((k.text("a name"), (k, v)) for k, v in _section_entries(top, section))
     return {section: list(entries.values()) for section, entries in merged.items()}
 
 
@@ -260,3 +269,50 @@ class _SpecReader:
                 effects=self._effects(entry["effect"], env, variables),
                 span=key.span,
             )
+
+    # ------------------------------------------------------------ scene binding
+
+    def scene_inputs(self, entries: Entries):
+        keys = {"kind": True, "where": False, "doc": False}
+        for key, entry, env in self._entries(entries, "scene.inputs", keys, None):
+            name = self.name(key, "an input name", env)
+            where = self._formula(entry.get("where"), env, frozenset({name}))
+            yield ir.SceneInput(name, self.name(entry["kind"], "a scene kind", env), where, key.span)
+
+    def scene_objects(self, entries: Entries):
+        keys = {"kind": False, "names": False, "vocabulary": False, "foreach": False, "doc": False}
+        for key, value in entries:
+            type_name = self.name(key, "a type name")
+            if value.kind == "scalar":
+                yield ir.ObjectRule(type_name, kind=self.name(value, "a scene kind"), span=key.span)
+            elif value.kind == "list":
+                names = tuple(self.name(v, "an object name") for v in value.items("objects"))
+                yield ir.ObjectRule(type_name, names=names, span=key.span)
+            else:
+                entry = fields(value, f"'{type_name}' in scene.objects", keys)
+                if "names" in entry:
+                    loop = entry.get("foreach")
+                    envs = [self.env]
+                    if loop is not None:
+                        builder = self._builder(loop, self.env)
+                        envs = builder.foreach(parse(loop.text("foreach"), "foreach", builder.where))
+                    names = tuple(self.name(entry["names"], "an object name", env) for env in envs)
+                    yield ir.ObjectRule(type_name, names=names, span=key.span)
+                elif "vocabulary" in entry:
+                    yield ir.ObjectRule(type_name, vocabulary=entry["vocabulary"].text("a vocabulary"), span=key.span)
+                else:
+                    kind = entry.get("kind")
+                    if kind is None:
+                        raise value.error(f"'{type_name}' in scene.objects needs kind, names or vocabulary")
+                    yield ir.ObjectRule(type_name, kind=self.name(kind, "a scene kind"), span=key.span)
+
+    def scene_facts(self, entries: Entries):
+        keys = {"body": True, "foreach": False, "doc": False}
+        for key, entry, env in self._entries(entries, "scene.facts", keys, "body"):
+            builder = self._builder(key, env)
+            head = builder.formula(parse(key.text("a fact head"), "formula", builder.where))
+            if not isinstance(head, ir.Atom):
+                raise key.error("a fact rule's head is one atom, like placeinroom(p, r)")
+            variables = frozenset(a.name for a in head.args)
+            head = ir.Atom(head.predicate, tuple(ir.Variable(a.name, a.span) for a in head.args), head.span)
+            yield ir.FactRule(head, self._formula(entry["body"], env, variables), key.span)

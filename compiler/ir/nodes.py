@@ -197,6 +197,49 @@ class DerivedPredicate:
 
 
 @dataclass(frozen=True)
+class ObjectRule:
+    """Objects of `type` in a problem bound to a scene: the scene's entities of `kind`, the fixed
+    `names`, or one class object per class of the knowledge base's `vocabulary` ('items' or
+    'receptacles')."""
+
+    type: str
+    kind: str | None = None
+    names: tuple[str, ...] = ()
+    vocabulary: str | None = None
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True)
+class FactRule:
+    """`head` holds initially for every binding of its variables that satisfies `body`, a formula
+    over the scene's relations (tgc.scenes.model.SCENE_RELATIONS)."""
+
+    head: Atom
+    body: Formula
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True)
+class SceneInput:
+    """A scene entity the task chooses (the agent's start place): a constant in fact bodies;
+    by default the first entity of `kind` that satisfies `where`."""
+
+    name: str
+    kind: str
+    where: Formula = TRUE
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True)
+class SceneBinding:
+    """How a scene graph becomes a problem's objects and initial facts, declared in the spec."""
+
+    inputs: tuple[SceneInput, ...] = ()
+    objects: tuple[ObjectRule, ...] = ()
+    facts: tuple[FactRule, ...] = ()
+
+
+@dataclass(frozen=True)
 class Domain:
     name: str
     types: tuple[Type, ...] = ()
@@ -205,6 +248,7 @@ class Domain:
     actions: tuple[Action, ...] = ()
     derived: tuple[DerivedPredicate, ...] = ()
     span: Span | None = _span()
+    scene: SceneBinding | None = field(default=None, compare=False, repr=False)
 
     def predicate(self, name: str) -> Predicate | None:
         for predicate in self.predicates:

@@ -14,6 +14,10 @@ parameters:
   item_sizes:
     default: [small, medium, large]
     doc: size class names; an item of size item_sizes[s-1] takes s slots
+  bag_slots:
+    default: 5
+    min: 1
+    doc: the number of bag slots (bagslot1 ... bagslotN) in problems bound to a scene
 
 types: [bagslot]
 
@@ -48,3 +52,13 @@ actions:
     effect: |
       holdsany(a) and holds(a, i)
       and all(not inslot(i, s{k}) and not slotholdsany(s{k}) for k in 1..n)
+
+scene:
+  objects:
+    bagslot:
+      names: "bagslot{k}"
+      foreach: for k in 1..bag_slots
+  facts:
+    "{item_sizes[n - 1]}item(i)":
+      foreach: for n in 1..max_item_slots
+      body: "sized(i, {item_sizes[n - 1]})"

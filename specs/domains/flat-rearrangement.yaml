@@ -61,3 +61,24 @@ actions:
     parameters: "a: agent, i: item, r: receptacle, l: location"
     precondition: atlocation(a, l) and receptacleatlocation(r, l) and receptacleopeningtype(r) and receptacleopened(r) and holds(a, i)
     effect: *put
+
+# How a scene graph becomes a problem (see the README, "Scenes"): objects from scene entities,
+# initial facts from rules over the scene's relations. The agent starts at a door place.
+scene:
+  inputs:
+    start:
+      kind: place
+      where: "exists(r: room): door(start, r)"
+      doc: the agent's start place; by default the first room's door
+  objects:
+    agent: [robot]
+    location: location
+    receptacle: receptacle
+    item: item
+  facts:
+    atlocation(a, l): center(l, start)
+    receptacleatlocation(r, l): parent(r, l)
+    itematlocation(i, l): parent(i, l)
+    inreceptacle(i, r): supports(r, i)
+    inanyreceptacle(i): "exists(r: receptacle): supports(r, i)"
+    receptacleopeningtype(r): openable(r)

@@ -46,3 +46,12 @@ actions:
       - atlocation(a, l) and receptacleatlocation(r, l) and receptacleopeningtype(r) and receptacleopened(r) and holds(a, i)
       - itemclass(i, ic) and receptacleclass(r, rc)
     effect: *put
+
+scene:
+  objects:
+    iclass: {vocabulary: items}
+    rclass: {vocabulary: receptacles}
+  facts:
+    itemclass(i, c): classof(i, c)
+    receptacleclass(r, c): classof(r, c)
+    classrelation(ic, rc): "exists(i: item, r: receptacle): supports(r, i) and classof(i, ic) and classof(r, rc)"

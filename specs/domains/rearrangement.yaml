@@ -46,3 +46,16 @@ actions:
     parameters: "a: agent, lstart, lend: location, p: place"
     precondition: inplace(a, p) and atlocation(a, lstart) and locationinplace(lstart, p) and locationinplace(lend, p)
     effect: atlocation(a, lend) and not atlocation(a, lstart)
+
+scene:
+  objects:
+    room: room
+    place: place
+  facts:
+    inroom(a, r): parent(start, r)
+    inplace(a, p): p == start
+    placeinroom(p, r): parent(p, r)
+    locationinplace(l, p): parent(l, p)
+    roomplace(p, r): door(p, r)
+    placelocation(l, p): center(l, p)
+    roomsconnected(r1, r2): connected(r1, r2)

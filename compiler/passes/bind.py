@@ -1,0 +1,295 @@
+"""Bind a scene graph to a domain: the pass (domain, scene, task) → problem.
+
+The domain spec's `scene` section says which scene entities become objects of which type and
+which initial facts hold (`placeinroom(p, r): parent(p, r)`); this pass evaluates those rules,
+as small conjunctive queries over the scene's relations, so a new domain over the same scenes
+needs no Python. What belongs to the task, not the scene (the agent's start, the goal), comes
+in `Task`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Iterator
+
+from tgc import ir
+from tgc.errors import TgcError, did_you_mean
+from tgc.scenes.knowledge import Knowledge, knowledge
+from tgc.scenes.model import KINDS, SCENE_RELATIONS, SceneGraph, class_object, natural_key
+
+VOCABULARIES = ("items", "receptacles")
+
+
+@dataclass(frozen=True)
+class Task:
+    """The task's side of a problem: chosen scene inputs (e.g. start=PLACE) and the goal."""
+
+    inputs: dict[str, str] = dataclasses.field(default_factory=dict)
+    goal: ir.Formula = ir.TRUE
+    name: str | None = None
+
+
+def _binding(domain: ir.Domain) -> ir.SceneBinding:
+    if domain.scene is None:
+        raise TgcError(
+            f"domain '{domain.name}' does not say how to bind a scene",
+            hint="add a 'scene:' section (objects and facts) to its spec; PDDL domains have none",
+        )
+    return domain.scene
+
+
+def check_binding(domain: ir.Domain) -> None:
+    """Errors in a spec's scene section, at the span of the offending rule."""
+    binding = _binding(domain)
+    types = ir.TypeHierarchy(domain)
+    for i in binding.inputs:
+        if i.kind not in KINDS:
+            raise TgcError(f"unknown scene kind '{i.kind}'", i.span, did_you_mean(i.kind, KINDS))
+    typed = set()
+    for rule in binding.objects:
+        types.require(rule.type, rule.span)
+        if rule.kind is not None and rule.kind not in KINDS:
+            raise TgcError(f"unknown scene kind '{rule.kind}'", rule.span, did_you_mean(rule.kind, KINDS))
+        if rule.vocabulary is not None and rule.vocabulary not in VOCABULARIES:
+            raise TgcError(f"unknown vocabulary '{rule.vocabulary}'", rule.span, "known: " + ", ".join(VOCABULARIES))
+        typed.add(rule.type)
+
+    def has_objects(type_name: str) -> bool:
+        return any(types.is_subtype(t, type_name) for t in typed)
+
+    for rule in binding.facts:
+        predicate = domain.predicate(rule.head.predicate)
+        if predicate is None:
+            raise TgcError(
+                f"unknown predicate '{rule.head.predicate}'",
+                rule.head.span,
+                did_you_mean(rule.head.predicate, [p.name for p in domain.predicates]),
+            )
+        if len(rule.head.args) != predicate.arity:
+            raise TgcError(
+                f"'{predicate.name}' takes {predicate.arity} argument(s), got {len(rule.head.args)}", rule.head.span
+            )
+        names = [a.name for a in rule.head.args]
+        if len(set(names)) != len(names):
+            raise TgcError("the variables of a fact rule's head must be distinct", rule.head.span)
+        for param in predicate.parameters:
+            if not has_objects(param.type):
+                raise TgcError(
+                    f"no scene.objects rule gives objects of type '{param.type}' for '{predicate.name}'",
+                    rule.span,
+                    f"add '{param.type}: KIND' (or names) under scene.objects",
+                )
+        for node in ir.walk(rule.body):
+            if isinstance(node, ir.Atom):
+                arity = SCENE_RELATIONS.get(node.predicate, (None,))[0]
+                if arity is None:
+                    raise TgcError(
+                        f"unknown scene relation '{node.predicate}'",
+                        node.span,
+                        did_you_mean(node.predicate, SCENE_RELATIONS) or "known: " + ", ".join(SCENE_RELATIONS),
+                    )
+                if len(node.args) != arity:
+                    raise TgcError(
+                        f"scene relation '{node.predicate}' takes {arity} argument(s)",
+                        node.span,
+                        SCENE_RELATIONS[node.predicate][1],
+                    )
+            elif isinstance(node, (ir.Exists, ir.Forall)):
+                for v in node.variables:
+                    types.require(v.type, v.type_span or v.span)
+
+
+class _Query:
+    """Conjunctive queries with negation over one scene's relations."""
+
+    def __init__(
+        self, relations: dict[str, set[tuple[str, ...]]], domains: dict[str, list[str]], constants: dict[str, str]
+    ):
+        self.relations = relations
+        self.domains = domains  # type → object names
+        self.constants = constants
+        self.index: dict[tuple[str, int], dict[str, list[tuple[str, ...]]]] = {}
+
+    def value(self, term: ir.Term, binding: dict[str, str]) -> str | None:
+        if isinstance(term, ir.Variable):
+            return binding.get(term.name)
+        return self.constants.get(term.name, term.name)
+
+    def _tuples(self, predicate: str, position: int | None, value: str | None):
+        if position is None:
+            return self.relations[predicate]
+        key = (predicate, position)
+        if key not in self.index:
+            table: dict[str, list[tuple[str, ...]]] = {}
+            for t in self.relations[predicate]:
+                table.setdefault(t[position], []).append(t)
+            self.index[key] = table
+        return self.index[key].get(value, ())
+
+    def solve(self, f: ir.Formula, binding: dict[str, str], types: dict[str, str]) -> Iterator[dict[str, str]]:
+        """Every extension of `binding` (variables → names, `types` their domains) satisfying `f`."""
+        if isinstance(f, ir.Atom):
+            values = [self.value(a, binding) for a in f.args]
+            bound = next((i for i, v in enumerate(values) if v is not None), None)
+            for t in self._tuples(f.predicate, bound, values[bound] if bound is not None else None):
+                extended = dict(binding)
+                for arg, value, given in zip(f.args, t, values):
+                    if given is not None:
+                        if given != value:
+                            break
+                    elif arg.name in extended and extended[arg.name] != value:
+                        break
+                    elif arg.name in types and value not in self.domain_set(types[arg.name]):
+                        break
+                    else:
+                        extended[arg.name] = value
+                else:
+                    yield extended
+            return
+        if isinstance(f, ir.And):
+            yield from self._conjunction(list(f.operands), binding, types)
+            return
+        free = [v for v in self.free(f) if v not in binding]
+        if free:  # a test that needs values: enumerate the first free variable's domain
+            var = free[0]
+            for value in self.domains.get(types.get(var, ""), []):
+                yield from self.solve(f, {**binding, var: value}, types)
+            return
+        if self.holds(f, binding, types):
+            yield binding
+
+    def domain_set(self, type_name: str) -> set[str]:
+        key = ("domain", type_name)
+        if key not in self.index:
+            self.index[key] = set(self.domains.get(type_name, []))  # type: ignore[assignment]
+        return self.index[key]  # type: ignore[return-value]
+
+    def _conjunction(self, parts: list[ir.Formula], binding, types) -> Iterator[dict[str, str]]:
+        if not parts:
+            yield binding
+            return
+        # a test whose variables are all bound first, then an atom that can generate values
+        ready = next((p for p in parts if not isinstance(p, ir.Atom) and all(v in binding for v in self.free(p))), None)
+        chosen = ready or next((p for p in parts if isinstance(p, ir.Atom)), parts[0])
+        rest = [p for p in parts if p is not chosen]
+        for extended in self.solve(chosen, binding, types):
+            yield from self._conjunction(rest, extended, types)
+
+    def free(self, f: ir.Formula) -> list[str]:
+        out: list[str] = []
+
+        def visit(node, bound: frozenset[str]):
+            if isinstance(node, ir.Atom):
+                terms = node.args
+            elif isinstance(node, ir.Equals):
+                terms = (node.left, node.right)
+            else:
+                terms = ()
+            for t in terms:
+                if isinstance(t, ir.Variable) and t.name not in bound and t.name not in out:
+                    out.append(t.name)
+            if isinstance(node, (ir.Exists, ir.Forall)):
+                bound = bound | {v.name for v in node.variables}
+            for sub in ir.subformulas(node):
+                visit(sub, bound)
+
+        visit(f, frozenset())
+        return out
+
+    def holds(self, f: ir.Formula, binding: dict[str, str], types: dict[str, str]) -> bool:
+        if isinstance(f, ir.Atom):
+            return tuple(self.value(a, binding) for a in f.args) in self.relations[f.predicate]
+        if isinstance(f, ir.Equals):
+            return self.value(f.left, binding) == self.value(f.right, binding)
+        if isinstance(f, ir.Not):
+            return not self.holds(f.operand, binding, types)
+        if isinstance(f, ir.And):
+            return all(self.holds(o, binding, types) for o in f.operands)
+        if isinstance(f, ir.Or):
+            return any(self.holds(o, binding, types) for o in f.operands)
+        if isinstance(f, ir.Imply):
+            return not self.holds(f.condition, binding, types) or self.holds(f.consequence, binding, types)
+        inner_types = {**types, **{v.name: v.type for v in f.variables}}
+        inner = {k: v for k, v in binding.items() if k not in {v.name for v in f.variables}}
+        if isinstance(f, ir.Exists):
+            return next(self.solve(f.body, inner, inner_types), None) is not None
+        assert isinstance(f, ir.Forall)
+        negated = ir.Not(f.body)
+        return next(self.solve(negated, inner, inner_types), None) is None
+
+
+def _objects(binding: ir.SceneBinding, scene: SceneGraph, kb: Knowledge) -> list[ir.TypedName]:
+    out: list[ir.TypedName] = []
+    for rule in binding.objects:
+        if rule.kind is not None:
+            names = scene.of_kind(rule.kind)
+        elif rule.vocabulary is not None:
+            classes = kb.item_classes if rule.vocabulary == "items" else kb.receptacle_classes
+            names = sorted({class_object(c) for c in classes})
+        else:
+            names = list(rule.names)
+        out += [ir.TypedName(n, rule.type) for n in names]
+    return out
+
+
+def bind(domain: ir.Domain, scene: SceneGraph, task: Task = Task(), kb: Knowledge | None = None) -> ir.Problem:
+    """The problem of `domain` on `scene`: objects and initial facts from the spec's rules."""
+    binding = _binding(domain)
+    kb = kb or knowledge()
+    types = ir.TypeHierarchy(domain)
+    objects = _objects(binding, scene, kb)
+    domains: dict[str, list[str]] = {}
+    for o in objects:
+        for t in types.ancestors(o.type):
+            domains.setdefault(t, []).append(o.name)
+    query = _Query(scene.relations(), domains, _inputs(binding, scene, task, domains))
+    init: list[ir.Atom] = []
+    for rule in binding.facts:
+        predicate = domain.predicate(rule.head.predicate)
+        head_types = {a.name: p.type for a, p in zip(rule.head.args, predicate.parameters)}
+        found = set()
+        for solution in query._conjunction([rule.body, *_enumerate_heads(rule.head)], {}, head_types):
+            found.add(tuple(solution[a.name] for a in rule.head.args))
+        for args in sorted(found, key=lambda t: [natural_key(a) for a in t]):
+            init.append(ir.Atom(rule.head.predicate, tuple(ir.Constant(a) for a in args)))
+    problem = ir.Problem(
+        task.name or f"{scene.name}-{domain.name}", domain.name, tuple(objects), tuple(init), task.goal
+    )
+    ir.check_problem(problem, domain)
+    return problem
+
+
+def _enumerate_heads(head: ir.Atom) -> list[ir.Formula]:
+    """Head variables the body leaves unbound range over their type (a trivially true test)."""
+    return [ir.Equals(a, a) for a in head.args]
+
+
+def _inputs(binding: ir.SceneBinding, scene: SceneGraph, task: Task, domains) -> dict[str, str]:
+    declared = {i.name: i for i in binding.inputs}
+    for name in task.inputs:
+        if name not in declared:
+            raise TgcError(f"the scene binding has no input '{name}'", hint=did_you_mean(name, declared))
+    values: dict[str, str] = {}
+    for i in binding.inputs:
+        candidates = scene.of_kind(i.kind)
+        query = _Query(scene.relations(), domains, values)
+        fits = (
+            [c for c in candidates if query.holds(i.where, {i.name: c}, {i.name: ""})]
+            if i.where != ir.TRUE
+            else candidates
+        )
+        given = task.inputs.get(i.name)
+        if given is not None:
+            if given not in fits:
+                raise TgcError(
+                    f"input {i.name}={given} is not a {i.kind} of the scene that fits the spec",
+                    i.span,
+                    did_you_mean(given, fits),
+                )
+            values[i.name] = given
+        elif fits:
+            values[i.name] = fits[0]
+        else:
+            raise TgcError(f"the scene has no {i.kind} for input '{i.name}'", i.span)
+    return values

@@ -1,0 +1,1 @@
+"""3D scene graphs: one model (model.py), its sources (a loader each) and the knowledge base."""
