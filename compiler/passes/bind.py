@@ -150,6 +150,19 @@ class _Query:
         if isinstance(f, ir.And):
             yield from self._conjunction(list(f.operands), binding, types)
             return
+        if isinstance(f, ir.Exists):  # generate: solve the body, then forget the witnesses
+            names = {v.name for v in f.variables}
+            inner = {k: v for k, v in binding.items() if k not in names}
+            inner_types = {**types, **{v.name: v.type for v in f.variables}}
+            seen = set()
+            for solution in self.solve(f.body, inner, inner_types):
+                projected = {k: v for k, v in solution.items() if k not in names}
+                projected.update((k, binding[k]) for k in names if k in binding)
+                key = tuple(sorted(projected.items()))
+                if key not in seen:
+                    seen.add(key)
+                    yield projected
+            return
         free = [v for v in self.free(f) if v not in binding]
         if free:  # a test that needs values: enumerate the first free variable's domain
             var = free[0]
@@ -225,7 +238,8 @@ def _objects(binding: ir.SceneBinding, scene: SceneGraph, kb: Knowledge) -> list
         if rule.kind is not None:
             names = scene.of_kind(rule.kind)
         elif rule.vocabulary is not None:
-            classes = kb.item_classes if rule.vocabulary == "items" else kb.receptacle_classes
+            classes = scene.vocabulary(rule.vocabulary) or (
+                kb.item_classes if rule.vocabulary == "items" else kb.receptacle_classes)
             names = sorted({class_object(c) for c in classes})
         else:
             names = list(rule.names)

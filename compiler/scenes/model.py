@@ -145,6 +145,11 @@ class SceneGraph:
     def supporter(self, item: str) -> str | None:
         return next((u for u, _, r in self.graph.in_edges(item, data="relation") if r == "supports"), None)
 
+    def vocabulary(self, which: str) -> list[str] | None:
+        """The classes ('items' or 'receptacles') this scene's problems name, where the source
+        says (a lifted PDDL problem); None means the knowledge base's."""
+        return (self.graph.nodes[self.name].get("vocabulary") or {}).get(which)
+
     def counts(self) -> dict[str, int]:
         return {kind: len(self.of_kind(kind)) for kind in KINDS if kind != "building"}
 

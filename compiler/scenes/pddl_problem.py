@@ -28,6 +28,7 @@ SIZES = {"smallitem": "small", "mediumitem": "medium", "largeitem": "large"}
 @dataclass
 class ProblemScene:
     scene: SceneGraph
+    problem: ir.Problem  # the file as read (unchecked)
     start: str | None = None  # the agent's start place
     goal: ir.Formula = ir.TRUE
     params: dict[str, str] = field(default_factory=dict)  # spec parameters the task implies (bag_slots)
@@ -105,7 +106,9 @@ def scene_from_problem(source: Source) -> ProblemScene:
         scene.support(receptacle, item)
     for a, b in facts["roomsconnected"]:
         scene.connect(a, b)
+    if of_type["iclass"] or of_type["rclass"]:  # a lifted problem names the classes it plans with
+        scene.graph.nodes[name]["vocabulary"] = {"items": of_type["iclass"], "receptacles": of_type["rclass"]}
     scene.check()
     start = next((p for _, p in facts["inplace"]), None)
     params = {"bag_slots": str(len(of_type["bagslot"]))} if of_type["bagslot"] else {}
-    return ProblemScene(scene, start, problem.goal, params)
+    return ProblemScene(scene, problem, start, problem.goal, params)
