@@ -61,17 +61,23 @@ class Span:
 class TgcError(Exception):
     """A problem in the user's input: shown as one message, never as a traceback."""
 
-    def __init__(self, message: str, span: Span | None = None, hint: str | None = None):
+    def __init__(self, message: str, span: Span | None = None, hint: str | None = None, where: str | None = None):
         super().__init__(message)
         self.message = message
         self.span = span
         self.hint = hint
+        self.where = where
+
+    @classmethod
+    def in_file(cls, where, message: str, hint: str | None = None) -> "TgcError":
+        """An error about a whole file or an entity in it (a scene), where no line applies."""
+        return cls(message, hint=hint, where=str(where) if where else None)
 
     def __str__(self) -> str:
         return self.render()
 
     def render(self) -> str:
-        where = f"{self.span}: " if self.span else ""
+        where = f"{self.span}: " if self.span else f"{self.where}: " if self.where else ""
         out = [f"{where}error: {self.message}"]
         if self.span:
             text = self.span.source.line(self.span.line)

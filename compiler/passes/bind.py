@@ -239,7 +239,8 @@ def _objects(binding: ir.SceneBinding, scene: SceneGraph, kb: Knowledge) -> list
             names = scene.of_kind(rule.kind)
         elif rule.vocabulary is not None:
             classes = scene.vocabulary(rule.vocabulary) or (
-                kb.item_classes if rule.vocabulary == "items" else kb.receptacle_classes)
+                kb.item_classes if rule.vocabulary == "items" else kb.receptacle_classes
+            )
             names = sorted({class_object(c) for c in classes})
         else:
             names = list(rule.names)

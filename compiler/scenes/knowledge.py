@@ -44,10 +44,10 @@ def read_knowledge(path: Path) -> Knowledge:
     vocabulary = frozenset(value["vocabulary"])
     for name in (*value["receptacles"], *item_size):
         if name not in vocabulary:
-            raise TgcError(f"{path}: class '{name}' is not in the vocabulary")
+            raise TgcError.in_file(path, f"class '{name}' is not in the vocabulary")
     for size in value["items"]:
         if size not in value["item_slots"]:
-            raise TgcError(f"{path}: size class '{size}' has no entry in item_slots")
+            raise TgcError.in_file(path, f"size class '{size}' has no entry in item_slots")
     return Knowledge(
         vocabulary,
         tuple(value["receptacles"]),

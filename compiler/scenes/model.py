@@ -74,10 +74,11 @@ class SceneGraph:
 
     def _add(self, name: str, kind: str, parent: str, **attrs) -> str:
         if name in self.graph:
-            raise TgcError(f"{self.source}: {kind} '{name}' appears twice in the scene")
+            raise TgcError.in_file(self.source, f"{kind} '{name}' appears twice in the scene")
         if parent not in self.graph:
-            raise TgcError(
-                f"{self.source}: {kind} '{name}' has an unknown parent '{parent}'",
+            raise TgcError.in_file(
+                self.source,
+                f"{kind} '{name}' has an unknown parent '{parent}'",
                 hint="every entity must name a parent that the scene defines",
             )
         self.graph.add_node(name, kind=kind, **attrs)
@@ -192,7 +193,7 @@ class SceneGraph:
         where = self.source or self.name
         buildings = self.of_kind("building")
         if len(buildings) != 1:
-            raise TgcError(f"{where}: a scene has one building, this one has {len(buildings)}")
+            raise TgcError.in_file(where, f"a scene has one building, this one has {len(buildings)}")
         for node, kind in self.graph.nodes(data="kind"):
             if kind == "building":
                 continue
@@ -213,27 +214,28 @@ class SceneGraph:
         unreachable = set(self.graph) - nx.descendants(hierarchy, self.name) - {self.name}
         if unreachable:
             first = min(unreachable, key=natural_key)
-            raise TgcError(
-                f"{where}: {self.graph.nodes[first]['kind']} '{first}' is not reachable from the "
-                f"building ({len(unreachable)} entities are not)"
+            raise TgcError.in_file(
+                where,
+                f"{self.graph.nodes[first]['kind']} '{first}' is not reachable from the "
+                f"building ({len(unreachable)} entities are not)",
             )
         for room in self.of_kind("room"):
             door = self.graph.nodes[room].get("door")
             if door is None or self.parent(door) != room:
-                raise TgcError(f"{where}: room '{room}' has no door place", hint="every room needs a door place")
+                raise TgcError.in_file(where, f"room '{room}' has no door place", hint="every room needs a door place")
         for place in self.of_kind("place"):
             center = self.graph.nodes[place].get("center")
             if center is None or self.parent(center) != place:
-                raise TgcError(f"{where}: place '{place}' has no centre location among its locations")
+                raise TgcError.in_file(where, f"place '{place}' has no centre location among its locations")
         for receptacle, item in self.edges("supports"):
             if self.graph.nodes[receptacle]["kind"] != "receptacle" or self.graph.nodes[item]["kind"] != "item":
-                raise TgcError(f"{where}: '{receptacle}' supports '{item}', but only receptacles hold items")
+                raise TgcError.in_file(where, f"'{receptacle}' supports '{item}', but only receptacles hold items")
         rooms = self.room_graph()
         if rooms.number_of_nodes() > 1 and not nx.is_connected(rooms):
             parts = sorted((sorted(c, key=natural_key) for c in nx.connected_components(rooms)), key=len)
-            raise TgcError(
-                f"{where}: the rooms are not connected: {', '.join(parts[0][:5])} "
-                f"cannot be reached from {parts[-1][0]}",
+            raise TgcError.in_file(
+                where,
+                f"the rooms are not connected: {', '.join(parts[0][:5])} cannot be reached from {parts[-1][0]}",
                 hint="add the missing doors, or load the scene without connectivity to derive it",
             )
         return self

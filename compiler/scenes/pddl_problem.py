@@ -59,8 +59,11 @@ def scene_from_problem(source: Source) -> ProblemScene:
     for o in problem.objects:
         of_type[o.type].append(o.name)
     if not of_type["room"]:
-        raise TgcError(f"{source.name}: the problem has no objects of type room",
-                       hint="a Taskography problem names its rooms, places and locations as objects")
+        raise TgcError.in_file(
+            source.name,
+            f"the problem has no objects of type room",
+            hint="a Taskography problem names its rooms, places and locations as objects",
+        )
 
     name = _scene_name(problem.name)
     scene = SceneGraph(name, source.name)
@@ -75,23 +78,25 @@ def scene_from_problem(source: Source) -> ProblemScene:
         scene.add_floor(label)
     for index, room in enumerate(of_type["room"]):
         m = ROOM.match(room)
-        scene.add_room(room, f"floor{room_floor.get(room, 'a')}", int(m.group(1)) if m else index,
-                       m.group(2) if m else room)
+        scene.add_room(
+            room, f"floor{room_floor.get(room, 'a')}", int(m.group(1)) if m else index, m.group(2) if m else room
+        )
     for place in of_type["place"]:
         if place not in place_room:
-            raise TgcError(f"{source.name}: place '{place}' lies in no room (no placeinroom fact)")
+            raise TgcError.in_file(source.name, f"place '{place}' lies in no room (no placeinroom fact)")
         m = PLACE_ROLE.match(place)
         scene.add_place(place, place_room[place], m.group(1) if m else "place")
     for location in of_type["location"]:
         if location not in location_place:
-            raise TgcError(f"{source.name}: location '{location}' lies in no place (no locationinplace fact)")
+            raise TgcError.in_file(source.name, f"location '{location}' lies in no place (no locationinplace fact)")
         scene.add_location(location, location_place[location], _cell(location)[0])
     openable = {r for (r,) in facts["receptacleopeningtype"]}
     receptacle_at = {r: loc for r, loc in facts["receptacleatlocation"]}
     for receptacle in of_type["receptacle"]:
         m = RECEPTACLE.match(receptacle)
-        scene.add_receptacle(receptacle, receptacle_at.get(receptacle, ""), m.group(1) if m else receptacle,
-                             receptacle in openable)
+        scene.add_receptacle(
+            receptacle, receptacle_at.get(receptacle, ""), m.group(1) if m else receptacle, receptacle in openable
+        )
     item_at = {i: loc for i, loc in facts["itematlocation"]}
     sizes = {i: SIZES[p] for p in SIZES for (i,) in facts[p]}
     for item in of_type["item"]:

@@ -1,0 +1,191 @@
+"""From a raw scene (rooms with centroids, objects with classes and positions) to a SceneGraph,
+with Taskography's derivations (paper, appendix A.1):
+
+- support: an item lies in the nearest receptacle of its room within `support_radius`;
+- places: a door place per room, a place per unsupported item, a place per receptacle;
+- locations: cells of a 2D grid of side `voxel`; a supported item gets a location in its
+  receptacle's place;
+- connectivity, when the source has none: a minimum spanning tree over the room centroids of
+  each floor, and one link between each pair of consecutive floors (their closest rooms).
+
+Gibson .npz files, Spark-DSG graphs, tgc's raw scene files and the generator all come here.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import networkx as nx
+
+from tgc.errors import TgcError, did_you_mean
+from tgc.scenes.knowledge import Knowledge, knowledge
+from tgc.scenes.model import SceneGraph, cell_name, pddl_name
+
+Point = tuple[float, float, float]
+
+
+@dataclass
+class RawRoom:
+    id: int
+    category: str
+    floor: str
+    centroid: Point
+
+
+@dataclass
+class RawObject:
+    id: int
+    cls: str
+    position: Point
+    room: int
+
+
+@dataclass
+class RawScene:
+    name: str
+    rooms: list[RawRoom]
+    objects: list[RawObject]
+    connections: list[tuple[int, int]] | None = None  # None: derive them
+    source: str = ""
+    voxel: float | None = None
+    support_radius: float | None = None
+
+
+def _distance(a: Point, b: Point) -> float:
+    return math.dist(a, b)
+
+
+def _cell(p: Point, voxel: float) -> tuple[int, int]:
+    return round(p[0] / voxel), round(p[1] / voxel)
+
+
+def derive_connections(rooms: list[RawRoom]) -> list[tuple[int, int]]:
+    """A minimum spanning tree over each floor's room centroids, plus the closest pair of rooms
+    between consecutive floors."""
+    links: list[tuple[int, int]] = []
+    floors = sorted({r.floor for r in rooms})
+    by_floor = {f: [r for r in rooms if r.floor == f] for f in floors}
+    for f in floors:
+        graph = nx.Graph()
+        graph.add_nodes_from(r.id for r in by_floor[f])
+        for a, b in itertools.combinations(by_floor[f], 2):
+            graph.add_edge(a.id, b.id, weight=_distance(a.centroid, b.centroid))
+        links += sorted(tuple(sorted(e)) for e in nx.minimum_spanning_edges(graph, data=False))
+    for lower, upper in zip(floors, floors[1:]):
+        a, b = min(
+            itertools.product(by_floor[lower], by_floor[upper]),
+            key=lambda pair: (math.dist(pair[0].centroid[:2], pair[1].centroid[:2]), pair[0].id, pair[1].id),
+        )
+        links.append((a.id, b.id))
+    return links
+
+
+def build_scene(raw: RawScene, kb: Knowledge | None = None) -> SceneGraph:
+    """The checked SceneGraph of a raw scene; errors name the file and the entity."""
+    kb = kb or knowledge()
+    voxel = raw.voxel or kb.voxel
+    radius = raw.support_radius if raw.support_radius is not None else kb.support_radius
+    where = raw.source or raw.name
+    rooms = {}
+    for r in sorted(raw.rooms, key=lambda r: r.id):
+        if r.id in rooms:
+            raise TgcError.in_file(where, f"room id {r.id} appears twice")
+        rooms[r.id] = r
+    if not rooms:
+        raise TgcError.in_file(where, f"the scene has no rooms")
+    receptacles, items = [], []
+    seen_objects = set()
+    for o in sorted(raw.objects, key=lambda o: o.id):
+        if o.id in seen_objects:
+            raise TgcError.in_file(where, f"object id {o.id} appears twice")
+        seen_objects.add(o.id)
+        label = pddl_name(o.cls)
+        if label not in kb.vocabulary:
+            raise TgcError.in_file(
+                where,
+                f"object {o.id} has the unknown class '{o.cls}'",
+                hint=did_you_mean(label, kb.vocabulary) or "classes are listed in specs/knowledge.yaml",
+            )
+        if o.room not in rooms:
+            raise TgcError.in_file(
+                where,
+                f"object {o.id} ({o.cls}) names room {o.room}, which the scene does not have",
+                hint=f"rooms: {', '.join(map(str, sorted(rooms)))}",
+            )
+        kind = kb.classify(label)
+        if kind == "receptacle":
+            receptacles.append((o, label))
+        elif kind == "item":
+            items.append((o, label))
+
+    scene = SceneGraph(pddl_name(raw.name), where)
+    for floor in sorted({r.floor for r in rooms.values()}):
+        scene.add_floor(pddl_name(floor))
+    room_name = {}
+    for r in rooms.values():
+        room_name[r.id] = scene.add_room(
+            f"room{r.id}_{pddl_name(r.category)}", f"floor{pddl_name(r.floor)}", r.id, pddl_name(r.category), r.centroid
+        )
+
+    supporter: dict[int, RawObject] = {}
+    for item, _ in items:
+        near = [
+            (math.dist(item.position, rec.position), rec.id, rec)
+            for rec, _ in receptacles
+            if rec.room == item.room and math.dist(item.position, rec.position) <= radius
+        ]
+        if near:
+            supporter[item.id] = min(near, key=lambda t: (t[0], t[1]))[2]
+
+    counter = itertools.count()
+    locations: dict[tuple[str, tuple[int, int]], str] = {}
+
+    def location(place: str, number: int, room: RawRoom, point: Point) -> str:
+        cell = _cell(point, voxel)
+        key = (place, cell)
+        if key not in locations:
+            name = (
+                f"location_x{cell_name(cell[0])}_y{cell_name(cell[1])}_place{number}_room{room.id}_floor"
+                f"{pddl_name(room.floor)}"
+            )
+            locations[key] = scene.add_location(name, place, cell)
+        return locations[key]
+
+    for r in rooms.values():
+        n = next(counter)
+        door = scene.add_place(f"place{n}_door_{room_name[r.id]}", room_name[r.id], "door")
+        scene.set_door(room_name[r.id], door)
+        scene.set_center(door, location(door, n, r, r.centroid))
+    item_places = {}
+    for item, label in items:
+        if item.id not in supporter:
+            n = next(counter)
+            place = scene.add_place(f"place{n}_item{item.id}_{label}", room_name[item.room], "item")
+            scene.set_center(place, location(place, n, rooms[item.room], item.position))
+            item_places[item.id] = (place, n)
+    receptacle_places = {}
+    for rec, label in receptacles:
+        n = next(counter)
+        place = scene.add_place(f"place{n}_receptacle{rec.id}_{label}", room_name[rec.room], "receptacle")
+        center = location(place, n, rooms[rec.room], rec.position)
+        scene.set_center(place, center)
+        receptacle_places[rec.id] = (place, n)
+        scene.add_receptacle(f"receptacle{rec.id}_{label}", center, label, label in kb.openable, rec.position)
+    for item, label in items:
+        size = kb.item_size[label]
+        holder = supporter.get(item.id)
+        place, n = receptacle_places[holder.id] if holder else item_places[item.id]
+        at = location(place, n, rooms[item.room], item.position)
+        name = scene.add_item(f"item{item.id}_{label}_{size}item", at, label, size, item.position)
+        if holder:
+            scene.support(f"receptacle{holder.id}_{pddl_name(holder.cls)}", name)
+
+    links = raw.connections if raw.connections is not None else derive_connections(list(rooms.values()))
+    for a, b in links:
+        for end in (a, b):
+            if end not in rooms:
+                raise TgcError.in_file(where, f"a connection names room {end}, which the scene does not have")
+        scene.connect(room_name[a], room_name[b])
+    return scene.check()
