@@ -16,12 +16,16 @@ from tgc.errors import TgcError
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 
-def _params(pairs: list[str]) -> dict[str, str]:
+def _params(pairs: list[str], option: str = "--param") -> dict[str, str]:
     out = {}
     for pair in pairs:
         name, sep, value = pair.partition("=")
         if not sep or not name:
-            raise TgcError(f"--param takes NAME=VALUE, not '{pair}'", hint="e.g. --param max_item_slots=4")
+            raise TgcError(
+                f"{option} takes NAME=VALUE, not '{pair}'",
+                hint=f"e.g. {option} "
+                + ("max_item_slots=4" if option == "--param" else "start=place0_door_room1_kitchen"),
+            )
         out[name.strip()] = value
     return out
 
@@ -44,11 +48,35 @@ def write_files(out_dir: Path, files: dict[str, str]) -> None:
                 os.unlink(tmp)
 
 
+def _scene_problem(args: argparse.Namespace, params: dict[str, str]):
+    """The domain and the problem bound from --scene (its own start, bag slots and goal where
+    the scene is a PDDL problem, overridden by --input, --param and --goal)."""
+    from tgc.loading import load_domain, parse_goal
+    from tgc.passes.bind import Task, bind
+    from tgc.scenes.load import load_scene
+
+    loaded = load_scene(args.scene)
+    domain = load_domain(args.domain, {**loaded.params, **params})
+    inputs = {"start": loaded.start} if loaded.start and domain.scene and domain.scene.inputs else {}
+    inputs.update(_params(args.input, "--input"))
+    goal = parse_goal(args.goal, domain) if args.goal else loaded.goal
+    name = loaded.problem.name if loaded.problem else None
+    return domain, bind(domain, loaded.scene, Task(inputs, goal, name))
+
+
 def cmd_compile(args: argparse.Namespace) -> int:
     from tgc.loading import load_domain, load_problem
 
-    domain = load_domain(args.domain, _params(args.param))
-    problem = load_problem(args.problem, domain) if args.problem else None
+    params = _params(args.param)
+    if args.scene and args.problem:
+        raise TgcError("give --problem or --scene, not both")
+    if args.scene:
+        domain, problem = _scene_problem(args, params)
+    else:
+        if args.goal or args.input:
+            raise TgcError("--goal and --input apply to a problem made from --scene")
+        domain = load_domain(args.domain, params)
+        problem = load_problem(args.problem, domain) if args.problem else None
     if args.to == "pddl":
         from tgc.backends.pddl import render_domain, render_problem
 
@@ -96,6 +124,24 @@ def build_parser() -> argparse.ArgumentParser:
     )
     compile_.add_argument("--problem", metavar="PROBLEM.pddl", help="a PDDL problem of the domain")
     compile_.add_argument(
+        "--scene",
+        metavar="FILE",
+        help="make the problem from a scene graph (" + SCENE_KINDS + "), bound as the domain spec's scene section says",
+    )
+    compile_.add_argument(
+        "--goal",
+        metavar="FORMULA",
+        help='the goal of the problem made from --scene, e.g. "inreceptacle(item3_cup_smallitem, '
+        "receptacle7_sink)\" (default: the scene file's own goal, or none)",
+    )
+    compile_.add_argument(
+        "--input",
+        metavar="NAME=VALUE",
+        action="append",
+        default=[],
+        help="a scene input of the spec (repeatable), e.g. start=place0_door_room1_kitchen",
+    )
+    compile_.add_argument(
         "--param",
         metavar="NAME=VALUE",
         action="append",
@@ -113,7 +159,94 @@ def build_parser() -> argparse.ArgumentParser:
         "--out", metavar="DIR", help="output folder (required for --to pddl; --to up writes DIR/up-summary.json)"
     )
     compile_.set_defaults(run=cmd_compile)
+    _scene_commands(commands)
     return parser
+
+
+SCENE_KINDS = "a Gibson .npz, a Spark-DSG JSON, a Taskography PDDL problem or a tgc scene YAML/JSON"
+
+
+def cmd_scene_info(args: argparse.Namespace) -> int:
+    from tgc.scenes.load import detect, load_scene
+
+    loaded = load_scene(args.file)
+    scene = loaded.scene
+    rooms = scene.room_graph()
+    print(f"scene '{scene.name}' from {args.file} ({detect(Path(args.file))})")
+    for kind, count in scene.counts().items():
+        print(f"  {kind + 's':12s} {count}")
+    for floor in scene.children(scene.name):
+        print(f"  floor {scene.attrs(floor)['label']}: {len(scene.children(floor))} rooms")
+    print(f"  doors        {rooms.number_of_edges()} (rooms connected: {'yes' if rooms.number_of_edges() else 'n/a'})")
+    if loaded.start:
+        print(
+            f"  task: agent starts at {loaded.start}"
+            + (f", {loaded.params['bag_slots']} bag slots" if "bag_slots" in loaded.params else "")
+        )
+    return EXIT_OK
+
+
+def cmd_scene_convert(args: argparse.Namespace) -> int:
+    from tgc.scenes.load import load_scene
+    from tgc.scenes.scenefile import dump_scene
+
+    text = dump_scene(load_scene(args.file).scene, args.to)
+    out = Path(args.out)
+    write_files(out.parent, {out.name: text})
+    print(out)
+    return EXIT_OK
+
+
+def cmd_scene_draw(args: argparse.Namespace) -> int:
+    from tgc.scenes.draw import draw_scene
+    from tgc.scenes.load import load_scene
+
+    draw_scene(load_scene(args.file).scene, Path(args.out))
+    print(args.out)
+    return EXIT_OK
+
+
+def cmd_scene_generate(args: argparse.Namespace) -> int:
+    from tgc.scenes.generator import generate
+    from tgc.scenes.scenefile import dump_scene
+
+    out = Path(args.out)
+    fmt = "json" if out.suffix.lower() == ".json" else "yaml"
+    write_files(out.parent, {out.name: dump_scene(generate(args.preset, args.seed), fmt)})
+    print(out)
+    return EXIT_OK
+
+
+def _scene_commands(commands) -> None:
+    scene = commands.add_parser(
+        "scene",
+        help="inspect, convert, draw and generate 3D scene graphs",
+        description=f"Scene graph files: {SCENE_KINDS}, detected by content.",
+    )
+    sub = scene.add_subparsers(dest="scene_command", metavar="SUBCOMMAND")
+    sub.required = True
+    info = sub.add_parser("info", help="counts per level, floors and connectivity of a scene")
+    info.add_argument("file", metavar="FILE", help=f"a scene: {SCENE_KINDS}")
+    info.set_defaults(run=cmd_scene_info)
+    convert = sub.add_parser("convert", help="write a scene as a tgc scene file (full form, lossless)")
+    convert.add_argument("file", metavar="FILE", help=f"a scene: {SCENE_KINDS}")
+    convert.add_argument("--to", choices=["yaml", "json"], default="yaml", help="output format (default: yaml)")
+    convert.add_argument("--out", metavar="OUT", required=True, help="the file to write")
+    convert.set_defaults(run=cmd_scene_convert)
+    draw = sub.add_parser("draw", help="draw a scene's floors, rooms, doors, places, receptacles and items (PNG)")
+    draw.add_argument("file", metavar="FILE", help=f"a scene: {SCENE_KINDS}")
+    draw.add_argument("--out", metavar="PNG", required=True, help="the picture to write")
+    draw.set_defaults(run=cmd_scene_draw)
+    generate = sub.add_parser("generate", help="generate a Gibson-like building from a seed")
+    generate.add_argument(
+        "--preset",
+        choices=["tiny", "medium"],
+        default="tiny",
+        help="statistics of the official tiny or medium scenes (default: tiny)",
+    )
+    generate.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    generate.add_argument("--out", metavar="FILE", required=True, help="the scene file to write (.yaml or .json)")
+    generate.set_defaults(run=cmd_scene_generate)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -51,3 +51,13 @@ def load_domain(ref: str, params: dict[str, str] | None = None) -> Domain:
 def load_problem(path: str | Path, domain: Domain) -> Problem:
     problem = parse_problem(read_source(path), domain)
     return dataclasses.replace(problem, domain_name=domain.name)
+
+
+def parse_goal(text: str, domain: Domain):
+    """A goal written in tgc's expression language (--goal): names are the problem's objects."""
+    from tgc.dsl.expressions import Builder, TextSpan, parse
+    from tgc.errors import Source
+
+    source = Source("--goal", text)
+    where = TextSpan(source)
+    return Builder(where, {}).formula(parse(text, "formula", where))

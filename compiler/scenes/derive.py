@@ -94,7 +94,7 @@ def build_scene(raw: RawScene, kb: Knowledge | None = None) -> SceneGraph:
             raise TgcError.in_file(where, f"room id {r.id} appears twice")
         rooms[r.id] = r
     if not rooms:
-        raise TgcError.in_file(where, f"the scene has no rooms")
+        raise TgcError.in_file(where, "the scene has no rooms")
     receptacles, items = [], []
     seen_objects = set()
     for o in sorted(raw.objects, key=lambda o: o.id):

@@ -26,9 +26,11 @@ SIZES = {"smallitem": "small", "mediumitem": "medium", "largeitem": "large"}
 
 
 @dataclass
-class ProblemScene:
+class LoadedScene:
+    """A scene, and what its source says of the task (only PDDL problems say anything)."""
+
     scene: SceneGraph
-    problem: ir.Problem  # the file as read (unchecked)
+    problem: ir.Problem | None = None  # the file as read (unchecked)
     start: str | None = None  # the agent's start place
     goal: ir.Formula = ir.TRUE
     params: dict[str, str] = field(default_factory=dict)  # spec parameters the task implies (bag_slots)
@@ -48,7 +50,7 @@ def _cell(location: str) -> tuple[tuple[int, int], str]:
     return (x, y), m.group(5)
 
 
-def scene_from_problem(source: Source) -> ProblemScene:
+def scene_from_problem(source: Source) -> LoadedScene:
     problem = read_pddl(source)
     if not isinstance(problem, ir.Problem):
         raise TgcError(f"{source.name} is a PDDL domain, not a problem", hint="give a Taskography problem file")
@@ -61,7 +63,7 @@ def scene_from_problem(source: Source) -> ProblemScene:
     if not of_type["room"]:
         raise TgcError.in_file(
             source.name,
-            f"the problem has no objects of type room",
+            "the problem has no objects of type room",
             hint="a Taskography problem names its rooms, places and locations as objects",
         )
 
@@ -116,4 +118,4 @@ def scene_from_problem(source: Source) -> ProblemScene:
     scene.check()
     start = next((p for _, p in facts["inplace"]), None)
     params = {"bag_slots": str(len(of_type["bagslot"]))} if of_type["bagslot"] else {}
-    return ProblemScene(scene, problem, start, problem.goal, params)
+    return LoadedScene(scene, problem, start, problem.goal, params)
