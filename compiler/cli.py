@@ -13,7 +13,7 @@ from pathlib import Path
 from tgc import __version__
 from tgc.errors import TgcError
 
-EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
 
 def _params(pairs: list[str], option: str = "--param") -> dict[str, str]:
@@ -55,7 +55,7 @@ def _scene_problem(args: argparse.Namespace, params: dict[str, str]):
     from tgc.passes.bind import Task, bind
     from tgc.scenes.load import load_scene
 
-    loaded = load_scene(args.scene)
+    loaded = load_scene(args.scene, args.voxel)
     domain = load_domain(args.domain, {**loaded.params, **params})
     inputs = {"start": loaded.start} if loaded.start and domain.scene and domain.scene.inputs else {}
     inputs.update(_params(args.input, "--input"))
@@ -141,6 +141,8 @@ def build_parser() -> argparse.ArgumentParser:
         default=[],
         help="a scene input of the spec (repeatable), e.g. start=place0_door_room1_kitchen",
     )
+    compile_.add_argument("--voxel", type=float, metavar="M", help=VOXEL_HELP)
+
     compile_.add_argument(
         "--param",
         metavar="NAME=VALUE",
@@ -163,13 +165,14 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+VOXEL_HELP = "grid cell side in metres for the locations of a raw scene (default: specs/knowledge.yaml, 0.1)"
 SCENE_KINDS = "a Gibson .npz, a Spark-DSG JSON, a Taskography PDDL problem or a tgc scene YAML/JSON"
 
 
 def cmd_scene_info(args: argparse.Namespace) -> int:
     from tgc.scenes.load import detect, load_scene
 
-    loaded = load_scene(args.file)
+    loaded = load_scene(args.file, args.voxel)
     scene = loaded.scene
     rooms = scene.room_graph()
     print(f"scene '{scene.name}' from {args.file} ({detect(Path(args.file))})")
@@ -190,7 +193,7 @@ def cmd_scene_convert(args: argparse.Namespace) -> int:
     from tgc.scenes.load import load_scene
     from tgc.scenes.scenefile import dump_scene
 
-    text = dump_scene(load_scene(args.file).scene, args.to)
+    text = dump_scene(load_scene(args.file, args.voxel).scene, args.to)
     out = Path(args.out)
     write_files(out.parent, {out.name: text})
     print(out)
@@ -201,7 +204,7 @@ def cmd_scene_draw(args: argparse.Namespace) -> int:
     from tgc.scenes.draw import draw_scene
     from tgc.scenes.load import load_scene
 
-    draw_scene(load_scene(args.file).scene, Path(args.out))
+    draw_scene(load_scene(args.file, args.voxel).scene, Path(args.out))
     print(args.out)
     return EXIT_OK
 
@@ -227,14 +230,17 @@ def _scene_commands(commands) -> None:
     sub.required = True
     info = sub.add_parser("info", help="counts per level, floors and connectivity of a scene")
     info.add_argument("file", metavar="FILE", help=f"a scene: {SCENE_KINDS}")
+    info.add_argument("--voxel", type=float, metavar="M", help=VOXEL_HELP)
     info.set_defaults(run=cmd_scene_info)
     convert = sub.add_parser("convert", help="write a scene as a tgc scene file (full form, lossless)")
     convert.add_argument("file", metavar="FILE", help=f"a scene: {SCENE_KINDS}")
+    convert.add_argument("--voxel", type=float, metavar="M", help=VOXEL_HELP)
     convert.add_argument("--to", choices=["yaml", "json"], default="yaml", help="output format (default: yaml)")
     convert.add_argument("--out", metavar="OUT", required=True, help="the file to write")
     convert.set_defaults(run=cmd_scene_convert)
     draw = sub.add_parser("draw", help="draw a scene's floors, rooms, doors, places, receptacles and items (PNG)")
     draw.add_argument("file", metavar="FILE", help=f"a scene: {SCENE_KINDS}")
+    draw.add_argument("--voxel", type=float, metavar="M", help=VOXEL_HELP)
     draw.add_argument("--out", metavar="PNG", required=True, help="the picture to write")
     draw.set_defaults(run=cmd_scene_draw)
     generate = sub.add_parser("generate", help="generate a Gibson-like building from a seed")
@@ -259,3 +265,12 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:  # a bug in tgc, not in the input: say so in one line
+        if os.environ.get("TGC_DEBUG"):
+            raise
+        print(
+            f"tgc: internal error: {type(exc).__name__}: {exc}\n"
+            "hint: this is a bug in tgc; rerun with TGC_DEBUG=1 for the traceback and report it",
+            file=sys.stderr,
+        )
+        return EXIT_INTERNAL

@@ -15,7 +15,6 @@ from tgc.errors import Source, TgcError, read_source
 from tgc.loading import load_domain, parse_goal
 from tgc.passes.bind import Task, bind
 from tgc.scenes.generator import PRESETS, generate
-from tgc.scenes.gibson import load_gibson
 from tgc.scenes.load import load_scene
 from tgc.scenes.scenefile import dump_scene, load_scene_file
 from tgc.validate import parse_plan, validate_plan
@@ -87,7 +86,7 @@ def gibson_file(tmp_path) -> Path:
 
 
 def test_gibson_npz(gibson_file):
-    scene = load_gibson(gibson_file)
+    scene = load_scene(gibson_file).scene
     assert scene.name == "tinyville"
     # places: three doors, the lone book, three receptacles; locations: their centres and the apple's
     assert scene.counts() == {"floor": 2, "room": 3, "place": 7, "location": 8, "receptacle": 3, "item": 2}
@@ -107,6 +106,8 @@ def test_gibson_npz(gibson_file):
         ]
     )
     assert "location_xpos15_ypos12_place4_room1_floora" in scene.of_kind("location")  # the apple's cell, 0.1 m grid
+    coarse = load_scene(gibson_file, voxel=0.5).scene
+    assert "location_xpos3_ypos2_place4_room1_floora" in coarse.of_kind("location")
 
 
 def test_hostile_pickle_is_refused_and_not_run(tmp_path):

@@ -14,8 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from tgc.errors import TgcError
-from tgc.scenes.derive import RawObject, RawRoom, RawScene, build_scene
-from tgc.scenes.model import SceneGraph
+from tgc.scenes.derive import RawObject, RawRoom, RawScene
 
 _ALLOWED = {
     ("builtins", name)
@@ -112,7 +111,7 @@ def _floor(value) -> str:
     return str(value).strip().lower() or "a"
 
 
-def load_gibson(path: Path) -> SceneGraph:
+def read_gibson(path: Path) -> RawScene:
     data = safe_load_npz(path)
     if not isinstance(data, dict):
         raise TgcError.in_file(path, f"'output' holds a {type(data).__name__}, expected the scene graph dict")
@@ -143,4 +142,4 @@ def load_gibson(path: Path) -> SceneGraph:
                 int(parent),
             )
         )
-    return build_scene(RawScene(name, rooms, objects, None, str(path)))
+    return RawScene(name, rooms, objects, None, str(path))

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tgc.errors import Source, TgcError, read_source
+from tgc.errors import TgcError, read_source
+from tgc.scenes.derive import build_scene
+from tgc.scenes.model import SceneGraph
 from tgc.scenes.pddl_problem import LoadedScene, scene_from_problem
 
 KINDS = "a Gibson 3DSG .npz, a Spark-DSG JSON, a Taskography PDDL problem or a tgc scene file (YAML/JSON)"
@@ -37,20 +39,32 @@ def detect(path: Path) -> str:
     raise TgcError.in_file(path, "cannot tell what kind of scene file this is", hint=f"tgc reads {KINDS}")
 
 
-def load_scene(path: str | Path) -> LoadedScene:
+def load_scene(path: str | Path, voxel: float | None = None) -> LoadedScene:
+    """The scene in `path`; `voxel` (metres) overrides the grid of a raw scene's derivation."""
     path = Path(path)
     kind = detect(path)
-    if kind == "gibson":
-        from tgc.scenes.gibson import load_gibson
-
-        return LoadedScene(load_gibson(path))
-    source: Source = read_source(path)
     if kind == "pddl":
-        return scene_from_problem(source)
-    if kind == "spark":
-        from tgc.scenes.spark import load_spark
+        if voxel is not None:
+            raise TgcError.in_file(path, "--voxel applies to raw scenes; a PDDL problem's locations are fixed")
+        return scene_from_problem(read_source(path))
+    if kind == "gibson":
+        from tgc.scenes.gibson import read_gibson
 
-        return LoadedScene(load_spark(source))
-    from tgc.scenes.scenefile import load_scene_file
+        read = read_gibson(path)
+    elif kind == "spark":
+        from tgc.scenes.spark import read_spark
 
-    return LoadedScene(load_scene_file(source))
+        read = read_spark(read_source(path))
+    else:
+        from tgc.scenes.scenefile import read_scene_file
+
+        read = read_scene_file(read_source(path))
+    if isinstance(read, SceneGraph):
+        if voxel is not None:
+            raise TgcError.in_file(path, "--voxel applies to raw scenes; this full-form file's locations are fixed")
+        return LoadedScene(read)
+    if voxel is not None:
+        if voxel <= 0:
+            raise TgcError(f"--voxel must be positive, not {voxel}")
+        read.voxel = voxel
+    return LoadedScene(build_scene(read))

@@ -65,25 +65,27 @@ def _validate(source: Source, root: Located, data: Any) -> None:
         )
 
 
-def load_scene_file(source: Source) -> SceneGraph:
+def read_scene_file(source: Source) -> SceneGraph | RawScene:
+    """A full-form file as a SceneGraph, a raw one as the RawScene to derive it from."""
     root = Located(source, compose(source))
     data = root.value()
     _validate(source, root, data)
     if "floors" in data:
         return _full(data, source.name)
-    return build_scene(
-        RawScene(
-            name=data["name"],
-            rooms=[
-                RawRoom(r["id"], r["category"], str(r.get("floor", "a")), tuple(r["centroid"])) for r in data["rooms"]
-            ],
-            objects=[RawObject(o["id"], o["class"], tuple(o["position"]), o["room"]) for o in data.get("objects", [])],
-            connections=[tuple(c) for c in data["connections"]] if "connections" in data else None,
-            source=source.name,
-            voxel=data.get("voxel"),
-            support_radius=data.get("support_radius"),
-        )
+    return RawScene(
+        name=data["name"],
+        rooms=[RawRoom(r["id"], r["category"], str(r.get("floor", "a")), tuple(r["centroid"])) for r in data["rooms"]],
+        objects=[RawObject(o["id"], o["class"], tuple(o["position"]), o["room"]) for o in data.get("objects", [])],
+        connections=[tuple(c) for c in data["connections"]] if "connections" in data else None,
+        source=source.name,
+        voxel=data.get("voxel"),
+        support_radius=data.get("support_radius"),
     )
+
+
+def load_scene_file(source: Source) -> SceneGraph:
+    read = read_scene_file(source)
+    return read if isinstance(read, SceneGraph) else build_scene(read)
 
 
 def _full(data: dict, where: str) -> SceneGraph:

@@ -13,8 +13,8 @@ import re
 from collections import defaultdict
 
 from tgc.errors import Source, TgcError
-from tgc.scenes.derive import RawObject, RawRoom, RawScene, build_scene
-from tgc.scenes.model import SceneGraph, pddl_name
+from tgc.scenes.derive import RawObject, RawRoom, RawScene
+from tgc.scenes.model import pddl_name
 
 OBJECTS, PLACES, ROOMS, BUILDINGS = 2, 3, 4, 5
 INDEX_BITS = (1 << 56) - 1  # a node id is a symbol: its character in the top byte, its index below
@@ -33,7 +33,7 @@ def _label(name: str) -> str:
     return re.sub(r"(_\d+)+$", "", pddl_name(name or ""))
 
 
-def load_spark(source: Source) -> SceneGraph:
+def read_spark(source: Source) -> RawScene:
     try:
         data = json.loads(source.text)
     except json.JSONDecodeError as exc:
@@ -101,4 +101,4 @@ def load_spark(source: Source) -> SceneGraph:
         {tuple(sorted((a & INDEX_BITS, b & INDEX_BITS))) for a in room_ids for b in neighbours[a] if b in room_ids}
     )
     name = building_name or source.name.rsplit("/", 1)[-1].split(".")[0]
-    return build_scene(RawScene(name, rooms, objects, doors or None, source.name))
+    return RawScene(name, rooms, objects, doors or None, source.name)
