@@ -7,11 +7,11 @@ import argparse
 import json
 import os
 import sys
-import tempfile
 from pathlib import Path
 
 from tgc import __version__
 from tgc.errors import TgcError
+from tgc.files import write_files
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
@@ -28,24 +28,6 @@ def _params(pairs: list[str], option: str = "--param") -> dict[str, str]:
             )
         out[name.strip()] = value
     return out
-
-
-def write_files(out_dir: Path, files: dict[str, str]) -> None:
-    """Write all files or none: each goes to a temporary file first, then is renamed."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    staged = []
-    try:
-        for name, text in files.items():
-            fd, tmp = tempfile.mkstemp(dir=out_dir, prefix=f".{name}.", suffix=".tmp")
-            with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-                f.write(text)
-            staged.append((tmp, out_dir / name))
-        for tmp, final in staged:
-            os.replace(tmp, final)
-    finally:
-        for tmp, _ in staged:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
 
 
 def _scene_problem(args: argparse.Namespace, params: dict[str, str]):
@@ -162,6 +144,30 @@ def build_parser() -> argparse.ArgumentParser:
     )
     compile_.set_defaults(run=cmd_compile)
     _scene_commands(commands)
+    sample = commands.add_parser(
+        "sample",
+        help="sample a benchmark suite's train and test problems from scenes",
+        description="Sample SUITE_OR_SPEC (a suite of `tgc suites`, a built-in sampler or a sampler YAML) on the "
+        "scenes of DIR or on generated ones; writes DIR/domain.pddl, DIR/train/, DIR/test/ and "
+        "DIR/manifest.json. The same inputs give byte-identical files.",
+    )
+    sample.add_argument("suite", metavar="SUITE_OR_SPEC", help="e.g. taskographyv2tiny10, or rearrangement")
+    source = sample.add_mutually_exclusive_group(required=True)
+    source.add_argument("--scenes", metavar="DIR", help=f"a folder of scene files ({SCENE_KINDS})")
+    source.add_argument("--generate", choices=["tiny", "medium"], help="generate the scenes with this preset")
+    sample.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    sample.add_argument("--out", metavar="DIR", required=True, help="output folder")
+    sample.add_argument("--split", choices=["tiny", "medium"], help="the split of a sampler given by name or file")
+    sample.add_argument(
+        "--param",
+        metavar="NAME=VALUE",
+        action="append",
+        default=[],
+        help="override a sampler parameter, e.g. k=3 (repeatable)",
+    )
+    sample.set_defaults(run=cmd_sample)
+    listing = commands.add_parser("suites", help="list the benchmark suites")
+    listing.set_defaults(run=cmd_suites)
     return parser
 
 
@@ -220,6 +226,42 @@ def cmd_scene_generate(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_sample(args: argparse.Namespace) -> int:
+    from tgc.suites import sample
+
+    manifest = sample(
+        args.suite,
+        Path(args.out),
+        args.seed,
+        Path(args.scenes) if args.scenes else None,
+        args.generate,
+        args.split,
+        _params(args.param),
+    )
+    counts = {part: sum(p["split"] == part for p in manifest["problems"]) for part in ("train", "test")}
+    print(
+        f"{args.out}: {manifest['suite']} ({manifest['sampler']} {manifest['params']}), "
+        f"{counts['train']} train and {counts['test']} test problems, seed {args.seed}"
+    )
+    return EXIT_OK
+
+
+def cmd_suites(args: argparse.Namespace) -> int:
+    from tgc.dsl.sampler import load_sampler
+    from tgc.suites import split_plan, suites
+
+    print(f"{'suite':40s} {'sampler':22s} {'params':18s} {'split':7s} train test")
+    for suite in suites().values():
+        sampler = load_sampler(suite.sampler, {k: str(v) for k, v in suite.params.items()})
+        plan = split_plan(suite.split, sampler.split)["lists"]
+        params = " ".join(f"{k}={v}" for k, v in suite.params.items())
+        print(
+            f"{suite.name:40s} {suite.sampler:22s} {params:18s} {suite.split:7s} {plan['train']['problems']:5d} "
+            f"{plan['test']['problems']:4d}"
+        )
+    return EXIT_OK
+
+
 def _scene_commands(commands) -> None:
     scene = commands.add_parser(
         "scene",
@@ -265,6 +307,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader went away (tgc suites | head): not an error
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_OK
     except Exception as exc:  # a bug in tgc, not in the input: say so in one line
         if os.environ.get("TGC_DEBUG"):
             raise

@@ -48,7 +48,7 @@ def read_domain_spec(source: Source, params: dict[str, str]) -> ir.Domain:
     root = Located(source, compose(source))
     top = fields(root, "a domain spec", SPEC_KEYS)
     sections = _merged_sections(root, top, (source.name,))
-    env = _parameters(sections["parameters"], params)
+    env = read_parameters(sections["parameters"], params)
     reader = _SpecReader(env)
     domain = ir.Domain(
         name=reader.name(top["domain"], "the domain name"),
@@ -123,7 +123,7 @@ def _resolve_parent(ref: Located, child: Source) -> Path:
 # ---------------------------------------------------------------- family parameters
 
 
-def _parameters(entries: Entries, overrides: dict[str, str]) -> dict[str, Any]:
+def read_parameters(entries: Entries, overrides: dict[str, str]) -> dict[str, Any]:
     declared: dict[str, dict[str, Any]] = {}
     for key, value in entries:
         name = key.text("a parameter name")

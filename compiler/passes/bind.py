@@ -258,7 +258,8 @@ def bind(domain: ir.Domain, scene: SceneGraph, task: Task = Task(), kb: Knowledg
     for o in objects:
         for t in types.ancestors(o.type):
             domains.setdefault(t, []).append(o.name)
-    query = _Query(scene.relations(), domains, _inputs(binding, scene, task, domains))
+    relations = scene.relations()
+    query = _Query(relations, domains, _inputs(binding, scene, task, domains, relations))
     init: list[ir.Atom] = []
     for rule in binding.facts:
         predicate = domain.predicate(rule.head.predicate)
@@ -280,7 +281,7 @@ def _enumerate_heads(head: ir.Atom) -> list[ir.Formula]:
     return [ir.Equals(a, a) for a in head.args]
 
 
-def _inputs(binding: ir.SceneBinding, scene: SceneGraph, task: Task, domains) -> dict[str, str]:
+def _inputs(binding: ir.SceneBinding, scene: SceneGraph, task: Task, domains, relations) -> dict[str, str]:
     declared = {i.name: i for i in binding.inputs}
     for name in task.inputs:
         if name not in declared:
@@ -288,7 +289,7 @@ def _inputs(binding: ir.SceneBinding, scene: SceneGraph, task: Task, domains) ->
     values: dict[str, str] = {}
     for i in binding.inputs:
         candidates = scene.of_kind(i.kind)
-        query = _Query(scene.relations(), domains, values)
+        query = _Query(relations, domains, values)
         fits = (
             [c for c in candidates if query.holds(i.where, {i.name: c}, {i.name: ""})]
             if i.where != ir.TRUE

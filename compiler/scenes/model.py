@@ -35,6 +35,7 @@ PARENT_KIND = {
 # name → (arity, meaning): what a binding rule's body may ask of a scene
 SCENE_RELATIONS = {
     "parent": (2, "parent(x, y): y is x's parent in the hierarchy"),
+    "within": (2, "within(x, y): y is x's parent, grandparent, ... (x lies within y)"),
     "door": (2, "door(p, r): place p is room r's door"),
     "center": (2, "center(l, p): location l is place p's centre"),
     "connected": (2, "connected(r1, r2): a door leads from room r1 to room r2"),
@@ -165,6 +166,11 @@ class SceneGraph:
                 rel["connected"].add((u, v))
             elif r == "supports":
                 rel["supports"].add((u, v))
+        for child, parent in list(rel["parent"]):
+            node = parent
+            while node is not None:
+                rel["within"].add((child, node))
+                node = self.parent(node)
         for name, data in nodes(data=True):
             kind = data["kind"]
             if kind == "room" and data.get("door"):

@@ -1,0 +1,147 @@
+"""Task sampler specs (specs/samplers/*.yaml): how a scene becomes a task, declared in YAML.
+
+A sampler names the domain its tasks are for, its parameters (k, n, ...), how the agent's
+start is drawn and a goal template: `count` literals `literal(v1, ...)` whose variables are
+chosen among scene entities (or the classes present) that satisfy `where`, each `distinct`
+variable at most once, with an optional `weight`. See the README, "Task samplers".
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from tgc import ir
+from tgc.dsl.expressions import Builder, parse
+from tgc.dsl.spec import read_parameters
+from tgc.dsl.yaml_source import Located, compose, fields
+from tgc.errors import Span, TgcError, did_you_mean, read_source
+from tgc.resources import specs_dir
+
+SAMPLER_KEYS = {
+    "sampler": True,
+    "description": False,
+    "domain": True,
+    "parameters": False,
+    "domain_parameters": False,
+    "start": True,
+    "goal": True,
+    "split": True,
+}
+CHOOSABLE = ("room", "place", "location", "receptacle", "item", "iclass", "rclass")
+
+
+@dataclass(frozen=True)
+class Weight:
+    expression: Any  # a parsed compile-time value (lark tree) over `counts` and the parameters
+    counts: dict[str, tuple[tuple[ir.TypedName, ...], ir.Formula]]  # name → (counted variables, condition)
+    builder: Builder
+
+
+@dataclass(frozen=True)
+class Sampler:
+    name: str
+    domain: str
+    params: dict[str, Any]
+    domain_params: dict[str, str]  # the domain spec's parameters this sampler sets (courier's bag_slots = n)
+    start_input: str
+    start_where: ir.Formula
+    literal: ir.Atom
+    choose: dict[str, str]  # variable → what it ranges over
+    count: int
+    distinct: tuple[str, ...]
+    where: ir.Formula
+    weight: Weight | None
+    split: str  # 'grounded' or 'lifted': which scene lists of a suite's split apply
+    where_text: str = "true"  # as written, for messages
+    span: Span | None = None
+
+
+def builtin_samplers() -> dict[str, Path]:
+    return {p.stem: p for p in sorted((specs_dir() / "samplers").glob("*.yaml"))}
+
+
+def load_sampler(ref: str, overrides: dict[str, str] | None = None) -> Sampler:
+    samplers = builtin_samplers()
+    path = samplers.get(ref, Path(ref))
+    if not path.is_file():
+        raise TgcError(
+            f"'{ref}' is neither a built-in sampler, a suite nor a file",
+            hint=did_you_mean(ref, samplers) or "built-in samplers: " + ", ".join(samplers),
+        )
+    source = read_source(path)
+    root = Located(source, compose(source))
+    top = fields(root, "a sampler spec", SAMPLER_KEYS)
+    params = read_parameters(top["parameters"].mapping("parameters") if "parameters" in top else [], overrides or {})
+
+    def formula(node: Located | None, variables) -> ir.Formula:
+        if node is None:
+            return ir.TRUE
+        builder = Builder(node.locator(), params, frozenset(variables))
+        return builder.formula(parse(node.text("a formula"), "formula", builder.where))
+
+    def value(node: Located) -> Any:
+        builder = Builder(node.locator(), params)
+        raw = node.value()
+        return raw if not isinstance(raw, str) else builder.value(parse(raw, "value", builder.where))
+
+    start = fields(top["start"], "start", {"input": True, "where": False})
+    start_input = start["input"].text("an input name")
+    goal = fields(
+        top["goal"],
+        "goal",
+        {"literal": True, "choose": True, "count": True, "distinct": False, "where": False, "weight": False},
+    )
+    choose = {}
+    for key, kind in goal["choose"].mapping("choose"):
+        name, what = key.text("a variable"), kind.text("a kind")
+        if what not in CHOOSABLE:
+            raise kind.error(f"cannot choose among '{what}'", did_you_mean(what, CHOOSABLE) or ", ".join(CHOOSABLE))
+        choose[name] = what
+    literal = formula(goal["literal"], choose)
+    if not isinstance(literal, ir.Atom) or any(not isinstance(a, ir.Variable) for a in literal.args):
+        raise goal["literal"].error("the goal literal is one atom over the chosen variables, like inreceptacle(i, r)")
+    count = value(goal["count"])
+    if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+        raise goal["count"].error(f"count must be a positive number, not {count!r}")
+    distinct = tuple(d.text("a variable") for d in goal["distinct"].items("distinct")) if "distinct" in goal else ()
+    for d in distinct:
+        if d not in choose:
+            raise goal["distinct"].error(f"'{d}' is not a chosen variable", did_you_mean(d, choose))
+    weight = None
+    if "weight" in goal:
+        w = fields(goal["weight"], "weight", {"expression": True, "counts": False})
+        counts = {}
+        for key, entry in w["counts"].mapping("counts") if "counts" in w else []:
+            spec = fields(entry, f"count '{key.text('a name')}'", {"of": True, "where": True})
+            builder = Builder(spec["of"].locator(), params)
+            counted = builder.parameters(parse(spec["of"].text("variables"), "parameters", builder.where))
+            counts[key.text("a name")] = (counted, formula(spec["where"], {*choose, *(c.name for c in counted)}))
+        builder = Builder(w["expression"].locator(), {**params, **{k: 0 for k in counts}})
+        expression = parse(w["expression"].text("an expression"), "value", builder.where)
+        weight = Weight(expression, counts, builder)
+    domain_params = {
+        k.text("a name"): str(value(v))
+        for k, v in (top["domain_parameters"].mapping("domain_parameters") if "domain_parameters" in top else [])
+    }
+    split = top["split"].text("split")
+    if split not in ("grounded", "lifted"):
+        raise top["split"].error("split is 'grounded' or 'lifted'")
+    return Sampler(
+        top["sampler"].text("a name"),
+        top["domain"].text("a domain"),
+        params,
+        domain_params,
+        start_input,
+        formula(start.get("where"), {start_input}),
+        literal,
+        choose,
+        count,
+        distinct,
+        formula(goal.get("where"), choose),
+        weight,
+        split,
+        goal["where"].text("a formula") if "where" in goal else "true",
+        root.span,
+    )

@@ -1,0 +1,92 @@
+"""Sample a task on a scene: the pass (sampler, scene, seed, index) → Task (start and goal).
+
+Rules of the official generator, declared by the sampler spec: the agent starts at a random
+door place; goal literals are drawn one after another from the candidates that satisfy the
+spec's `where`, each `distinct` variable's value at most once and no literal twice, weighted
+if the spec says so. Draws are sequential from one random stream per (seed, scene, problem),
+so the k=1 goal is a prefix of the k=2 and k=10 goals for the same seed.
+"""
+
+from __future__ import annotations
+
+import random
+
+from tgc import ir
+from tgc.dsl.sampler import Sampler
+from tgc.errors import TgcError
+from tgc.passes.bind import Task, _Query
+from tgc.scenes.model import SceneGraph, class_object, natural_key
+
+CLASS_KINDS = {"iclass": "item", "rclass": "receptacle"}
+
+
+def _domains(scene: SceneGraph) -> dict[str, list[str]]:
+    domains = {kind: scene.of_kind(kind) for kind in ("room", "place", "location", "receptacle", "item")}
+    for class_kind, entity in CLASS_KINDS.items():
+        domains[class_kind] = sorted({class_object(scene.attrs(e)["cls"]) for e in domains[entity]})
+    return domains
+
+
+class TaskSampler:
+    """The candidates of one sampler on one scene, computed once, then any number of tasks."""
+
+    def __init__(self, sampler: Sampler, scene: SceneGraph, start_where: ir.Formula, start_kind: str):
+        self.sampler, self.scene = sampler, scene
+        relations = scene.relations()
+        self.domains = _domains(scene)
+        query = _Query(relations, self.domains, {})
+        names = list(sampler.choose)
+        tests = [ir.Equals(ir.Variable(v), ir.Variable(v)) for v in names]  # every chosen variable takes values
+        found = {tuple(b[v] for v in names) for b in query._conjunction([sampler.where, *tests], {}, sampler.choose)}
+        self.candidates = sorted(found, key=lambda t: [natural_key(x) for x in t])
+        self.weights = [self._weight(query, dict(zip(names, c))) for c in self.candidates] if sampler.weight else None
+        start = sampler.start_input
+        where = ir.combine(ir.And, [start_where, sampler.start_where])
+        self.starts = [p for p in self.domains[start_kind] if query.holds(where, {start: p}, {start: start_kind})]
+
+    def _weight(self, query: _Query, binding: dict[str, str]) -> float:
+        weight = self.sampler.weight
+        env = dict(self.sampler.params)
+        for name, (counted, f) in weight.counts.items():
+            types = {c.name: c.type for c in counted}
+            tests = [ir.Equals(ir.Variable(c.name), ir.Variable(c.name)) for c in counted]
+            solutions = query._conjunction([f, *tests], binding, types)
+            env[name] = len({tuple(s[c.name] for c in counted) for s in solutions})
+        return weight.builder._with(env).value(weight.expression)
+
+    def task(self, seed: int, index: int, count: int | None = None) -> Task:
+        s = self.sampler
+        count = s.count if count is None else count
+        rng = random.Random(f"tgc:{seed}:{self.scene.name}:{index}")
+        if not self.starts:
+            raise TgcError(
+                f"scene '{self.scene.name}': no {s.start_input} satisfies the sampler's start rule",
+                hint=f"sampler {s.name}: see its start rule and the domain's scene input",
+            )
+        start = rng.choice(self.starts)
+        names = list(s.choose)
+        used: dict[str, set[str]] = {v: set() for v in s.distinct}
+        goals: list[tuple[str, ...]] = []
+        for _ in range(count):
+            pool = [
+                (c, w)
+                for c, w in zip(self.candidates, self.weights or [1.0] * len(self.candidates))
+                if w > 0 and c not in goals and all(c[names.index(v)] not in used[v] for v in s.distinct)
+            ]
+            if not pool:
+                raise TgcError(
+                    f"scene '{self.scene.name}' gives only {len(goals)} distinct goal(s) for sampler {s.name}, "
+                    f"which asks for {count}",
+                    hint=f"the candidates are {s.literal.predicate}({', '.join(names)}) where {s.where_text}; "
+                    f"distinct: {', '.join(s.distinct) or 'none'}; {len(self.candidates)} candidate(s) in all. "
+                    "Lower k or use a larger scene",
+                )
+            chosen = rng.choices([c for c, _ in pool], weights=[w for _, w in pool])[0]
+            goals.append(chosen)
+            for v in s.distinct:
+                used[v].add(chosen[names.index(v)])
+        atoms = [
+            ir.Atom(s.literal.predicate, tuple(ir.Constant(dict(zip(names, g))[a.name]) for a in s.literal.args))
+            for g in goals
+        ]
+        return Task({s.start_input: start}, ir.combine(ir.And, atoms))

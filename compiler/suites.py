@@ -1,0 +1,220 @@
+"""Benchmark suites (specs/benchmark.yaml) and `tgc sample`: scenes → a folder of problems.
+
+A suite is a sampler with parameters on a split (tiny or medium). Sampling one writes
+DIR/domain.pddl, DIR/train/problem*.pddl, DIR/test/problem*.pddl and DIR/manifest.json;
+the same scenes, suite and seed give byte-identical files.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+from tgc.dsl.sampler import Sampler, builtin_samplers, load_sampler
+from tgc.dsl.yaml_source import Located, compose
+from tgc.errors import TgcError, did_you_mean, read_source
+from tgc.files import write_files
+from tgc.resources import specs_dir
+from tgc.scenes.model import SceneGraph
+
+SPLITS = ("train", "test")
+
+
+@dataclass(frozen=True)
+class Suite:
+    name: str
+    sampler: str
+    params: dict[str, Any]
+    split: str  # tiny | medium
+    scrub: bool = False
+
+
+@lru_cache(maxsize=1)
+def _benchmark() -> dict:
+    source = read_source(specs_dir() / "benchmark.yaml")
+    return Located(source, compose(source)).value()
+
+
+def suites() -> dict[str, Suite]:
+    """Every suite, each followed by its scrub variant."""
+    out: dict[str, Suite] = {}
+    for name, entry in _benchmark()["suites"].items():
+        for scrub in (False, True):
+            full = name + ("scrub" if scrub else "")
+            out[full] = Suite(full, entry["sampler"], dict(entry.get("params") or {}), entry["split"], scrub)
+    return out
+
+
+def split_plan(split: str, kind: str) -> dict:
+    splits = _benchmark()["splits"]
+    if split not in splits:
+        raise TgcError(f"unknown split '{split}'", hint=did_you_mean(split, splits) or ", ".join(splits))
+    return {"lists": splits[split][kind], "generated": splits[split]["generated"][kind]}
+
+
+def resolve(ref: str, split: str | None, overrides: dict[str, str]) -> tuple[Suite, Sampler]:
+    """A suite by name, or a sampler (built-in name or YAML path) on `split`."""
+    known = suites()
+    if ref in known:
+        suite = known[ref]
+        params = {**{k: str(v) for k, v in suite.params.items()}, **overrides}
+        if split and split != suite.split:
+            raise TgcError(f"suite {ref} is on the {suite.split} split", hint="drop --split, or sample its sampler")
+    else:
+        if ref not in builtin_samplers() and not Path(ref).is_file():
+            raise TgcError(
+                f"'{ref}' is neither a suite, a built-in sampler nor a file",
+                hint=did_you_mean(ref, [*known, *builtin_samplers()]) or "see `tgc suites`",
+            )
+        suite = Suite(Path(ref).stem, ref, {}, split or "tiny")
+        params = overrides
+    return suite, load_sampler(suite.sampler, params)
+
+
+def _assign(scenes: dict[str, SceneGraph], plan: dict, where: str) -> dict[str, list[str]]:
+    """Scene names per split: the official lists where the source has those scenes, else by count."""
+    lists = plan["lists"]
+    names = sorted(scenes)
+    listed = {s: (lists[s]["scenes"] if isinstance(lists[s]["scenes"], list) else []) for s in SPLITS}
+    if set(listed["train"]) & set(names):
+        out = {}
+        for split in SPLITS:
+            if lists[split]["scenes"] == "rest":
+                out[split] = [n for n in names if n not in listed["train"]]
+            else:
+                missing = [n for n in listed[split] if n not in scenes]
+                if missing:
+                    raise TgcError(
+                        f"{where} lacks scenes of the official {split} split: {', '.join(missing[:6])}"
+                        + (f" and {len(missing) - 6} more" if len(missing) > 6 else ""),
+                        hint="point --scenes at a folder with all of them (e.g. the whole benchmark)",
+                    )
+                out[split] = list(listed[split])
+            if not out[split]:
+                raise TgcError(f"{where} has no scenes left for the {split} split")
+        return out
+    need = plan["generated"]
+    if len(names) < need["train"] + need["test"]:
+        raise TgcError(
+            f"{where} has {len(names)} scene(s); this split needs {need['train']} for training and "
+            f"{need['test']} for testing",
+            hint="add scenes, or use --generate",
+        )
+    return {"train": names[: need["train"]], "test": names[need["train"] : need["train"] + need["test"]]}
+
+
+def collect_scenes(folder: Path) -> dict[str, tuple[SceneGraph, str]]:
+    """The scenes of every scene file under `folder` (one per scene name, the first in path order)."""
+    from tgc.scenes.load import detect, load_scene
+
+    if not folder.is_dir():
+        raise TgcError.in_file(folder, "not a folder of scene files")
+    scenes: dict[str, tuple[SceneGraph, str]] = {}
+    for path in sorted(
+        p for p in folder.rglob("*") if p.is_file() and p.suffix.lower() in (".npz", ".json", ".yaml", ".yml", ".pddl")
+    ):
+        if detect(path) == "pddl" and "(:domain" not in path.read_text(errors="replace")[:2000].lower():
+            continue  # a domain file beside the problems
+        scene = load_scene(path).scene
+        scenes.setdefault(scene.name, (scene, str(path)))
+    if not scenes:
+        raise TgcError.in_file(folder, "holds no scene files", hint="tgc reads .npz, .json, .yaml and .pddl scenes")
+    return scenes
+
+
+def generated_scenes(preset: str, seed: int, plan: dict) -> dict[str, tuple[SceneGraph, str]]:
+    from tgc.scenes.generator import generate
+
+    count = plan["generated"]["train"] + plan["generated"]["test"]
+    out = {}
+    for i in range(count):
+        scene = generate(preset, seed * 1000 + i)
+        out[scene.name] = (scene, f"generator preset {preset} seed {seed * 1000 + i}")
+    return out
+
+
+def sample(
+    ref: str,
+    out: Path,
+    seed: int,
+    scenes_dir: Path | None = None,
+    generate: str | None = None,
+    split: str | None = None,
+    overrides: dict[str, str] | None = None,
+) -> dict:
+    """Sample a suite into `out`; returns the manifest."""
+    from tgc.backends.pddl import render_domain, render_problem
+    from tgc.loading import load_domain
+    from tgc.passes.bind import bind
+    from tgc.passes.sample import TaskSampler
+
+    suite, sampler = resolve(ref, split or generate, overrides or {})
+    if suite.scrub:
+        raise TgcError(
+            f"{suite.name} is a SCRUB variant, and the SCRUB pass is not in tgc yet",
+            hint=f"sample {suite.name.removesuffix('scrub')} now; SCRUB comes with its own issue",
+        )
+    plan = split_plan(suite.split, sampler.split)
+    if (scenes_dir is None) == (generate is None):
+        raise TgcError("give --scenes DIR or --generate tiny|medium (one of them)")
+    scenes = collect_scenes(scenes_dir) if scenes_dir else generated_scenes(generate, seed, plan)
+    where = str(scenes_dir) if scenes_dir else f"the {generate} generator"
+    assignment = _assign({n: s for n, (s, _) in scenes.items()}, plan, where)
+    domain = load_domain(sampler.domain, sampler.domain_params)
+    binding_input = next(
+        (i for i in (domain.scene.inputs if domain.scene else ()) if i.name == sampler.start_input), None
+    )
+    if binding_input is None:
+        raise TgcError(f"sampler {sampler.name}: domain {domain.name} has no scene input '{sampler.start_input}'")
+    files = {"domain.pddl": render_domain(domain)}
+    manifest: dict[str, Any] = {
+        "suite": suite.name,
+        "sampler": sampler.name,
+        "params": sampler.params,
+        "split": suite.split,
+        "seed": seed,
+        "domain": domain.name,
+        "source": where,
+        "problems": [],
+    }
+    number = 0
+    for part in SPLITS:
+        names = assignment[part]
+        total = plan["lists"][part]["problems"]
+        per_scene = math.ceil(total / len(names))
+        for scene_name in names:
+            scene, origin = scenes[scene_name]
+            tasks = TaskSampler(sampler, scene, binding_input.where, binding_input.kind)
+            for index in range(per_scene):
+                if number - (0 if part == "train" else plan["lists"]["train"]["problems"]) >= total:
+                    break
+                task = tasks.task(seed, index)
+                problem = bind(domain, scene, _named(task, f"{scene_name}_{suite.name}_problem{number}"))
+                path = f"{part}/problem{number}.pddl"
+                files[path] = render_problem(problem)
+                manifest["problems"].append(
+                    {
+                        "file": path,
+                        "split": part,
+                        "scene": scene_name,
+                        "scene_source": origin,
+                        "start": task.inputs[sampler.start_input],
+                        "objects": len(problem.objects),
+                        "facts": len(problem.init),
+                        "goal_size": sampler.count,
+                    }
+                )
+                number += 1
+    files["manifest.json"] = json.dumps(manifest, indent=1) + "\n"
+    write_files(out, files)
+    return manifest
+
+
+def _named(task, name: str):
+    import dataclasses
+
+    return dataclasses.replace(task, name=name)
