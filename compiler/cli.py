@@ -59,6 +59,12 @@ def cmd_compile(args: argparse.Namespace) -> int:
             raise TgcError("--goal and --input apply to a problem made from --scene")
         domain = load_domain(args.domain, params)
         problem = load_problem(args.problem, domain) if args.problem else None
+    if args.scrub:
+        from tgc.passes.scrub import scrub
+
+        if problem is None:
+            raise TgcError("--scrub needs a problem (--problem or --scene)")
+        problem = scrub(domain, problem)
     if args.to == "pddl":
         from tgc.backends.pddl import render_domain, render_problem
 
@@ -124,6 +130,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="a scene input of the spec (repeatable), e.g. start=place0_door_room1_kitchen",
     )
     compile_.add_argument("--voxel", type=float, metavar="M", help=VOXEL_HELP)
+    compile_.add_argument(
+        "--scrub",
+        action="store_true",
+        help="sparsify the problem for its goal with SCRUB (relations declared in the domain spec)",
+    )
 
     compile_.add_argument(
         "--param",

@@ -40,7 +40,8 @@ def _benchmark() -> dict:
 
 
 def suites() -> dict[str, Suite]:
-    """Every suite, each followed by its scrub variant."""
+    """Every suite, each followed by its scrub variant (whose test problems are SCRUBbed, as the
+    official `...scrub_test` folders are; its training problems are the full ones)."""
     out: dict[str, Suite] = {}
     for name, entry in _benchmark()["suites"].items():
         for scrub in (False, True):
@@ -151,13 +152,9 @@ def sample(
     from tgc.loading import load_domain
     from tgc.passes.bind import bind
     from tgc.passes.sample import TaskSampler
+    from tgc.passes.scrub import scrub
 
     suite, sampler = resolve(ref, split or generate, overrides or {})
-    if suite.scrub:
-        raise TgcError(
-            f"{suite.name} is a SCRUB variant, and the SCRUB pass is not in tgc yet",
-            hint=f"sample {suite.name.removesuffix('scrub')} now; SCRUB comes with its own issue",
-        )
     plan = split_plan(suite.split, sampler.split)
     if (scenes_dir is None) == (generate is None):
         raise TgcError("give --scenes DIR or --generate tiny|medium (one of them)")
@@ -194,20 +191,27 @@ def sample(
                     break
                 task = tasks.task(seed, index)
                 problem = bind(domain, scene, _named(task, f"{scene_name}_{suite.name}_problem{number}"))
-                path = f"{part}/problem{number}.pddl"
-                files[path] = render_problem(problem)
-                manifest["problems"].append(
-                    {
-                        "file": path,
-                        "split": part,
-                        "scene": scene_name,
-                        "scene_source": origin,
-                        "start": task.inputs[sampler.start_input],
-                        "objects": len(problem.objects),
-                        "facts": len(problem.init),
-                        "goal_size": sampler.count,
-                    }
-                )
+                entry = {
+                    "file": f"{part}/problem{number}.pddl",
+                    "split": part,
+                    "scene": scene_name,
+                    "scene_source": origin,
+                    "start": task.inputs[sampler.start_input],
+                    "objects": len(problem.objects),
+                    "facts": len(problem.init),
+                    "goal_size": sampler.count,
+                }
+                if suite.scrub and part == "test":  # as officially: SCRUB sparsifies the test problems
+                    full = problem
+                    problem = scrub(domain, problem)
+                    entry.update(
+                        objects=len(problem.objects),
+                        facts=len(problem.init),
+                        objects_total=len(full.objects),
+                        facts_total=len(full.init),
+                    )
+                files[entry["file"]] = render_problem(problem)
+                manifest["problems"].append(entry)
                 number += 1
     files["manifest.json"] = json.dumps(manifest, indent=1) + "\n"
     write_files(out, files)

@@ -19,6 +19,7 @@ from tgc.dsl.expressions import Builder, TextSpan, parse
 from tgc.dsl.yaml_source import Located, compose, fields
 from tgc.errors import Source, TgcError, did_you_mean, read_source
 from tgc.passes.bind import check_binding
+from tgc.passes.scrub import check_scrub_relations
 from tgc.resources import builtin_domains
 
 SPEC_KEYS = {
@@ -32,10 +33,14 @@ SPEC_KEYS = {
     "derived": False,
     "actions": False,
     "scene": False,
+    "scrub": False,
 }
 SCENE_KEYS = {"inputs": False, "objects": False, "facts": False}
-SECTIONS = ("parameters", "types", "constants", "predicates", "derived", "actions") + tuple(
-    f"scene.{key}" for key in SCENE_KEYS
+SCRUB_KEYS = {"keep": False, "follow": False, "follow_back": False, "connectivity": False}
+SECTIONS = (
+    ("parameters", "types", "constants", "predicates", "derived", "actions")
+    + tuple(f"scene.{key}" for key in SCENE_KEYS)
+    + tuple(f"scrub.{key}" for key in SCRUB_KEYS)
 )
 Entries = list[tuple[Located, Located | None]]
 
@@ -68,6 +73,11 @@ def read_domain_spec(source: Source, params: dict[str, str]) -> ir.Domain:
         )
         domain = dataclasses.replace(domain, scene=binding)
         check_binding(domain)
+    if any(sections[f"scrub.{key}"] for key in SCRUB_KEYS):
+        names = {key: tuple(reader.name(k, "a name") for k, _ in sections[f"scrub.{key}"]) for key in SCRUB_KEYS}
+        relations = ir.ScrubRelations(**names)
+        domain = dataclasses.replace(domain, relations=relations)
+        check_scrub_relations(domain, {key: sections[f"scrub.{key}"] for key in SCRUB_KEYS})
     return domain
 
 
@@ -75,15 +85,17 @@ def read_domain_spec(source: Source, params: dict[str, str]) -> ir.Domain:
 
 
 def _section_entries(top: dict[str, Located], section: str) -> Entries:
-    if section.startswith("scene."):
-        scene = top.get("scene")
-        node = fields(scene, "the scene binding", SCENE_KEYS).get(section[6:]) if scene else None
+    group, _, key = section.partition(".")
+    if key:
+        holder = top.get(group)
+        keys = SCENE_KEYS if group == "scene" else SCRUB_KEYS
+        node = fields(holder, f"the {group} section", keys).get(key) if holder else None
     else:
         node = top.get(section)
     if node is None:
         return []
-    if section == "types" and node.kind == "list":
-        return [(item, None) for item in node.items("types")]
+    if (section == "types" or group == "scrub") and node.kind == "list":
+        return [(item, None) for item in node.items(section)]
     return node.mapping(section)
 
 

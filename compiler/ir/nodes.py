@@ -240,6 +240,19 @@ class SceneBinding:
 
 
 @dataclass(frozen=True)
+class ScrubRelations:
+    """What SCRUB may rely on, declared in the spec rather than hard-coded to Taskography's names:
+    types whose objects every plan may need (`keep`); binary predicates p(x, y) along which a
+    kept x keeps y, its ancestor (`follow`), or a kept y keeps x, e.g. a room its door place
+    (`follow_back`); and the room graph's predicates (`connectivity`)."""
+
+    keep: tuple[str, ...] = ()
+    follow: tuple[str, ...] = ()
+    follow_back: tuple[str, ...] = ()
+    connectivity: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
 class Domain:
     name: str
     types: tuple[Type, ...] = ()
@@ -249,6 +262,7 @@ class Domain:
     derived: tuple[DerivedPredicate, ...] = ()
     span: Span | None = _span()
     scene: SceneBinding | None = field(default=None, compare=False, repr=False)
+    relations: ScrubRelations | None = field(default=None, compare=False, repr=False)
 
     def predicate(self, name: str) -> Predicate | None:
         for predicate in self.predicates:

@@ -62,3 +62,6 @@ scene:
     "{item_sizes[n - 1]}item(i)":
       foreach: for n in 1..max_item_slots
       body: "sized(i, {item_sizes[n - 1]})"
+
+scrub:
+  keep: [bagslot]

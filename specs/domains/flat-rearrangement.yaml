@@ -82,3 +82,9 @@ scene:
     inreceptacle(i, r): supports(r, i)
     inanyreceptacle(i): "exists(r: receptacle): supports(r, i)"
     receptacleopeningtype(r): openable(r)
+
+# What SCRUB follows (see the README, "SCRUB"): from a kept object to its ancestors, and back
+# from what an ancestor needs to be entered.
+scrub:
+  keep: [agent]
+  follow: [atlocation, itematlocation, receptacleatlocation, inreceptacle]

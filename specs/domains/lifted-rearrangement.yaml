@@ -55,3 +55,7 @@ scene:
     itemclass(i, c): classof(i, c)
     receptacleclass(r, c): classof(r, c)
     classrelation(ic, rc): "exists(i: item, r: receptacle): supports(r, i) and classof(i, ic) and classof(r, rc)"
+
+scrub:
+  follow: [itemclass, receptacleclass]        # a kept instance keeps its class,
+  follow_back: [itemclass, receptacleclass]   # and a kept class all its instances

@@ -59,3 +59,8 @@ scene:
     roomplace(p, r): door(p, r)
     placelocation(l, p): center(l, p)
     roomsconnected(r1, r2): connected(r1, r2)
+
+scrub:
+  follow: [inroom, inplace, locationinplace, placeinroom]
+  follow_back: [roomplace, placelocation]
+  connectivity: [roomsconnected]
