@@ -71,6 +71,26 @@ def test_fresh_venv_compiles_a_builtin_spec(wheel, tmp_path):
     )
     assert result.returncode == 0, result.stderr
     assert "(:action stowinbagthreeslot" in (work / "out" / "domain.pddl").read_text()
+    # the README's main job, in the fresh environment
+    sampled = subprocess.run(
+        [
+            str(env_dir / "bin" / "tgc"),
+            "sample",
+            "taskographyv2tiny1scrub",
+            "--generate",
+            "tiny",
+            "--seed",
+            "0",
+            "--out",
+            "suite",
+        ],
+        cwd=work,
+        capture_output=True,
+        text=True,
+        env=clean_env,
+    )
+    assert sampled.returncode == 0, sampled.stderr
+    assert len(list((work / "suite" / "test").glob("problem*.pddl"))) == 55
     where = subprocess.run(
         [str(python), "-c", "import tgc; print(tgc.__file__)"], cwd=work, capture_output=True, text=True, env=clean_env
     )
