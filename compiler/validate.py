@@ -13,6 +13,7 @@ from typing import Iterable
 
 from tgc import ir
 from tgc.errors import Source, Span, TgcError
+from tgc.ir.evaluate import Evaluator
 from tgc.passes.inline_derived import inline_derived
 
 GroundAtom = tuple[str, ...]
@@ -51,7 +52,7 @@ class Validation:
         return self.valid
 
 
-class _Simulator:
+class _Simulator(Evaluator):
     def __init__(self, domain: ir.Domain, problem: ir.Problem):
         self.domain, self.problem = inline_derived(domain, problem)
         self.types = ir.TypeHierarchy(self.domain)
@@ -61,29 +62,15 @@ class _Simulator:
             for ancestor in self.types.ancestors(t):
                 self.of_type.setdefault(ancestor, []).append(name)
 
-    def value(self, t: ir.Term, binding: dict[str, str]) -> str:
-        return t.name if isinstance(t, ir.Constant) else binding[t.name]
-
     def ground(self, a: ir.Atom, binding: dict[str, str]) -> GroundAtom:
         return (a.predicate, *(self.value(t, binding) for t in a.args))
 
-    def holds(self, f: ir.Formula, state: set[GroundAtom], binding: dict[str, str]) -> bool:
-        if isinstance(f, ir.Atom):
-            return self.ground(f, binding) in state
-        if isinstance(f, ir.Equals):
-            return self.value(f.left, binding) == self.value(f.right, binding)
-        if isinstance(f, ir.Not):
-            return not self.holds(f.operand, state, binding)
-        if isinstance(f, ir.And):
-            return all(self.holds(o, state, binding) for o in f.operands)
-        if isinstance(f, ir.Or):
-            return any(self.holds(o, state, binding) for o in f.operands)
-        if isinstance(f, ir.Imply):
-            return not self.holds(f.condition, state, binding) or self.holds(f.consequence, state, binding)
-        if isinstance(f, (ir.Exists, ir.Forall)):
-            test = any if isinstance(f, ir.Exists) else all
-            return test(self.holds(f.body, state, b) for b in self.bindings(f.variables, binding))
-        raise TypeError(f"not a formula: {f!r}")
+    def atom(self, a: ir.Atom, binding: dict[str, str], state: set[GroundAtom]) -> bool:
+        return self.ground(a, binding) in state
+
+    def quantified(self, f, binding: dict[str, str], state: set[GroundAtom]) -> bool:
+        test = any if isinstance(f, ir.Exists) else all
+        return test(self.holds(f.body, b, state) for b in self.bindings(f.variables, binding))
 
     def bindings(self, variables, binding: dict[str, str]) -> Iterable[dict[str, str]]:
         if not variables:
@@ -98,7 +85,7 @@ class _Simulator:
             if isinstance(e, ir.Literal):
                 (deletes if e.negated else adds).add(self.ground(e.atom, binding))
             elif isinstance(e, ir.When):
-                if self.holds(e.condition, state, binding):
+                if self.holds(e.condition, binding, state):
                     self.changes(e.effects, state, binding, adds, deletes)
             elif isinstance(e, ir.ForallEffect):
                 for b in self.bindings(e.variables, binding):
@@ -107,7 +94,7 @@ class _Simulator:
     def failing_part(self, f: ir.Formula, state, binding) -> ir.Formula:
         """The first conjunct of a failed precondition that is false, for the message."""
         if isinstance(f, ir.And):
-            return next((o for o in f.operands if not self.holds(o, state, binding)), f)
+            return next((o for o in f.operands if not self.holds(o, binding, state)), f)
         return f
 
     def run(self, plan: list[Step]) -> Validation:
@@ -131,7 +118,7 @@ class _Simulator:
                         index,
                     )
             binding = {p.name: a for p, a in zip(action.parameters, step.args)}
-            if not self.holds(action.precondition, state, binding):
+            if not self.holds(action.precondition, binding, state):
                 part = self.failing_part(action.precondition, state, binding)
                 return Validation(
                     False,
@@ -143,7 +130,7 @@ class _Simulator:
             deletes: set[GroundAtom] = set()
             self.changes(action.effects, state, binding, adds, deletes)
             state = (state - deletes) | adds
-        if not self.holds(self.problem.goal, state, {}):
+        if not self.holds(self.problem.goal, {}, state):
             part = self.failing_part(self.problem.goal, state, {})
             return Validation(False, f"the goal is not reached: {pddl_formula(part)} is false after the plan")
         return Validation(True, f"valid plan of {len(plan)} steps")

@@ -15,6 +15,7 @@ from typing import Iterator
 
 from tgc import ir
 from tgc.errors import TgcError, did_you_mean
+from tgc.ir.evaluate import Evaluator
 from tgc.scenes.knowledge import Knowledge, knowledge
 from tgc.scenes.model import KINDS, SCENE_RELATIONS, SceneGraph, class_object, natural_key
 
@@ -100,7 +101,7 @@ def check_binding(domain: ir.Domain) -> None:
                     types.require(v.type, v.type_span or v.span)
 
 
-class _Query:
+class _Query(Evaluator):
     """Conjunctive queries with negation over one scene's relations."""
 
     def __init__(
@@ -114,7 +115,7 @@ class _Query:
     def value(self, term: ir.Term, binding: dict[str, str]) -> str | None:
         if isinstance(term, ir.Variable):
             return binding.get(term.name)
-        return self.constants.get(term.name, term.name)
+        return self.constants.get(term.name, term.name)  # a scene input, or a literal value
 
     def _tuples(self, predicate: str, position: int | None, value: str | None):
         if position is None:
@@ -210,26 +211,15 @@ class _Query:
         visit(f, frozenset())
         return out
 
-    def holds(self, f: ir.Formula, binding: dict[str, str], types: dict[str, str]) -> bool:
-        if isinstance(f, ir.Atom):
-            return tuple(self.value(a, binding) for a in f.args) in self.relations[f.predicate]
-        if isinstance(f, ir.Equals):
-            return self.value(f.left, binding) == self.value(f.right, binding)
-        if isinstance(f, ir.Not):
-            return not self.holds(f.operand, binding, types)
-        if isinstance(f, ir.And):
-            return all(self.holds(o, binding, types) for o in f.operands)
-        if isinstance(f, ir.Or):
-            return any(self.holds(o, binding, types) for o in f.operands)
-        if isinstance(f, ir.Imply):
-            return not self.holds(f.condition, binding, types) or self.holds(f.consequence, binding, types)
+    def atom(self, a: ir.Atom, binding: dict[str, str], types) -> bool:
+        return tuple(self.value(t, binding) for t in a.args) in self.relations[a.predicate]
+
+    def quantified(self, f, binding: dict[str, str], types) -> bool:
         inner_types = {**types, **{v.name: v.type for v in f.variables}}
         inner = {k: v for k, v in binding.items() if k not in {v.name for v in f.variables}}
         if isinstance(f, ir.Exists):
             return next(self.solve(f.body, inner, inner_types), None) is not None
-        assert isinstance(f, ir.Forall)
-        negated = ir.Not(f.body)
-        return next(self.solve(negated, inner, inner_types), None) is None
+        return next(self.solve(ir.Not(f.body), inner, inner_types), None) is None
 
 
 def _objects(binding: ir.SceneBinding, scene: SceneGraph, kb: Knowledge) -> list[ir.TypedName]:
