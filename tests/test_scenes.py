@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 
 from conftest import OFFICIAL_PDDL, ROOT, needs_official, run_tgc, solve_lama_first
+from tgc import ir
 from tgc.backends.pddl import render_domain, render_problem
-from tgc.errors import Source, TgcError, read_source
+from tgc.errors import Source, TgcError
 from tgc.loading import load_domain, parse_goal
 from tgc.passes.bind import Task, bind
 from tgc.scenes.generator import PRESETS, generate
@@ -202,7 +203,10 @@ def test_raw_scene_file_and_a_plan_on_it(tmp_path):
     domain = load_domain("rearrangement")
     goal = parse_goal("inreceptacle(item20_apple_smallitem, receptacle10_refrigerator)", domain)
     problem = bind(domain, scene, Task({}, goal))
-    assert problem.init[:3] == tuple(problem.init[:3])
+    assert (
+        ir.Atom("inreceptacle", (ir.Constant("item20_apple_smallitem"), ir.Constant("receptacle12_dining_table")))
+        in problem.init
+    )
     (tmp_path / "d.pddl").write_text(render_domain(domain))
     (tmp_path / "p.pddl").write_text(render_problem(problem))
     plan = parse_plan(Source("plan", solve_lama_first(tmp_path / "d.pddl", tmp_path / "p.pddl", tmp_path / "fd")))
@@ -355,4 +359,3 @@ def test_source_detection_reads_content_not_names(tmp_path, gibson_file):
     disguised = tmp_path / "scene.yaml"
     disguised.write_bytes(gibson_file.read_bytes())
     assert load_scene(disguised).scene.name == "tinyville"
-    assert read_source(FLAT)

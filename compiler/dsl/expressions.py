@@ -175,7 +175,7 @@ class Builder:
         for m in re.finditer(r"\{([^{}]*)\}", text):
             out.append(text[index : m.start()])
             inner = Shifted(self.where, token.start_pos + m.start() + 1)
-            value = self._with().value(parse(m.group(1), "value", inner), inner)
+            value = self.value(parse(m.group(1), "value", inner), inner)
             if isinstance(value, bool) or not isinstance(value, (int, str)):
                 raise TgcError(
                     f"'{{{m.group(1)}}}' gives {value!r}; a name part must be a number or a string",
@@ -234,7 +234,11 @@ class Builder:
             a, b = self._number(ch[0], where, fail), self._number(ch[1], where, fail)
             if kind == "div_value" and b == 0:
                 raise fail("division by zero")
-            return {"add_value": a + b, "sub_value": a - b, "mul_value": a * b, "div_value": a // b if b else 0}[kind]
+            if kind == "add_value":
+                return a + b
+            if kind == "sub_value":
+                return a - b
+            return a * b if kind == "mul_value" else a // b
         raise fail("not a value")  # pragma: no cover - the grammar has no other value
 
     def _number(self, tree: Tree, where: Locator, fail: Callable[..., TgcError]) -> int:

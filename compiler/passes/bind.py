@@ -101,7 +101,7 @@ def check_binding(domain: ir.Domain) -> None:
                     types.require(v.type, v.type_span or v.span)
 
 
-class _Query(Evaluator):
+class SceneQuery(Evaluator):
     """Conjunctive queries with negation over one scene's relations."""
 
     def __init__(
@@ -249,7 +249,7 @@ def bind(domain: ir.Domain, scene: SceneGraph, task: Task = Task(), kb: Knowledg
         for t in types.ancestors(o.type):
             domains.setdefault(t, []).append(o.name)
     relations = scene.relations()
-    query = _Query(relations, domains, _inputs(binding, scene, task, domains, relations))
+    query = SceneQuery(relations, domains, _inputs(binding, scene, task, domains, relations))
     init: list[ir.Atom] = []
     for rule in binding.facts:
         predicate = domain.predicate(rule.head.predicate)
@@ -279,7 +279,7 @@ def _inputs(binding: ir.SceneBinding, scene: SceneGraph, task: Task, domains, re
     values: dict[str, str] = {}
     for i in binding.inputs:
         candidates = scene.of_kind(i.kind)
-        query = _Query(relations, domains, values)
+        query = SceneQuery(relations, domains, values)
         fits = (
             [c for c in candidates if query.holds(i.where, {i.name: c}, {i.name: ""})]
             if i.where != ir.TRUE

@@ -14,7 +14,7 @@ import random
 from tgc import ir
 from tgc.dsl.sampler import Sampler
 from tgc.errors import TgcError
-from tgc.passes.bind import Task, _Query
+from tgc.passes.bind import SceneQuery, Task
 from tgc.scenes.model import SceneGraph, class_object, natural_key
 
 CLASS_KINDS = {"iclass": "item", "rclass": "receptacle"}
@@ -34,7 +34,7 @@ class TaskSampler:
         self.sampler, self.scene = sampler, scene
         relations = scene.relations()
         self.domains = _domains(scene)
-        query = _Query(relations, self.domains, {})
+        query = SceneQuery(relations, self.domains, {})
         names = list(sampler.choose)
         tests = [ir.Equals(ir.Variable(v), ir.Variable(v)) for v in names]  # every chosen variable takes values
         found = {tuple(b[v] for v in names) for b in query._conjunction([sampler.where, *tests], {}, sampler.choose)}
@@ -44,7 +44,7 @@ class TaskSampler:
         where = ir.combine(ir.And, [start_where, sampler.start_where])
         self.starts = [p for p in self.domains[start_kind] if query.holds(where, {start: p}, {start: start_kind})]
 
-    def _weight(self, query: _Query, binding: dict[str, str]) -> float:
+    def _weight(self, query: SceneQuery, binding: dict[str, str]) -> float:
         weight = self.sampler.weight
         env = dict(self.sampler.params)
         for name, (counted, f) in weight.counts.items():

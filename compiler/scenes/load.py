@@ -15,7 +15,7 @@ KINDS = "a Gibson 3DSG .npz, a Spark-DSG JSON, a Taskography PDDL problem or a t
 def detect(path: Path) -> str:
     """'gibson', 'pddl', 'spark' or 'tgc'."""
     try:
-        head = path.read_bytes()[:4096]
+        head = path.read_bytes()[:65536]
     except FileNotFoundError:
         raise TgcError.in_file(path, "no such file") from None
     except OSError as exc:
