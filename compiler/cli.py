@@ -177,6 +177,32 @@ def build_parser() -> argparse.ArgumentParser:
         help="override a sampler parameter, e.g. k=3 (repeatable)",
     )
     sample.set_defaults(run=cmd_sample)
+    plan_ = commands.add_parser(
+        "plan",
+        help="solve a problem with a planner and validate the plan on the full problem",
+        description="Exit code 0 when solved, 1 when not (timeout, memout, unsolvable, error, invalid), "
+        "2 on bad input.",
+    )
+    plan_.add_argument("domain", metavar="DOMAIN", help="a built-in domain, a YAML spec or a PDDL domain file")
+    plan_.add_argument("problem", metavar="PROBLEM", help="a PDDL problem file")
+    plan_.add_argument(
+        "--planner", default="fd-lama-first", help="a planner of `tgc planners` (default: fd-lama-first)"
+    )
+    plan_.add_argument("--timeout", type=float, metavar="S", help="wall-clock limit in seconds for the planner")
+    plan_.add_argument("--memory", type=int, metavar="MB", help="memory limit in MB for the planner")
+    plan_.add_argument("--scrub", action="store_true", help="plan on the SCRUBbed problem (validated on the full one)")
+    plan_.add_argument("--out", metavar="PLAN", help="write the plan to this file")
+    plan_.add_argument("--json", action="store_true", help="print one JSON object with the summary and the plan")
+    plan_.add_argument("--param", metavar="NAME=VALUE", action="append", default=[], help="a spec parameter")
+    plan_.set_defaults(run=cmd_plan)
+    validate = commands.add_parser("validate", help="check a plan against a domain and problem")
+    validate.add_argument("domain", metavar="DOMAIN", help="a built-in domain, a YAML spec or a PDDL domain file")
+    validate.add_argument("problem", metavar="PROBLEM", help="a PDDL problem file")
+    validate.add_argument("plan", metavar="PLAN", help="a plan: one (action arg ...) per line, ';' comments")
+    validate.add_argument("--param", metavar="NAME=VALUE", action="append", default=[], help="a spec parameter")
+    validate.set_defaults(run=cmd_validate)
+    planners = commands.add_parser("planners", help="list the planners, their kind and whether they run here")
+    planners.set_defaults(run=cmd_planners)
     listing = commands.add_parser("suites", help="list the benchmark suites")
     listing.set_defaults(run=cmd_suites)
     return parser
@@ -234,6 +260,60 @@ def cmd_scene_generate(args: argparse.Namespace) -> int:
     fmt = "json" if out.suffix.lower() == ".json" else "yaml"
     write_files(out.parent, {out.name: dump_scene(generate(args.preset, args.seed), fmt)})
     print(out)
+    return EXIT_OK
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    import time
+
+    from tgc.loading import load_domain, load_problem
+    from tgc.planning import plan
+
+    started = time.perf_counter()
+    domain = load_domain(args.domain, _params(args.param))
+    problem = load_problem(args.problem, domain)
+    report = plan(domain, problem, args.planner, args.timeout, args.memory, args.scrub, started)
+    if args.out and report.plan:
+        out = Path(args.out)
+        write_files(out.parent, {out.name: "\n".join(report.plan) + f"\n; cost = {report.length} (unit cost)\n"})
+    if args.json:
+        print(json.dumps(report.as_json(), indent=1))
+    else:
+        for step in report.plan:
+            print(step)
+        length = f", length {report.length}" if report.length is not None else ""
+        print(f"; status: {report.status}{length}")
+        print(
+            f"; wall {report.wall_seconds:.2f} s: compile {report.compile_seconds:.2f}, planner "
+            f"{report.planner_seconds:.2f}, validate {report.validate_seconds:.2f}"
+            + (f"; {report.expansions} expansions" if report.expansions is not None else "")
+        )
+        if args.scrub:
+            print(f"; SCRUB kept {report.objects_kept} of {report.objects_total} objects")
+        if report.message:
+            print("; " + report.message.replace("\n", "\n; "))
+    return EXIT_OK if report.status == "solved" else EXIT_FAILED
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    from tgc.errors import read_source
+    from tgc.loading import load_domain, load_problem
+    from tgc.validate import parse_plan, validate_plan
+
+    domain = load_domain(args.domain, _params(args.param))
+    problem = load_problem(args.problem, domain)
+    verdict = validate_plan(domain, problem, parse_plan(read_source(args.plan)))
+    print(verdict.message if verdict else f"invalid: {verdict.message}")
+    return EXIT_OK if verdict else EXIT_FAILED
+
+
+def cmd_planners(args: argparse.Namespace) -> int:
+    from tgc.backends.planners import PLANNERS
+
+    print(f"{'planner':22s} {'kind':12s} {'engine':36s} runs here")
+    for p in PLANNERS.values():
+        reason = p.unavailable()
+        print(f"{p.name:22s} {p.kind:12s} {p.engine:36s} {'yes' if reason is None else 'no: ' + reason}")
     return EXIT_OK
 
 

@@ -31,6 +31,7 @@ def _parser() -> Lark:
         lexer="basic",
         propagate_positions=True,
         start=["formula", "effect", "parameters", "foreach", "value", "name"],
+        cache=True,  # the parse table, in the temp folder: start-up in milliseconds, not 0.1 s
     )
 
 

@@ -11,13 +11,16 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Iterator
+from typing import TYPE_CHECKING, Iterator
 
 from tgc import ir
 from tgc.errors import TgcError, did_you_mean
 from tgc.ir.evaluate import Evaluator
 from tgc.scenes.knowledge import Knowledge, knowledge
-from tgc.scenes.model import KINDS, SCENE_RELATIONS, SceneGraph, class_object, natural_key
+from tgc.scenes.vocabulary import KINDS, SCENE_RELATIONS, class_object, natural_key
+
+if TYPE_CHECKING:
+    from tgc.scenes.model import SceneGraph
 
 VOCABULARIES = ("items", "receptacles")
 

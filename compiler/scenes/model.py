@@ -13,53 +13,21 @@ A room names its door place (`door`) and a place its centre location (`center`).
 
 from __future__ import annotations
 
-import re
 from typing import Iterator
 
 import networkx as nx
 
 from tgc.errors import TgcError
-
-LEVELS = ("building", "floor", "room", "place", "location")
-KINDS = LEVELS + ("receptacle", "item")
-PARENT_KIND = {
-    "floor": "building",
-    "room": "floor",
-    "place": "room",
-    "location": "place",
-    "receptacle": "location",
-    "item": "location",
-}
-
-
-# name → (arity, meaning): what a binding rule's body may ask of a scene
-SCENE_RELATIONS = {
-    "parent": (2, "parent(x, y): y is x's parent in the hierarchy"),
-    "within": (2, "within(x, y): y is x's parent, grandparent, ... (x lies within y)"),
-    "door": (2, "door(p, r): place p is room r's door"),
-    "center": (2, "center(l, p): location l is place p's centre"),
-    "connected": (2, "connected(r1, r2): a door leads from room r1 to room r2"),
-    "supports": (2, "supports(r, i): receptacle r holds item i"),
-    "openable": (1, "openable(r): receptacle r must be opened before use"),
-    "sized": (2, "sized(i, s): item i has size class s (small, medium, large)"),
-    "classof": (2, "classof(x, c): receptacle or item x has class c (a class object's name)"),
-}
-
-
-def pddl_name(label: str) -> str:
-    """The one rule that turns a scene label into a PDDL identifier: lower case, runs of
-    anything but letters and digits become one '_'. 'dining table' → 'dining_table'."""
-    name = re.sub(r"[^a-z0-9]+", "_", str(label).strip().lower()).strip("_")
-    return name if name and name[0].isalpha() else f"x{name}"
-
-
-def class_object(label: str) -> str:
-    """The name of a class object in lifted domains: 'potted_plant' → 'pottedplant'."""
-    return pddl_name(label).replace("_", "")
-
-
-def cell_name(value: int) -> str:
-    return f"pos{value}" if value >= 0 else f"neg{-value}"
+from tgc.scenes.vocabulary import (  # noqa: F401 - re-exported: the model's vocabulary
+    KINDS,
+    LEVELS,
+    PARENT_KIND,
+    SCENE_RELATIONS,
+    cell_name,
+    class_object,
+    natural_key,
+    pddl_name,
+)
 
 
 class SceneGraph:
@@ -245,8 +213,3 @@ class SceneGraph:
                 hint="add the missing doors, or load the scene without connectivity to derive it",
             )
         return self
-
-
-def natural_key(name: str):
-    """room2 before room10: numbers inside names compare as numbers."""
-    return [int(part) if part.isdigit() else part for part in re.split(r"(\d+)", name)]

@@ -1,0 +1,30 @@
+"""Planners tgc runs, by name. Each is a `Planner` (base.py): it says whether it runs on this
+machine and solves a PDDL domain and problem under hard time and memory limits."""
+
+from __future__ import annotations
+
+from tgc.backends.planners.base import STATUSES, Planner, Result
+from tgc.backends.planners.fast_downward import FastDownward
+from tgc.errors import TgcError, did_you_mean
+
+PLANNERS: dict[str, Planner] = {
+    p.name: p
+    for p in (
+        FastDownward("fd-lama-first", "lama-first", optimal=False),
+        FastDownward("fd-lama", "lama", optimal=False, anytime=True),
+        FastDownward("fd-opt-lmcut", "seq-opt-lmcut", optimal=True),
+    )
+}
+
+
+def planner(name: str) -> Planner:
+    if name not in PLANNERS:
+        raise TgcError(f"unknown planner '{name}'", hint=did_you_mean(name, PLANNERS) or "see `tgc planners`")
+    found = PLANNERS[name]
+    reason = found.unavailable()
+    if reason:
+        raise TgcError(f"planner '{name}' does not run here: {reason}")
+    return found
+
+
+__all__ = ["PLANNERS", "STATUSES", "Planner", "Result", "planner"]

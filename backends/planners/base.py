@@ -1,0 +1,46 @@
+"""What every planner of tgc provides, and the result it hands back."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from tgc.backends.planners.runner import Run
+
+STATUSES = ("solved", "timeout", "memout", "unsolvable", "error", "invalid")
+
+
+@dataclass
+class Result:
+    status: str
+    plan: str | None  # the plan in the usual text format, when the planner gave one
+    wall: float
+    expansions: int | None = None
+    message: str = ""
+
+
+class Planner:
+    name: str
+    engine: str
+    optimal: bool
+
+    @property
+    def kind(self) -> str:
+        return "optimal" if self.optimal else "satisficing"
+
+    def unavailable(self) -> str | None:
+        """None when the planner runs on this machine, else why not."""
+        raise NotImplementedError
+
+    def solve(self, domain: Path, problem: Path, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:
+        raise NotImplementedError
+
+
+def limits_status(run: Run, memory_mb: int | None) -> str | None:
+    """'timeout' or 'memout' when a hard limit ended the run, else None."""
+    if run.timed_out:
+        return "timeout"
+    text = run.stderr + run.stdout
+    if memory_mb and ("MemoryError" in text or "std::bad_alloc" in text or "memory limit" in text.lower()):
+        return "memout"
+    return None

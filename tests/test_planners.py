@@ -1,0 +1,104 @@
+"""`tgc plan`, `tgc validate`, `tgc planners`: Fast Downward under hard limits, every plan validated."""
+
+from __future__ import annotations
+
+import json
+import time
+
+import pytest
+
+from conftest import OFFICIAL_PDDL, ROOT, needs_official, run_tgc
+from tgc.backends.planners import PLANNERS
+from tgc.backends.planners.fast_downward import FastDownward
+from tgc.loading import load_domain, load_problem
+from tgc.planning import plan
+
+SMALL = [OFFICIAL_PDDL / "taskographyv2tiny1scrub_test" / f"problem{n}.pddl" for n in (90, 92, 94)]
+FULL = OFFICIAL_PDDL / "taskographyv2tiny1_test" / "problem40.pddl"
+
+
+@needs_official
+@pytest.mark.parametrize("path", SMALL, ids=lambda p: p.stem)
+def test_planners_solve_small_official_problems(path):
+    domain = load_domain("rearrangement")
+    problem = load_problem(path, domain)
+    reports = {name: plan(domain, problem, name, timeout=60) for name in PLANNERS}
+    for name, report in reports.items():
+        assert report.status == "solved", (name, report.message)
+        assert report.length == len(report.plan) > 0
+    assert reports["fd-opt-lmcut"].length <= reports["fd-lama-first"].length
+    assert reports["fd-opt-lmcut"].length <= reports["fd-lama"].length
+
+
+@needs_official
+def test_plan_cli_json_and_plan_file(tmp_path):
+    out = tmp_path / "plan.txt"
+    result = run_tgc("plan", "rearrangement", SMALL[0], "--json", "--out", out)
+    assert result.returncode == 0, result.stderr
+    report = json.loads(result.stdout)
+    assert report["status"] == "solved" and report["length"] == len(report["plan"])
+    for key in ("compile_seconds", "planner_seconds", "validate_seconds", "wall_seconds", "expansions"):
+        assert report[key] is not None
+    check = run_tgc("validate", "rearrangement", SMALL[0], out)
+    assert check.returncode == 0 and check.stdout.startswith(f"valid plan of {report['length']} steps")
+
+
+@needs_official
+def test_scrub_plans_are_validated_on_the_full_problem():
+    domain = load_domain("rearrangement")
+    problem = load_problem(OFFICIAL_PDDL / "taskographyv2tiny1_test" / "problem90.pddl", domain)
+    report = plan(domain, problem, "fd-lama-first", timeout=60, scrub=True)
+    assert report.status == "solved" and report.objects_kept < report.objects_total == len(problem.objects)
+
+
+@needs_official
+def test_timeout_kills_the_planner():
+    domain = load_domain("rearrangement")
+    problem = load_problem(FULL, domain)
+    start = time.perf_counter()
+    report = plan(domain, problem, "fd-lama-first", timeout=0.5)
+    assert report.status == "timeout" and report.plan == []
+    assert time.perf_counter() - start < 10
+    result = run_tgc("plan", "rearrangement", FULL, "--timeout", "0.5")
+    assert result.returncode == 1 and "; status: timeout" in result.stdout
+
+
+@needs_official
+def test_memory_limit():
+    domain = load_domain("rearrangement")
+    report = plan(domain, load_problem(FULL, domain), "fd-lama-first", timeout=60, memory_mb=60)
+    assert report.status == "memout"
+
+
+@needs_official
+def test_a_crashing_planner_reports_error(monkeypatch):
+    monkeypatch.setitem(PLANNERS, "broken", FastDownward("broken", "no-such-alias", optimal=False))
+    domain = load_domain("rearrangement")
+    report = plan(domain, load_problem(SMALL[0], domain), "broken", timeout=60)
+    assert report.status == "error" and "no-such-alias" in report.message
+
+
+@needs_official
+def test_validate_reports_broken_plans(tmp_path):
+    out = tmp_path / "plan.txt"
+    assert run_tgc("plan", "rearrangement", SMALL[0], "--out", out).returncode == 0
+    steps = [line for line in out.read_text().splitlines() if line.startswith("(")]
+    (tmp_path / "short.txt").write_text("\n".join(steps[:-1]))
+    short = run_tgc("validate", "rearrangement", SMALL[0], tmp_path / "short.txt")
+    assert short.returncode == 1 and "the goal is not reached: (inreceptacle" in short.stdout
+    (tmp_path / "skip.txt").write_text("\n".join(steps[1:]))
+    skip = run_tgc("validate", "rearrangement", SMALL[0], tmp_path / "skip.txt")
+    assert skip.returncode == 1 and skip.stdout.startswith("invalid: step 1 ") and "is false" in skip.stdout
+    (tmp_path / "junk.txt").write_text("gotoroom robot\n")
+    junk = run_tgc("validate", "rearrangement", SMALL[0], tmp_path / "junk.txt")
+    assert junk.returncode == 2 and "junk.txt:1:1: error: a plan step must look like" in junk.stderr
+
+
+def test_planners_listing_and_unknown_planner(tmp_path):
+    listing = run_tgc("planners")
+    assert listing.returncode == 0
+    for name in PLANNERS:
+        assert name in listing.stdout
+    apartment = ROOT / "examples" / "apartment" / "problem.pddl"
+    result = run_tgc("plan", "rearrangement", apartment, "--planner", "fd-lama-frist")
+    assert result.returncode == 2 and "did you mean fd-lama-first" in result.stderr
