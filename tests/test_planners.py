@@ -26,6 +26,7 @@ def test_planners_solve_small_official_problems(path):
     for name, report in reports.items():
         assert report.status == "solved", (name, report.message)
         assert report.length == len(report.plan) > 0
+    assert reports["fd-opt-lmcut"].length == reports["symk"].length  # both optimal
     assert reports["fd-opt-lmcut"].length <= reports["fd-lama-first"].length
     assert reports["fd-opt-lmcut"].length <= reports["fd-lama"].length
 
@@ -72,7 +73,7 @@ def test_memory_limit():
 
 @needs_official
 def test_a_crashing_planner_reports_error(monkeypatch):
-    monkeypatch.setitem(PLANNERS, "broken", FastDownward("broken", "no-such-alias", optimal=False))
+    monkeypatch.setitem(PLANNERS, "broken", FastDownward("broken", ["--alias", "no-such-alias"], optimal=False))
     domain = load_domain("rearrangement")
     report = plan(domain, load_problem(SMALL[0], domain), "broken", timeout=60)
     assert report.status == "error" and "no-such-alias" in report.message

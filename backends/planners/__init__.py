@@ -10,9 +10,10 @@ from tgc.errors import TgcError, did_you_mean
 PLANNERS: dict[str, Planner] = {
     p.name: p
     for p in (
-        FastDownward("fd-lama-first", "lama-first", optimal=False),
-        FastDownward("fd-lama", "lama", optimal=False, anytime=True),
-        FastDownward("fd-opt-lmcut", "seq-opt-lmcut", optimal=True),
+        FastDownward("fd-lama-first", ["--alias", "lama-first"], optimal=False),
+        FastDownward("fd-lama", ["--alias", "lama"], optimal=False, anytime=True),
+        FastDownward("fd-opt-lmcut", ["--alias", "seq-opt-lmcut"], optimal=True),
+        FastDownward("symk", ["--search", "sym_bd()"], optimal=True, wheel="up-symk"),
     )
 }
 

@@ -1,4 +1,5 @@
-"""Fast Downward (and its aliases) through the driver that ships in up-fast-downward.
+"""Fast Downward (its aliases) and SymK (Fast Downward with symbolic search) through the drivers
+that ship in the up-fast-downward and up-symk wheels.
 
 tgc hands the driver the PDDL its own backend wrote: unified-planning's PDDL writer enumerates
 every ground atom (unified-planning #689), which costs minutes on full Taskography problems.
@@ -18,37 +19,43 @@ from tgc.backends.planners.runner import run_limited
 UNSOLVABLE = {11, 12}
 OUT_OF_MEMORY = {22, 24}
 OUT_OF_TIME = {23}
+DRIVERS = {"up-fast-downward": ("up_fast_downward", "downward"), "up-symk": ("up_symk", "symk")}
 
 
-def driver() -> Path | None:
-    """The driver script, found without importing up_fast_downward (which imports all of
-    unified_planning, ~0.8 s)."""
-    spec = importlib.util.find_spec("up_fast_downward")
+def driver(wheel: str = "up-fast-downward") -> Path | None:
+    """A wheel's fast-downward.py, found without importing the wheel's package (which imports
+    all of unified_planning, ~0.8 s)."""
+    package, folder = DRIVERS[wheel]
+    spec = importlib.util.find_spec(package)
     if spec is None or not spec.submodule_search_locations:
         return None
-    path = Path(next(iter(spec.submodule_search_locations))) / "downward" / "fast-downward.py"
+    path = Path(next(iter(spec.submodule_search_locations))) / folder / "fast-downward.py"
     return path if path.is_file() else None
 
 
 class FastDownward(Planner):
-    engine = "Fast Downward (up-fast-downward)"
+    """A configuration of a Fast Downward driver: `--alias NAME`, or search options (SymK)."""
 
-    def __init__(self, name: str, alias: str, optimal: bool, anytime: bool = False):
-        self.name, self.alias, self.optimal, self.anytime = name, alias, optimal, anytime
+    def __init__(
+        self, name: str, options: list[str], optimal: bool, anytime: bool = False, wheel: str = "up-fast-downward"
+    ):
+        self.name, self.options, self.optimal, self.anytime, self.wheel = name, options, optimal, anytime, wheel
+        self.engine = {"up-fast-downward": "Fast Downward", "up-symk": "SymK"}[wheel] + f" ({wheel})"
 
     def unavailable(self) -> str | None:
-        return None if driver() else "up-fast-downward is not installed (pip install up-fast-downward)"
+        return None if driver(self.wheel) else f"{self.wheel} is not installed (pip install {self.wheel})"
 
     def solve(self, domain: Path, problem: Path, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:
+        aliased = self.options[0] == "--alias"
         command = [
             sys.executable,
-            str(driver()),
+            str(driver(self.wheel)),
             "--plan-file",
             "plan",
-            "--alias",
-            self.alias,
+            *(self.options if aliased else []),
             str(domain),
             str(problem),
+            *([] if aliased else self.options),
         ]
         run = run_limited(command, workdir, timeout, memory_mb)
         plans = sorted(workdir.glob("plan*"), key=lambda p: int(p.suffix[1:]) if p.suffix[1:].isdigit() else 0)
