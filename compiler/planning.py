@@ -55,10 +55,11 @@ def plan(
         from tgc.passes.scrub import scrub as scrub_pass
 
         target = scrub_pass(domain, problem)
+    handed_domain, handed_problem = engine.prepare(domain, target)
     with tempfile.TemporaryDirectory(prefix="tgc-plan-") as tmp:
         work = Path(tmp)
-        (work / "domain.pddl").write_text(render_domain(domain))
-        (work / "problem.pddl").write_text(render_problem(target))
+        (work / "domain.pddl").write_text(render_domain(handed_domain))
+        (work / "problem.pddl").write_text(render_problem(handed_problem))
         compiled = time.perf_counter()
         result = engine.solve(work / "domain.pddl", work / "problem.pddl", work, timeout, memory_mb)
     report = PlanReport(

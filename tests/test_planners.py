@@ -22,7 +22,8 @@ FULL = OFFICIAL_PDDL / "taskographyv2tiny1_test" / "problem40.pddl"
 def test_planners_solve_small_official_problems(path):
     domain = load_domain("rearrangement")
     problem = load_problem(path, domain)
-    reports = {name: plan(domain, problem, name, timeout=60) for name in PLANNERS}
+    fast = [name for name in PLANNERS if not name.startswith("pyperplan")]  # pyperplan: below, it takes ~7 s
+    reports = {name: plan(domain, problem, name, timeout=60) for name in fast}
     for name, report in reports.items():
         assert report.status == "solved", (name, report.message)
         assert report.length == len(report.plan) > 0
@@ -103,3 +104,35 @@ def test_planners_listing_and_unknown_planner(tmp_path):
     apartment = ROOT / "examples" / "apartment" / "problem.pddl"
     result = run_tgc("plan", "rearrangement", apartment, "--planner", "fd-lama-frist")
     assert result.returncode == 2 and "did you mean fd-lama-first" in result.stderr
+
+
+@needs_official
+def test_pyperplan_after_compiling_negation_away():
+    domain = load_domain("rearrangement")
+    problem = load_problem(SMALL[0], domain)
+    greedy = plan(domain, problem, "pyperplan-gbfs-hff", timeout=120)
+    optimal = plan(domain, problem, "pyperplan-astar-hmax", timeout=120)
+    assert greedy.status == optimal.status == "solved", (greedy.message, optimal.message)
+    assert optimal.length == plan(domain, problem, "fd-opt-lmcut", timeout=60).length
+
+
+@needs_official
+def test_positive_compilation_keeps_the_plans(tmp_path):
+    """Negation and equality compiled away: Fast Downward's plan for the compiled courier problem
+    is a plan of the original."""
+    from conftest import solve_lama_first
+    from tgc.backends.pddl import render_domain, render_problem
+    from tgc.errors import Source
+    from tgc.passes.positive import positive
+    from tgc.validate import parse_plan, validate_plan
+
+    domain = load_domain("courier", {"bag_slots": "3"})
+    problem = load_problem(OFFICIAL_PDDL / "taskographyv3tiny10bagslots3scrub_test" / "problem90.pddl", domain)
+    compiled_domain, compiled_problem = positive(domain, problem)
+    text = render_domain(compiled_domain)
+    assert "(not " not in text.split("(:action", 1)[1].split(":effect")[0] and "(= " not in text
+    (tmp_path / "d.pddl").write_text(text)
+    (tmp_path / "p.pddl").write_text(render_problem(compiled_problem))
+    steps = parse_plan(Source("plan", solve_lama_first(tmp_path / "d.pddl", tmp_path / "p.pddl", tmp_path / "fd")))
+    verdict = validate_plan(domain, problem, steps)
+    assert verdict, verdict.message

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from tgc.backends.planners.base import STATUSES, Planner, Result
 from tgc.backends.planners.fast_downward import FastDownward
+from tgc.backends.planners.pyperplan import Pyperplan
 from tgc.errors import TgcError, did_you_mean
 
 PLANNERS: dict[str, Planner] = {
@@ -14,6 +15,8 @@ PLANNERS: dict[str, Planner] = {
         FastDownward("fd-lama", ["--alias", "lama"], optimal=False, anytime=True),
         FastDownward("fd-opt-lmcut", ["--alias", "seq-opt-lmcut"], optimal=True),
         FastDownward("symk", ["--search", "sym_bd()"], optimal=True, wheel="up-symk"),
+        Pyperplan("pyperplan-gbfs-hff", "gbf", "hff", optimal=False),
+        Pyperplan("pyperplan-astar-hmax", "astar", "hmax", optimal=True),
     )
 }
 

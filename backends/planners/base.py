@@ -28,6 +28,11 @@ class Planner:
     def kind(self) -> str:
         return "optimal" if self.optimal else "satisficing"
 
+    def prepare(self, domain, problem):
+        """The domain and problem this planner is handed (a planner that reads less of PDDL
+        compiles the rest away here); plans of the result are plans of the input."""
+        return domain, problem
+
     def unavailable(self) -> str | None:
         """None when the planner runs on this machine, else why not."""
         raise NotImplementedError
