@@ -22,7 +22,12 @@ FULL = OFFICIAL_PDDL / "taskographyv2tiny1_test" / "problem40.pddl"
 def test_planners_solve_small_official_problems(path):
     domain = load_domain("rearrangement")
     problem = load_problem(path, domain)
-    fast = [name for name in PLANNERS if not name.startswith("pyperplan")]  # pyperplan: below, it takes ~7 s
+    fast = [
+        name
+        for name, p in PLANNERS.items()
+        if not name.startswith("pyperplan")  # pyperplan: below, ~7 s
+        and p.unavailable() is None
+    ]
     reports = {name: plan(domain, problem, name, timeout=60) for name in fast}
     for name, report in reports.items():
         assert report.status == "solved", (name, report.message)
@@ -136,3 +141,13 @@ def test_positive_compilation_keeps_the_plans(tmp_path):
     steps = parse_plan(Source("plan", solve_lama_first(tmp_path / "d.pddl", tmp_path / "p.pddl", tmp_path / "fd")))
     verdict = validate_plan(domain, problem, steps)
     assert verdict, verdict.message
+
+
+@needs_official
+@pytest.mark.skipif(PLANNERS["bfws"].unavailable() is not None, reason=str(PLANNERS["bfws"].unavailable()))
+def test_bfws_solves_courier():
+    domain = load_domain("courier", {"bag_slots": "7"})
+    problem = load_problem(OFFICIAL_PDDL / "taskographyv3tiny10bagslots7scrub_test" / "problem90.pddl", domain)
+    for name in ("bfws", "bfws-f5"):
+        report = plan(domain, problem, name, timeout=120)
+        assert report.status == "solved" and report.length > 10, (name, report.message)

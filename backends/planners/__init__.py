@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from tgc.backends.planners.base import STATUSES, Planner, Result
 from tgc.backends.planners.fast_downward import FastDownward
+from tgc.backends.planners.lapkt import Bfws
 from tgc.backends.planners.pyperplan import Pyperplan
 from tgc.errors import TgcError, did_you_mean
 
@@ -17,6 +18,8 @@ PLANNERS: dict[str, Planner] = {
         FastDownward("symk", ["--search", "sym_bd()"], optimal=True, wheel="up-symk"),
         Pyperplan("pyperplan-gbfs-hff", "gbf", "hff", optimal=False),
         Pyperplan("pyperplan-astar-hmax", "astar", "hmax", optimal=True),
+        Bfws("bfws", "DUAL-BFWS"),
+        Bfws("bfws-f5", "BFWS-f5"),
     )
 }
 
