@@ -10,6 +10,8 @@ import pytest
 from conftest import OFFICIAL_PDDL, ROOT, needs_official, run_tgc
 from tgc.backends.planners import PLANNERS
 from tgc.backends.planners.fast_downward import FastDownward
+from tgc.backends.planners.pyperplan import Pyperplan
+from tgc.backends.planners.up_engine import UpEngine
 from tgc.loading import load_domain, load_problem
 from tgc.planning import plan
 
@@ -22,12 +24,8 @@ FULL = OFFICIAL_PDDL / "taskographyv2tiny1_test" / "problem40.pddl"
 def test_planners_solve_small_official_problems(path):
     domain = load_domain("rearrangement")
     problem = load_problem(path, domain)
-    fast = [
-        name
-        for name, p in PLANNERS.items()
-        if not name.startswith("pyperplan")  # pyperplan: below, ~7 s
-        and p.unavailable() is None
-    ]
+    # pyperplan (~7 s a problem) is tested below; the UP engines time out on these domains (README)
+    fast = [n for n, p in PLANNERS.items() if not isinstance(p, (Pyperplan, UpEngine)) and p.unavailable() is None]
     reports = {name: plan(domain, problem, name, timeout=60) for name in fast}
     for name, report in reports.items():
         assert report.status == "solved", (name, report.message)
@@ -151,3 +149,21 @@ def test_bfws_solves_courier():
     for name in ("bfws", "bfws-f5"):
         report = plan(domain, problem, name, timeout=120)
         assert report.status == "solved" and report.length > 10, (name, report.message)
+
+
+@needs_official
+@pytest.mark.skipif(PLANNERS["tamer"].unavailable() is not None, reason=str(PLANNERS["tamer"].unavailable()))
+def test_a_up_engine_that_ignores_timeouts_is_killed():
+    """Tamer ignores UP's timeout; tgc's limit holds because it runs in a child process."""
+    domain = load_domain("rearrangement")
+    start = time.perf_counter()
+    report = plan(domain, load_problem(SMALL[0], domain), "tamer", timeout=2)
+    assert report.status in ("timeout", "solved") and time.perf_counter() - start < 20
+
+
+def test_unavailable_planners_say_why():
+    listing = run_tgc("planners")
+    for p in PLANNERS.values():
+        reason = p.unavailable()
+        if reason is not None:
+            assert f"no: {reason}" in listing.stdout

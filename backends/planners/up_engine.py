@@ -1,0 +1,81 @@
+"""Planners that exist only as unified-planning engines (LPG, ENHSP, Aries, Tamer).
+
+Each runs in a child process of its own (`python -m tgc.backends.planners.up_engine ENGINE
+DOMAIN PROBLEM PLAN`), so tgc's hard limits hold even for engines that ignore UP's timeout
+(Tamer does): the child reads tgc's PDDL with tgc's reader, builds the UP problem from the IR
+and asks UP's factory for the engine by name.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import shutil
+import sys
+from pathlib import Path
+
+from tgc.backends.planners.base import Planner, Result, limits_status
+from tgc.backends.planners.runner import run_limited
+
+
+class UpEngine(Planner):
+    def __init__(
+        self,
+        name: str,
+        engine: str,
+        package: str,
+        optimal: bool = False,
+        needs: str | None = None,
+        imports: str | None = None,
+    ):
+        self.name, self.up_name, self.package, self.optimal, self.needs = name, engine, package, optimal, needs
+        self.imports = imports  # a module the engine's package imports that may be missing
+        self.engine = f"{engine} through unified-planning ({package.replace('_', '-')})"
+
+    def unavailable(self) -> str | None:
+        if importlib.util.find_spec(self.package) is None:
+            return f"{self.package.replace('_', '-')} is not installed (pip install {self.package.replace('_', '-')})"
+        if self.imports and importlib.util.find_spec(self.imports) is None:
+            return (
+                f"{self.package.replace('_', '-')} imports {self.imports}, which this Python lacks "
+                "(setuptools 81 and newer no longer ship pkg_resources)"
+            )
+        if self.needs and shutil.which(self.needs) is None:
+            return f"it needs `{self.needs}` on PATH"
+        return None
+
+    def solve(self, domain: Path, problem: Path, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:
+        plan = workdir / "plan"
+        command = [sys.executable, "-m", __name__, self.up_name, str(domain), str(problem), str(plan)]
+        run = run_limited(command, workdir, timeout, memory_mb)
+        status = limits_status(run, memory_mb)
+        reported = run.stdout.strip().splitlines()[-1] if run.stdout.strip() else ""
+        if status is None:
+            status = reported if reported in ("solved", "unsolvable", "timeout", "memout") else "error"
+        text = plan.read_text() if status == "solved" and plan.is_file() else None
+        return Result(status, text, run.wall, None, run.tail() if status == "error" else "")
+
+
+def _child(engine: str, domain_file: str, problem_file: str, plan_file: str) -> None:
+    from unified_planning.shortcuts import OneshotPlanner, get_environment
+
+    from tgc.backends.up import to_up
+    from tgc.loading import load_domain, load_problem
+
+    get_environment().credits_stream = None
+    domain = load_domain(domain_file)
+    up_problem = to_up(domain, load_problem(problem_file, domain))
+    with OneshotPlanner(name=engine) as planner:
+        result = planner.solve(up_problem)
+    name = result.status.name
+    if result.plan is not None and name.startswith("SOLVED"):
+        lines = [f"({a.action.name} {' '.join(str(p) for p in a.actual_parameters)})" for a in result.plan.actions]
+        Path(plan_file).write_text("\n".join(lines) + "\n")
+        print("solved")
+    elif name.startswith("UNSOLVABLE"):
+        print("unsolvable")
+    else:
+        print({"TIMEOUT": "timeout", "MEMOUT": "memout"}.get(name, f"error: {name}"))
+
+
+if __name__ == "__main__":
+    _child(*sys.argv[1:5])
