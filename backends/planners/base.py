@@ -41,6 +41,19 @@ class Planner:
         raise NotImplementedError
 
 
+def finish(run: Run, status: str, plan: str | None, expansions: list[str]) -> Result:
+    """The result of a run: its plan where it solved the problem (or an anytime search's best
+    at the timeout), the last expansion count it logged, and its output's tail when it failed."""
+    keep = status == "solved" or (status == "timeout" and plan is not None)
+    return Result(
+        status,
+        plan if keep else None,
+        run.wall,
+        int(expansions[-1]) if expansions else None,
+        run.tail() if status == "error" else "",
+    )
+
+
 def limits_status(run: Run, memory_mb: int | None) -> str | None:
     """'timeout' or 'memout' when a hard limit ended the run, else None."""
     if run.timed_out:

@@ -12,7 +12,7 @@ import re
 import sys
 from pathlib import Path
 
-from tgc.backends.planners.base import Planner, Result, limits_status
+from tgc.backends.planners.base import Planner, Result, finish, limits_status
 from tgc.backends.planners.runner import run_limited
 
 # Fast Downward's driver exit codes (driver/returncodes.py)
@@ -60,7 +60,7 @@ class FastDownward(Planner):
         run = run_limited(command, workdir, timeout, memory_mb)
         plans = sorted(workdir.glob("plan*"), key=lambda p: int(p.suffix[1:]) if p.suffix[1:].isdigit() else 0)
         text = plans[-1].read_text() if plans else None  # an anytime search's last plan is its best
-        expansions = [int(n) for n in re.findall(r"Expanded (\d+) state", run.stdout)]
+        expansions = re.findall(r"Expanded (\d+) state", run.stdout)
         status = limits_status(run, memory_mb)
         if status == "timeout" and self.anytime and text is not None:
             status = "solved"  # the best plan found within the limit
@@ -75,10 +75,4 @@ class FastDownward(Planner):
                 status = "timeout"
             else:
                 status = "error"
-        return Result(
-            status,
-            text if status in ("solved", "timeout") else None,
-            run.wall,
-            expansions[-1] if expansions else None,
-            run.tail() if status == "error" else "",
-        )
+        return finish(run, status, text, expansions)

@@ -13,7 +13,7 @@ import shutil
 import sys
 from pathlib import Path
 
-from tgc.backends.planners.base import Planner, Result, limits_status
+from tgc.backends.planners.base import Planner, Result, finish, limits_status
 from tgc.backends.planners.runner import run_limited
 
 
@@ -60,10 +60,4 @@ class Bfws(Planner):
         status = limits_status(run, memory_mb)
         if status is None:
             status = "solved" if text is not None else "error"
-        return Result(
-            status,
-            text if status == "solved" else None,
-            run.wall,
-            int(expanded[-1]) if expanded else None,
-            run.tail() if status == "error" else "",
-        )
+        return finish(run, status, text, expanded)

@@ -12,7 +12,7 @@ import re
 import sys
 from pathlib import Path
 
-from tgc.backends.planners.base import Planner, Result, limits_status
+from tgc.backends.planners.base import Planner, Result, finish, limits_status
 from tgc.backends.planners.runner import run_limited
 
 
@@ -56,10 +56,4 @@ class Pyperplan(Planner):
                 status = "unsolvable"
             else:
                 status = "error"
-        return Result(
-            status,
-            text if status == "solved" else None,
-            run.wall,
-            int(expanded[-1]) if expanded else None,
-            run.tail() if status == "error" else "",
-        )
+        return finish(run, status, text, expanded)

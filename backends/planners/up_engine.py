@@ -13,7 +13,7 @@ import shutil
 import sys
 from pathlib import Path
 
-from tgc.backends.planners.base import Planner, Result, limits_status
+from tgc.backends.planners.base import Planner, Result, finish, limits_status
 from tgc.backends.planners.runner import run_limited
 
 
@@ -52,7 +52,7 @@ class UpEngine(Planner):
         if status is None:
             status = reported if reported in ("solved", "unsolvable", "timeout", "memout") else "error"
         text = plan.read_text() if status == "solved" and plan.is_file() else None
-        return Result(status, text, run.wall, None, run.tail() if status == "error" else "")
+        return finish(run, status, text, [])
 
 
 def _child(engine: str, domain_file: str, problem_file: str, plan_file: str) -> None:
