@@ -201,6 +201,20 @@ def build_parser() -> argparse.ArgumentParser:
     validate.add_argument("plan", metavar="PLAN", help="a plan: one (action arg ...) per line, ';' comments")
     validate.add_argument("--param", metavar="NAME=VALUE", action="append", default=[], help="a spec parameter")
     validate.set_defaults(run=cmd_validate)
+    scrub = commands.add_parser("scrub", help="sparsify a problem for its goal with SCRUB")
+    scrub.add_argument(
+        "domain", metavar="DOMAIN", help="a built-in domain or a YAML spec that declares scrub relations"
+    )
+    scrub.add_argument("problem", metavar="PROBLEM", help="a PDDL problem file")
+    scrub.add_argument("--out", metavar="FILE", required=True, help="the scrubbed problem to write")
+    scrub.add_argument(
+        "--stats",
+        action="store_true",
+        help="print objects, initial facts, ground operators and state variables before and after "
+        "(the last two from Fast Downward's translator)",
+    )
+    scrub.add_argument("--param", metavar="NAME=VALUE", action="append", default=[], help="a spec parameter")
+    scrub.set_defaults(run=cmd_scrub)
     planners = commands.add_parser("planners", help="list the planners, their kind and whether they run here")
     planners.set_defaults(run=cmd_planners)
     listing = commands.add_parser("suites", help="list the benchmark suites")
@@ -314,6 +328,27 @@ def cmd_planners(args: argparse.Namespace) -> int:
     for p in PLANNERS.values():
         reason = p.unavailable()
         print(f"{p.name:22s} {p.kind:12s} {p.engine:36s} {'yes' if reason is None else 'no: ' + reason}")
+    return EXIT_OK
+
+
+def cmd_scrub(args: argparse.Namespace) -> int:
+    from tgc.backends.pddl import render_problem
+    from tgc.loading import load_domain, load_problem
+    from tgc.passes.scrub import scrub
+
+    domain = load_domain(args.domain, _params(args.param))
+    problem = load_problem(args.problem, domain)
+    small = scrub(domain, problem)
+    out = Path(args.out)
+    write_files(out.parent, {out.name: render_problem(small)})
+    print(out)
+    if args.stats:
+        from tgc.stats import problem_stats
+
+        before, after = problem_stats(domain, problem), problem_stats(domain, small)
+        print(f"{'':22s} {'full':>10s} {'scrubbed':>10s}")
+        for key in before:
+            print(f"{key:22s} {before[key]:>10} {after[key]:>10}")
     return EXIT_OK
 
 

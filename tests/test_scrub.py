@@ -109,3 +109,18 @@ def test_scrub_needs_declared_relations(tmp_path):
     (tmp_path / "q.pddl").write_text("(define (problem q) (:domain d) (:init (p)) (:goal (p)))")
     result = run_tgc("compile", "p.pddl", "--problem", "q.pddl", "--scrub", "--out", tmp_path / "o", cwd=tmp_path)
     assert result.returncode == 2 and "does not declare the relations SCRUB follows" in result.stderr
+
+
+@needs_official
+def test_scrub_command_with_stats(tmp_path):
+    full = OFFICIAL_PDDL / "taskographyv2tiny1_test" / "problem90.pddl"
+    result = run_tgc("scrub", "rearrangement", full, "--out", tmp_path / "small.pddl", "--stats")
+    assert result.returncode == 0, result.stderr
+    rows = {line[:22].strip(): line[22:].split() for line in result.stdout.splitlines()[2:]}
+    assert rows["objects"] == ["165", "40"]
+    assert int(rows["ground operators"][1]) < int(rows["ground operators"][0])
+    assert int(rows["state variables"][1]) < int(rows["state variables"][0])
+    domain = load_domain("rearrangement")
+    official = parse_problem(read_source(OFFICIAL_PDDL / "taskographyv2tiny1scrub_test" / "problem90.pddl"), domain)
+    written = parse_problem(read_source(tmp_path / "small.pddl"), domain)
+    assert set(written.init) == set(official.init)
