@@ -30,6 +30,20 @@ def _params(pairs: list[str], option: str = "--param") -> dict[str, str]:
     return out
 
 
+def _domain_and_problem(args: argparse.Namespace):
+    """DOMAIN, PROBLEM and --param of plan, validate and scrub, loaded and checked."""
+    from tgc.loading import load_domain, load_problem
+
+    domain = load_domain(args.domain, _params(args.param))
+    return domain, load_problem(args.problem, domain)
+
+
+def _add_domain_and_problem(parser: argparse.ArgumentParser, domain_help: str) -> None:
+    parser.add_argument("domain", metavar="DOMAIN", help=domain_help)
+    parser.add_argument("problem", metavar="PROBLEM", help="a PDDL problem file")
+    parser.add_argument("--param", metavar="NAME=VALUE", action="append", default=[], help="a spec parameter")
+
+
 def _scene_problem(args: argparse.Namespace, params: dict[str, str]):
     """The domain and the problem bound from --scene (its own start, bag slots and goal where
     the scene is a PDDL problem, overridden by --input, --param and --goal)."""
@@ -39,7 +53,8 @@ def _scene_problem(args: argparse.Namespace, params: dict[str, str]):
 
     loaded = load_scene(args.scene, args.voxel)
     domain = load_domain(args.domain, {**loaded.params, **params})
-    inputs = {"start": loaded.start} if loaded.start and domain.scene and domain.scene.inputs else {}
+    declared = {i.name for i in domain.scene.inputs} if domain.scene else set()
+    inputs = {"start": loaded.start} if loaded.start and "start" in declared else {}
     inputs.update(_params(args.input, "--input"))
     goal = parse_goal(args.goal, domain) if args.goal else loaded.goal
     name = loaded.problem.name if loaded.problem else None
@@ -183,8 +198,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Exit code 0 when solved, 1 when not (timeout, memout, unsolvable, error, invalid), "
         "2 on bad input.",
     )
-    plan_.add_argument("domain", metavar="DOMAIN", help="a built-in domain, a YAML spec or a PDDL domain file")
-    plan_.add_argument("problem", metavar="PROBLEM", help="a PDDL problem file")
+    _add_domain_and_problem(plan_, DOMAIN_HELP)
     plan_.add_argument(
         "--planner", default="fd-lama-first", help="a planner of `tgc planners` (default: fd-lama-first)"
     )
@@ -193,19 +207,13 @@ def build_parser() -> argparse.ArgumentParser:
     plan_.add_argument("--scrub", action="store_true", help="plan on the SCRUBbed problem (validated on the full one)")
     plan_.add_argument("--out", metavar="PLAN", help="write the plan to this file")
     plan_.add_argument("--json", action="store_true", help="print one JSON object with the summary and the plan")
-    plan_.add_argument("--param", metavar="NAME=VALUE", action="append", default=[], help="a spec parameter")
     plan_.set_defaults(run=cmd_plan)
     validate = commands.add_parser("validate", help="check a plan against a domain and problem")
-    validate.add_argument("domain", metavar="DOMAIN", help="a built-in domain, a YAML spec or a PDDL domain file")
-    validate.add_argument("problem", metavar="PROBLEM", help="a PDDL problem file")
+    _add_domain_and_problem(validate, DOMAIN_HELP)
     validate.add_argument("plan", metavar="PLAN", help="a plan: one (action arg ...) per line, ';' comments")
-    validate.add_argument("--param", metavar="NAME=VALUE", action="append", default=[], help="a spec parameter")
     validate.set_defaults(run=cmd_validate)
     scrub = commands.add_parser("scrub", help="sparsify a problem for its goal with SCRUB")
-    scrub.add_argument(
-        "domain", metavar="DOMAIN", help="a built-in domain or a YAML spec that declares scrub relations"
-    )
-    scrub.add_argument("problem", metavar="PROBLEM", help="a PDDL problem file")
+    _add_domain_and_problem(scrub, "a built-in domain or a YAML spec that declares scrub relations")
     scrub.add_argument("--out", metavar="FILE", required=True, help="the scrubbed problem to write")
     scrub.add_argument(
         "--stats",
@@ -213,7 +221,6 @@ def build_parser() -> argparse.ArgumentParser:
         help="print objects, initial facts, ground operators and state variables before and after "
         "(the last two from Fast Downward's translator)",
     )
-    scrub.add_argument("--param", metavar="NAME=VALUE", action="append", default=[], help="a spec parameter")
     scrub.set_defaults(run=cmd_scrub)
     planners = commands.add_parser("planners", help="list the planners, their kind and whether they run here")
     planners.set_defaults(run=cmd_planners)
@@ -222,6 +229,7 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+DOMAIN_HELP = "a built-in domain, a YAML spec or a PDDL domain file"
 VOXEL_HELP = "grid cell side in metres for the locations of a raw scene (default: specs/knowledge.yaml, 0.1)"
 SCENE_KINDS = "a Gibson .npz, a Spark-DSG JSON, a Taskography PDDL problem or a tgc scene YAML/JSON"
 
@@ -280,12 +288,10 @@ def cmd_scene_generate(args: argparse.Namespace) -> int:
 def cmd_plan(args: argparse.Namespace) -> int:
     import time
 
-    from tgc.loading import load_domain, load_problem
     from tgc.planning import plan
 
     started = time.perf_counter()
-    domain = load_domain(args.domain, _params(args.param))
-    problem = load_problem(args.problem, domain)
+    domain, problem = _domain_and_problem(args)
     report = plan(domain, problem, args.planner, args.timeout, args.memory, args.scrub, started)
     if args.out and report.plan:
         out = Path(args.out)
@@ -311,11 +317,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
 def cmd_validate(args: argparse.Namespace) -> int:
     from tgc.errors import read_source
-    from tgc.loading import load_domain, load_problem
     from tgc.validate import parse_plan, validate_plan
 
-    domain = load_domain(args.domain, _params(args.param))
-    problem = load_problem(args.problem, domain)
+    domain, problem = _domain_and_problem(args)
     verdict = validate_plan(domain, problem, parse_plan(read_source(args.plan)))
     print(verdict.message if verdict else f"invalid: {verdict.message}")
     return EXIT_OK if verdict else EXIT_FAILED
@@ -333,11 +337,9 @@ def cmd_planners(args: argparse.Namespace) -> int:
 
 def cmd_scrub(args: argparse.Namespace) -> int:
     from tgc.backends.pddl import render_problem
-    from tgc.loading import load_domain, load_problem
     from tgc.passes.scrub import scrub
 
-    domain = load_domain(args.domain, _params(args.param))
-    problem = load_problem(args.problem, domain)
+    domain, problem = _domain_and_problem(args)
     small = scrub(domain, problem)
     out = Path(args.out)
     write_files(out.parent, {out.name: render_problem(small)})

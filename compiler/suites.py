@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
@@ -190,7 +190,7 @@ def sample(
                 if number - (0 if part == "train" else plan["lists"]["train"]["problems"]) >= total:
                     break
                 task = tasks.task(seed, index)
-                problem = bind(domain, scene, _named(task, f"{scene_name}_{suite.name}_problem{number}"))
+                problem = bind(domain, scene, replace(task, name=f"{scene_name}_{suite.name}_problem{number}"))
                 entry = {
                     "file": f"{part}/problem{number}.pddl",
                     "split": part,
@@ -216,9 +216,3 @@ def sample(
     files["manifest.json"] = json.dumps(manifest, indent=1) + "\n"
     write_files(out, files)
     return manifest
-
-
-def _named(task, name: str):
-    import dataclasses
-
-    return dataclasses.replace(task, name=name)

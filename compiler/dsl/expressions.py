@@ -154,7 +154,7 @@ class Builder:
         self.env = env
         self.variables = variables
 
-    def _with(self, env: dict[str, Any] | None = None, variables: frozenset[str] | None = None) -> "Builder":
+    def with_env(self, env: dict[str, Any] | None = None, variables: frozenset[str] | None = None) -> "Builder":
         return Builder(self.where, self.env if env is None else env, self.variables if variables is None else variables)
 
     def span(self, node: Tree | Token) -> Span | None:
@@ -254,7 +254,7 @@ class Builder:
         produced = 0
 
         def bound(tree: Tree, env: dict[str, Any]) -> int:
-            inner = self._with(env)
+            inner = self.with_env(env)
             return inner._number(tree, self.where, lambda m, h=None: TgcError(m, inner.span(tree), h))
 
         def expand(i: int, env: dict[str, Any]) -> Iterator[dict[str, Any]]:
@@ -320,10 +320,10 @@ class Builder:
             return ir.FALSE
         if kind in ("forall", "exists"):
             bound = self.binders(ch[0])
-            body = self._with(variables=self.variables | {b.name for b in bound}).formula(ch[1])
+            body = self.with_env(variables=self.variables | {b.name for b in bound}).formula(ch[1])
             return (ir.Forall if kind == "forall" else ir.Exists)(bound, body, span)
         if kind in ("repeat_all", "repeat_any"):
-            parts = [self._with(env).formula(ch[0]) for env in self.loops(ch[1])]
+            parts = [self.with_env(env).formula(ch[0]) for env in self.loops(ch[1])]
             return ir.combine(ir.And if kind == "repeat_all" else ir.Or, parts, span)
         raise TgcError(f"'{kind}' is not a formula", span)  # pragma: no cover
 
@@ -341,10 +341,10 @@ class Builder:
             return (ir.When(self.formula(ch[0]), self.effects(ch[1]), span),)
         if kind == "forall_effect":
             bound = self.binders(ch[0])
-            inner = self._with(variables=self.variables | {b.name for b in bound})
+            inner = self.with_env(variables=self.variables | {b.name for b in bound})
             return (ir.ForallEffect(bound, inner.effects(ch[1]), span),)
         if kind == "repeat_effect":
-            return tuple(e for env in self.loops(ch[1]) for e in self._with(env).effects(ch[0]))
+            return tuple(e for env in self.loops(ch[1]) for e in self.with_env(env).effects(ch[0]))
         raise TgcError(f"'{kind}' is not an effect", span)  # pragma: no cover
 
     def parameters(self, tree: Tree) -> tuple[ir.TypedName, ...]:
@@ -355,7 +355,7 @@ class Builder:
             names, type_token, *loop = group.children
             envs = self.loops(loop[0]) if loop else [self.env]
             for env in envs:
-                inner = self._with(env)
+                inner = self.with_env(env)
                 type_name = inner.name(type_token)
                 out += [
                     ir.TypedName(inner.name(n), type_name, inner.span(n), inner.span(type_token))

@@ -182,6 +182,14 @@ class SceneQuery(Evaluator):
             self.index[key] = set(self.domains.get(type_name, []))  # type: ignore[assignment]
         return self.index[key]  # type: ignore[return-value]
 
+    def solutions(
+        self, f: ir.Formula, variables: dict[str, str], binding: dict[str, str] | None = None
+    ) -> Iterator[dict[str, str]]:
+        """Every binding of `variables` (name → type) that satisfies `f`, including the variables
+        `f` leaves unconstrained (they range over their type)."""
+        takes_values = [ir.Equals(ir.Variable(v), ir.Variable(v)) for v in variables]
+        yield from self._conjunction([f, *takes_values], binding or {}, variables)
+
     def _conjunction(self, parts: list[ir.Formula], binding, types) -> Iterator[dict[str, str]]:
         if not parts:
             yield binding
@@ -258,7 +266,7 @@ def bind(domain: ir.Domain, scene: SceneGraph, task: Task = Task(), kb: Knowledg
         predicate = domain.predicate(rule.head.predicate)
         head_types = {a.name: p.type for a, p in zip(rule.head.args, predicate.parameters)}
         found = set()
-        for solution in query._conjunction([rule.body, *_enumerate_heads(rule.head)], {}, head_types):
+        for solution in query.solutions(rule.body, head_types):
             found.add(tuple(solution[a.name] for a in rule.head.args))
         for args in sorted(found, key=lambda t: [natural_key(a) for a in t]):
             init.append(ir.Atom(rule.head.predicate, tuple(ir.Constant(a) for a in args)))
@@ -267,11 +275,6 @@ def bind(domain: ir.Domain, scene: SceneGraph, task: Task = Task(), kb: Knowledg
     )
     ir.check_problem(problem, domain)
     return problem
-
-
-def _enumerate_heads(head: ir.Atom) -> list[ir.Formula]:
-    """Head variables the body leaves unbound range over their type (a trivially true test)."""
-    return [ir.Equals(a, a) for a in head.args]
 
 
 def _inputs(binding: ir.SceneBinding, scene: SceneGraph, task: Task, domains, relations) -> dict[str, str]:

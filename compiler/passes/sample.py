@@ -36,8 +36,7 @@ class TaskSampler:
         self.domains = _domains(scene)
         query = SceneQuery(relations, self.domains, {})
         names = list(sampler.choose)
-        tests = [ir.Equals(ir.Variable(v), ir.Variable(v)) for v in names]  # every chosen variable takes values
-        found = {tuple(b[v] for v in names) for b in query._conjunction([sampler.where, *tests], {}, sampler.choose)}
+        found = {tuple(b[v] for v in names) for b in query.solutions(sampler.where, sampler.choose)}
         self.candidates = sorted(found, key=lambda t: [natural_key(x) for x in t])
         self.weights = [self._weight(query, dict(zip(names, c))) for c in self.candidates] if sampler.weight else None
         start = sampler.start_input
@@ -48,11 +47,9 @@ class TaskSampler:
         weight = self.sampler.weight
         env = dict(self.sampler.params)
         for name, (counted, f) in weight.counts.items():
-            types = {c.name: c.type for c in counted}
-            tests = [ir.Equals(ir.Variable(c.name), ir.Variable(c.name)) for c in counted]
-            solutions = query._conjunction([f, *tests], binding, types)
+            solutions = query.solutions(f, {c.name: c.type for c in counted}, binding)
             env[name] = len({tuple(s[c.name] for c in counted) for s in solutions})
-        return weight.builder._with(env).value(weight.expression)
+        return weight.builder.with_env(env).value(weight.expression)
 
     def task(self, seed: int, index: int, count: int | None = None) -> Task:
         s = self.sampler

@@ -38,10 +38,12 @@ class SceneGraph:
         self.source = source
         self.graph = nx.DiGraph()
         self.graph.add_node(name, kind="building")
+        self._relations: dict[str, set[tuple[str, ...]]] | None = None  # computed once, dropped on change
 
     # ------------------------------------------------------------ building
 
     def _add(self, name: str, kind: str, parent: str, **attrs) -> str:
+        self._relations = None
         if name in self.graph:
             raise TgcError.in_file(self.source, f"{kind} '{name}' appears twice in the scene")
         if parent not in self.graph:
@@ -73,16 +75,20 @@ class SceneGraph:
         return self._add(name, "item", location, cls=cls, size=size, position=position)
 
     def set_door(self, room: str, place: str) -> None:
+        self._relations = None
         self.graph.nodes[room]["door"] = place
 
     def set_center(self, place: str, location: str) -> None:
+        self._relations = None
         self.graph.nodes[place]["center"] = location
 
     def connect(self, a: str, b: str) -> None:
+        self._relations = None
         self.graph.add_edge(a, b, relation="connects")
         self.graph.add_edge(b, a, relation="connects")
 
     def support(self, receptacle: str, item: str) -> None:
+        self._relations = None
         self.graph.add_edge(receptacle, item, relation="supports")
 
     # ------------------------------------------------------------ reading
@@ -125,6 +131,11 @@ class SceneGraph:
 
     def relations(self) -> dict[str, set[tuple[str, ...]]]:
         """The scene as relations, the vocabulary of a domain spec's `scene.facts` rules."""
+        if self._relations is None:
+            self._relations = self._compute_relations()
+        return self._relations
+
+    def _compute_relations(self) -> dict[str, set[tuple[str, ...]]]:
         nodes = self.graph.nodes
         rel: dict[str, set[tuple[str, ...]]] = {name: set() for name in SCENE_RELATIONS}
         for u, v, r in self.graph.edges(data="relation"):
