@@ -9,7 +9,7 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-from tgc.dsl.spec import read_domain_spec
+from tgc.cache import cached
 from tgc.errors import TgcError, did_you_mean, read_source
 from tgc.ir import Domain, Problem
 from tgc.pddl.reader import parse_domain, parse_problem
@@ -28,7 +28,8 @@ def load_domain(ref: str, params: dict[str, str] | None = None) -> Domain:
     params = params or {}
     builtins = builtin_domains()
     if ref in builtins:
-        return read_domain_spec(read_source(builtins[ref]), params)
+        key = repr((ref, sorted(params.items())))
+        return cached("domain", key, lambda: _read_spec(read_source(builtins[ref]), params))
     path = Path(ref)
     if not path.is_file():
         raise TgcError(
@@ -45,6 +46,12 @@ def load_domain(ref: str, params: dict[str, str] | None = None) -> Domain:
                 hint=f"drop --param {next(iter(params))}=...",
             )
         return parse_domain(source)
+    return _read_spec(source, params)
+
+
+def _read_spec(source, params: dict[str, str]) -> Domain:
+    from tgc.dsl.spec import read_domain_spec  # YAML and the expression grammar: not imported on a cache hit
+
     return read_domain_spec(source, params)
 
 

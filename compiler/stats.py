@@ -4,8 +4,6 @@ ground operators and state variables Fast Downward's translator makes of it."""
 from __future__ import annotations
 
 import re
-import subprocess
-import sys
 import tempfile
 from pathlib import Path
 
@@ -14,31 +12,15 @@ from tgc import ir
 
 def problem_stats(domain: ir.Domain, problem: ir.Problem, timeout: float = 600) -> dict[str, int | str]:
     from tgc.backends.pddl import render_domain, render_problem
+    from tgc.backends.planners.fast_downward import translator
+    from tgc.backends.planners.runner import run_limited
 
     stats: dict[str, int | str] = {"objects": len(problem.objects), "initial facts": len(problem.init)}
     with tempfile.TemporaryDirectory(prefix="tgc-stats-") as tmp:
         work = Path(tmp)
         (work / "domain.pddl").write_text(render_domain(domain))
         (work / "problem.pddl").write_text(render_problem(problem))
-        try:
-            run = subprocess.run(
-                [
-                    sys.executable,
-                    "-m",
-                    "fast_downward.translate",
-                    "domain.pddl",
-                    "problem.pddl",
-                    "--sas-file",
-                    "output.sas",
-                ],
-                cwd=work,
-                capture_output=True,
-                text=True,
-                timeout=timeout,
-            )
-            log = run.stdout
-        except subprocess.TimeoutExpired:
-            log = ""
+        log = run_limited(translator(work / "domain.pddl", work / "problem.pddl"), work, timeout, None).stdout
     for key, pattern in (
         ("ground operators", r"Translator operators: (\d+)"),
         ("state variables", r"Translator variables: (\d+)"),

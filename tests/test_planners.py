@@ -77,10 +77,10 @@ def test_memory_limit():
 
 @needs_official
 def test_a_crashing_planner_reports_error(monkeypatch):
-    monkeypatch.setitem(PLANNERS, "broken", FastDownward("broken", ["--alias", "no-such-alias"], optimal=False))
+    monkeypatch.setitem(PLANNERS, "broken", FastDownward("broken", ["--search", "no_such_search()"], optimal=False))
     domain = load_domain("rearrangement")
     report = plan(domain, load_problem(SMALL[0], domain), "broken", timeout=60)
-    assert report.status == "error" and "no-such-alias" in report.message
+    assert report.status == "error" and "no_such_search" in report.message
 
 
 @needs_official

@@ -1,23 +1,27 @@
-"""Fast Downward (its aliases) and SymK (Fast Downward with symbolic search) through the drivers
-that ship in the up-fast-downward and up-symk wheels.
+"""Fast Downward (its aliases) and SymK (Fast Downward with symbolic search) from the
+up-fast-downward and up-symk wheels.
 
-tgc hands the driver the PDDL its own backend wrote: unified-planning's PDDL writer enumerates
-every ground atom (unified-planning #689), which costs minutes on full Taskography problems.
+tgc hands them the PDDL its own backend wrote: unified-planning's PDDL writer enumerates every
+ground atom (unified-planning #689), which costs minutes on full Taskography problems. Fast
+Downward's translator and search run straight from one shell, without the wheel's Python driver
+(its start-up alone is ~40 ms of a 0.2 s run); SymK, whose build differs, runs through its driver.
 """
 
 from __future__ import annotations
 
+import functools
 import importlib.util
 import re
+import shlex
 import sys
 from pathlib import Path
 
 from tgc.backends.planners.base import Planner, Result, finish, limits_status
 from tgc.backends.planners.runner import run_limited
 
-# Fast Downward's driver exit codes (driver/returncodes.py)
+# Fast Downward's exit codes (driver/returncodes.py)
 UNSOLVABLE = {11, 12}
-OUT_OF_MEMORY = {22, 24}
+OUT_OF_MEMORY = {20, 22, 24}
 OUT_OF_TIME = {23}
 DRIVERS = {"up-fast-downward": ("up_fast_downward", "downward"), "up-symk": ("up_symk", "symk")}
 
@@ -33,6 +37,38 @@ def driver(wheel: str = "up-fast-downward") -> Path | None:
     return path if path.is_file() else None
 
 
+@functools.cache
+def aliases() -> dict[str, list[str]]:
+    """The search options behind each of the up-fast-downward driver's `--alias` names, read
+    from the driver's own table (a package loaded under a name of ours, so nothing else named
+    `driver` is shadowed)."""
+    folder = driver().parent / "driver"
+    spec = importlib.util.spec_from_file_location(
+        "tgc_fast_downward_driver", folder / "__init__.py", submodule_search_locations=[str(folder)]
+    )
+    package = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = package
+    spec.loader.exec_module(package)
+    return importlib.import_module(f"{spec.name}.aliases").ALIASES
+
+
+def translator(domain: Path, problem: Path) -> list[str]:
+    """Fast Downward's translator of the up-fast-downward build, writing output.sas (started
+    with -S: it needs only the standard library, and site start-up is a tenth of its run)."""
+    build = driver().parent / "builds" / "release" / "bin"
+    run = f"import runpy, sys; sys.path.insert(0, {str(build)!r}); "
+    run += "runpy.run_module('fast_downward.translate', run_name='__main__')"
+    return [sys.executable, "-S", "-c", run, str(domain), str(problem), "--sas-file", "output.sas"]
+
+
+def translate_and_search(search_options: list[str], domain: Path, problem: Path) -> list[str]:
+    """One shell command that runs the translator, then the search on its output, as the
+    driver would; the exit code is the failing component's."""
+    search = [str(driver().parent / "builds" / "release" / "bin" / "downward"), *search_options]
+    search += ["--internal-plan-file", "plan"]
+    return ["/bin/sh", "-c", f"{shlex.join(translator(domain, problem))} && exec {shlex.join(search)} < output.sas"]
+
+
 class FastDownward(Planner):
     """A configuration of a Fast Downward driver: `--alias NAME`, or search options (SymK)."""
 
@@ -46,17 +82,12 @@ class FastDownward(Planner):
         return None if driver(self.wheel) else f"{self.wheel} is not installed (pip install {self.wheel})"
 
     def solve(self, domain: Path, problem: Path, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:
-        aliased = self.options[0] == "--alias"
-        command = [
-            sys.executable,
-            str(driver(self.wheel)),
-            "--plan-file",
-            "plan",
-            *(self.options if aliased else []),
-            str(domain),
-            str(problem),
-            *([] if aliased else self.options),
-        ]
+        if self.wheel == "up-fast-downward":
+            options = aliases()[self.options[1]] if self.options[0] == "--alias" else self.options
+            command = translate_and_search(options, domain, problem)
+        else:
+            command = [sys.executable, str(driver(self.wheel)), "--plan-file", "plan", str(domain), str(problem)]
+            command += self.options
         run = run_limited(command, workdir, timeout, memory_mb)
         plans = sorted(workdir.glob("plan*"), key=lambda p: int(p.suffix[1:]) if p.suffix[1:].isdigit() else 0)
         text = plans[-1].read_text() if plans else None  # an anytime search's last plan is its best

@@ -210,7 +210,7 @@ def _parser() -> tuple[Lark, _ToIR]:
     """One parser for the process; its transformer is pointed at each source in turn."""
     transformer = _ToIR(Source("", ""))
     grammar = Path(__file__).with_name("pddl.lark").read_text()
-    return Lark(grammar, parser="lalr", transformer=transformer, cache=True), transformer
+    return Lark(grammar, parser="lalr", lexer="basic", transformer=transformer, cache=True), transformer
 
 
 _parse_lock = threading.Lock()
