@@ -6,12 +6,14 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import sys
 from pathlib import Path
 
 from tgc import __version__
 from tgc.errors import TgcError
 from tgc.files import write_files
+from tgc.passes.scrub import MODES as SCRUB_MODES
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
@@ -36,6 +38,23 @@ def _domain_and_problem(args: argparse.Namespace):
 
     domain = load_domain(args.domain, _params(args.param))
     return domain, load_problem(args.problem, domain)
+
+
+SCRUB_MODES_HELP = (
+    "SCRUB mode: authors (the paper's: every room), paths (only rooms on paths between the agent and "
+    "the goal; complete), instances (paths, keeping one nearest instance per goal class)"
+)
+
+
+def _add_scrub(parser: argparse.ArgumentParser, default: str, help_text: str) -> None:
+    parser.add_argument(
+        "--scrub",
+        nargs="?",
+        const=default,
+        choices=SCRUB_MODES,
+        metavar="MODE",
+        help=f"{help_text}. {SCRUB_MODES_HELP} (default: {default})",
+    )
 
 
 def _add_domain_and_problem(parser: argparse.ArgumentParser, domain_help: str) -> None:
@@ -79,7 +98,7 @@ def cmd_compile(args: argparse.Namespace) -> int:
 
         if problem is None:
             raise TgcError("--scrub needs a problem (--problem or --scene)")
-        problem = scrub(domain, problem)
+        problem = scrub(domain, problem, args.scrub)
     if args.to == "pddl":
         from tgc.backends.pddl import render_domain, render_problem
 
@@ -92,6 +111,8 @@ def cmd_compile(args: argparse.Namespace) -> int:
         for name in files:
             print(Path(args.out) / name)
         return EXIT_OK
+    if args.to == "sat":
+        return _compile_sat(args, domain, problem)
     from tgc.backends.up import summary, to_up
 
     info = summary(to_up(domain, problem))
@@ -101,6 +122,98 @@ def cmd_compile(args: argparse.Namespace) -> int:
     print(f"  kind: {', '.join(info['kind'])}")
     for key in ("types", "fluents", "actions", "objects", "initial_facts", "goals"):
         print(f"  {key.replace('_', ' ')}: {info[key]}")
+    return EXIT_OK
+
+
+def _compile_sat(args: argparse.Namespace, domain, problem) -> int:
+    from tgc.backends.sat import dimacs, encode, varmap
+    from tgc.passes.ground import ground
+
+    if problem is None or args.out is None or args.horizon is None:
+        raise TgcError("--to sat needs a problem (--problem or --scene), --horizon T and --out DIR")
+    if args.horizon < 0:
+        raise TgcError(f"--horizon must be 0 or more, not {args.horizon}")
+    grounded = ground(domain, problem)
+    encoding = encode(grounded, args.horizon, args.encoding, args.mutexes)
+    write_files(Path(args.out), {"problem.cnf": dimacs(encoding), "varmap.json": varmap(encoding)})
+    print(Path(args.out) / "problem.cnf")
+    print(
+        f"  {args.encoding}, horizon {args.horizon}: {len(grounded.fluents)} fluents, {len(grounded.actions)} "
+        f"actions, {len(encoding.names)} variables, {len(encoding.clauses)} clauses"
+        + ("" if grounded.goal_reachable else "; the goal is not relaxed-reachable (unsatisfiable at any horizon)")
+    )
+    return EXIT_OK
+
+
+def cmd_sat_decode(args: argparse.Namespace) -> int:
+    from tgc.backends.sat import decode
+    from tgc.errors import read_source
+
+    mapping = read_source(Path(args.dir) / "varmap.json")
+    try:
+        names = json.loads(mapping.text)["variables"]
+    except (ValueError, KeyError, TypeError):
+        raise TgcError(f"{mapping.name}: not a varmap.json written by `tgc compile --to sat`") from None
+    model = read_source(args.model)
+    if re.search(r"^s\s+UNSATISFIABLE|^UNSAT", model.text, re.MULTILINE):
+        raise TgcError(
+            f"{model.name}: the solver says unsatisfiable: no plan within this horizon", hint="raise --horizon"
+        )
+    values = []
+    for line in model.text.splitlines():
+        if line.startswith(("c", "s", "SAT")) or not line.strip():
+            continue
+        for token in line.removeprefix("v").split():
+            try:
+                values.append(int(token))
+            except ValueError:
+                raise TgcError(f"{model.name}: '{token}' is not a literal of a DIMACS model") from None
+    steps = decode(names, values)
+    text = "".join(step + "\n" for step in steps) + f"; {len(steps)} steps\n"
+    if args.out:
+        out = Path(args.out)
+        write_files(out.parent, {out.name: text})
+    print(text, end="")
+    return EXIT_OK
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from tgc.bench import bench, jobs_for, resolve_suite
+
+    suites = [resolve_suite(ref, args.split) for ref in args.suite.split(",")]
+    jobs = jobs_for(suites, args.planners.split(","), args.scrub, args.timeout, args.memory, args.limit, args.model)
+    if args.workers < 1:
+        raise TgcError(f"--workers must be 1 or more, not {args.workers}")
+    progress = not args.quiet and sys.stderr.isatty()
+    summary = bench(jobs, args.db, args.workers, args.cluster, progress)
+    statuses = ", ".join(f"{n} {s}" for s, n in sorted(summary.statuses.items())) or "nothing new"
+    print(f"{summary.total} jobs: {summary.skipped} already in {args.db}, {summary.done} run ({statuses})")
+    return EXIT_OK
+
+
+def cmd_train(args: argparse.Namespace) -> int:
+    from tgc.learning.train import train
+
+    result = train(
+        args.suite, args.planner_teacher, args.epochs, args.seed, args.out, args.limit, args.timeout, args.quiet
+    )
+    for which, losses in result.losses.items():
+        best = min(losses, key=lambda pair: pair[1])
+        print(f"{which} scorer: best validation loss {best[1]:.4f} (train {best[0]:.4f}) of {len(losses)} epochs")
+    print(f"{args.out}: trained on {result.labelled} of {result.problems} training problems")
+    return EXIT_OK
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    from tgc.report import plot, read_rows, render
+
+    rows = read_rows(args.db)
+    if not rows:
+        raise TgcError(f"{args.db} holds no results yet", hint="run `tgc bench` first")
+    print(render(rows, args.format), end="")
+    if args.plot:
+        plot(rows, args.plot)
+        print(args.plot, file=sys.stderr)
     return EXIT_OK
 
 
@@ -145,11 +258,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="a scene input of the spec (repeatable), e.g. start=place0_door_room1_kitchen",
     )
     compile_.add_argument("--voxel", type=float, metavar="M", help=VOXEL_HELP)
-    compile_.add_argument(
-        "--scrub",
-        action="store_true",
-        help="sparsify the problem for its goal with SCRUB (relations declared in the domain spec)",
-    )
+    _add_scrub(compile_, "paths", "sparsify the problem for its goal with SCRUB (relations declared in the spec)")
 
     compile_.add_argument(
         "--param",
@@ -160,10 +269,22 @@ def build_parser() -> argparse.ArgumentParser:
     )
     compile_.add_argument(
         "--to",
-        choices=["pddl", "up"],
+        choices=["pddl", "up", "sat"],
         default="pddl",
         help="pddl: write DIR/domain.pddl (and DIR/problem.pddl); "
-        "up: build a unified-planning problem and print its kind and counts (default: pddl)",
+        "up: build a unified-planning problem and print its kind and counts; "
+        "sat: ground the problem and write DIR/problem.cnf (DIMACS) and DIR/varmap.json for --horizon T "
+        "(default: pddl)",
+    )
+    compile_.add_argument("--horizon", type=int, metavar="T", help="--to sat: the number of steps")
+    compile_.add_argument(
+        "--encoding",
+        choices=["sequential", "exists-step"],
+        default="sequential",
+        help="--to sat: one action per step, or Rintanen's exists-step parallel steps (default: sequential)",
+    )
+    compile_.add_argument(
+        "--mutexes", action="store_true", help="--to sat: add at-most-one constraints over proven fact mutex groups"
     )
     compile_.add_argument(
         "--out", metavar="DIR", help="output folder (required for --to pddl; --to up writes DIR/up-summary.json)"
@@ -204,7 +325,18 @@ def build_parser() -> argparse.ArgumentParser:
     )
     plan_.add_argument("--timeout", type=float, metavar="S", help="wall-clock limit in seconds for the planner")
     plan_.add_argument("--memory", type=int, metavar="MB", help="memory limit in MB for the planner")
-    plan_.add_argument("--scrub", action="store_true", help="plan on the SCRUBbed problem (validated on the full one)")
+    _add_scrub(
+        plan_,
+        "instances",
+        "plan on the SCRUBbed problem, validated on the full one; the default mode, instances, "
+        "falls back to the complete paths mode when its plan fails",
+    )
+    plan_.add_argument(
+        "--stats",
+        action="store_true",
+        help="add objects, facts, ground operators and state variables of the full and the planned problem",
+    )
+    plan_.add_argument("--model", metavar="MODEL.pt", help="a model of `tgc train` (ploi, hier and their +seek)")
     plan_.add_argument("--out", metavar="PLAN", help="write the plan to this file")
     plan_.add_argument("--json", action="store_true", help="print one JSON object with the summary and the plan")
     plan_.set_defaults(run=cmd_plan)
@@ -215,6 +347,7 @@ def build_parser() -> argparse.ArgumentParser:
     scrub = commands.add_parser("scrub", help="sparsify a problem for its goal with SCRUB")
     _add_domain_and_problem(scrub, "a built-in domain or a YAML spec that declares scrub relations")
     scrub.add_argument("--out", metavar="FILE", required=True, help="the scrubbed problem to write")
+    scrub.add_argument("--mode", choices=SCRUB_MODES, default="paths", help=SCRUB_MODES_HELP + " (default: paths)")
     scrub.add_argument(
         "--stats",
         action="store_true",
@@ -224,6 +357,62 @@ def build_parser() -> argparse.ArgumentParser:
     scrub.set_defaults(run=cmd_scrub)
     planners = commands.add_parser("planners", help="list the planners, their kind and whether they run here")
     planners.set_defaults(run=cmd_planners)
+    sat = commands.add_parser("sat", help="SAT tools: decode a solver's model of `tgc compile --to sat` output")
+    sat_commands = sat.add_subparsers(dest="sat_command", metavar="SUBCOMMAND", required=True)
+    decode = sat_commands.add_parser("decode", help="turn a SAT solver's model into a plan")
+    decode.add_argument("dir", metavar="DIR", help="the folder `tgc compile --to sat` wrote (its varmap.json)")
+    decode.add_argument("model", metavar="MODEL", help="the solver's output: DIMACS 'v' lines, or literals")
+    decode.add_argument("--out", metavar="PLAN", help="also write the plan to this file")
+    decode.set_defaults(run=cmd_sat_decode)
+    bench = commands.add_parser(
+        "bench",
+        help="run planners over suites into a SQLite database (resumable)",
+        description="Every (problem, planner, scrub) job runs in its own process under hard limits; finished "
+        "jobs are committed one by one and skipped when the same command runs again.",
+    )
+    bench.add_argument(
+        "--suite",
+        required=True,
+        metavar="NAME[,NAME...]",
+        help="built-in suites (sampled from generated scenes, seed 0), folders written by `tgc sample`, or "
+        "official folders such as ../shared/benchmark/taskography-pddl/taskographyv2tiny10_test",
+    )
+    bench.add_argument("--planners", required=True, metavar="A[,B...]", help="planners of `tgc planners`")
+    bench.add_argument("--split", choices=["train", "test"], default="test", help="which problems (default: test)")
+    bench.add_argument("--scrub", choices=["both", "on", "off"], default="off", help="plan with SCRUB (default: off)")
+    bench.add_argument(
+        "--timeout", type=float, metavar="S", help="planner limit (default: 30 s satisficing, 600 s optimal)"
+    )
+    bench.add_argument("--memory", type=int, metavar="MB", help="planner memory limit")
+    bench.add_argument("--workers", type=int, default=1, help="jobs at a time on the local pool (default: 1)")
+    bench.add_argument("--db", default="results.sqlite", help="the results database (default: results.sqlite)")
+    bench.add_argument(
+        "--cluster", metavar="ADDRESS", help="a Dask scheduler (tcp://HOST:PORT) or local:N for a Dask LocalCluster"
+    )
+    bench.add_argument("--limit", type=int, metavar="N", help="the first N problems of each suite")
+    bench.add_argument("--model", metavar="MODEL.pt", help="the model the learned planners use (tgc train)")
+    bench.add_argument("--quiet", action="store_true", help="no progress bar (also without a terminal)")
+    bench.set_defaults(run=cmd_bench)
+    train = commands.add_parser(
+        "train",
+        help="train the learned planners' object and room scorers on a suite's training problems",
+        description="Labels are the objects of a teacher planner's plans; the checkpoint with the lowest "
+        "validation loss (a fifth of the problems held out) is kept.",
+    )
+    train.add_argument("suite", metavar="SUITE", help="a suite name, a `tgc sample` folder or an official folder")
+    train.add_argument("--planner-teacher", default="fd-lama-first", help="the teacher (default: fd-lama-first)")
+    train.add_argument("--epochs", type=int, default=20, help="training epochs (default: 20)")
+    train.add_argument("--seed", type=int, default=0, help="seed of the split, the shuffles and the weights")
+    train.add_argument("--out", metavar="MODEL.pt", required=True, help="the model file to write")
+    train.add_argument("--limit", type=int, metavar="N", help="the first N training problems")
+    train.add_argument("--timeout", type=float, default=30.0, help="the teacher's limit per problem (default: 30)")
+    train.add_argument("--quiet", action="store_true", help="no progress bars (also without a terminal)")
+    train.set_defaults(run=cmd_train)
+    report = commands.add_parser("report", help="paper-style tables and plots from a results database")
+    report.add_argument("--db", default="results.sqlite", help="the results database (default: results.sqlite)")
+    report.add_argument("--format", choices=["md", "latex", "csv"], default="md", help="table format (default: md)")
+    report.add_argument("--plot", metavar="OUT.png", help="also draw time/length, failures and SCRUB plots")
+    report.set_defaults(run=cmd_report)
     listing = commands.add_parser("suites", help="list the benchmark suites")
     listing.set_defaults(run=cmd_suites)
     return parser
@@ -292,7 +481,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
     started = time.perf_counter()
     domain, problem = _domain_and_problem(args)
-    report = plan(domain, problem, args.planner, args.timeout, args.memory, args.scrub, started)
+    report = plan(domain, problem, args.planner, args.timeout, args.memory, args.scrub, started, args.stats, args.model)
     if args.out and report.plan:
         out = Path(args.out)
         write_files(out.parent, {out.name: "\n".join(report.plan) + f"\n; cost = {report.length} (unit cost)\n"})
@@ -309,7 +498,12 @@ def cmd_plan(args: argparse.Namespace) -> int:
             + (f"; {report.expansions} expansions" if report.expansions is not None else "")
         )
         if args.scrub:
-            print(f"; SCRUB kept {report.objects_kept} of {report.objects_total} objects")
+            fallback = " after the instance mode failed" if report.scrub_fallback else ""
+            print(f"; SCRUB ({report.scrub}{fallback}) kept {report.objects_kept} of {report.objects_total} objects")
+        if report.stats:
+            _print_stats(report.stats, "; ")
+        if report.replanning_steps is not None:
+            print(f"; {report.replanning_steps} planner call(s), the last on {report.objects_used} objects")
         if report.message:
             print("; " + report.message.replace("\n", "\n; "))
     return EXIT_OK if report.status == "solved" else EXIT_FAILED
@@ -340,18 +534,21 @@ def cmd_scrub(args: argparse.Namespace) -> int:
     from tgc.passes.scrub import scrub
 
     domain, problem = _domain_and_problem(args)
-    small = scrub(domain, problem)
+    small = scrub(domain, problem, args.mode)
     out = Path(args.out)
     write_files(out.parent, {out.name: render_problem(small)})
     print(out)
     if args.stats:
         from tgc.stats import problem_stats
 
-        before, after = problem_stats(domain, problem), problem_stats(domain, small)
-        print(f"{'':22s} {'full':>10s} {'scrubbed':>10s}")
-        for key in before:
-            print(f"{key:22s} {before[key]:>10} {after[key]:>10}")
+        _print_stats({"full": problem_stats(domain, problem), "scrubbed": problem_stats(domain, small)})
     return EXIT_OK
+
+
+def _print_stats(stats: dict[str, dict], prefix: str = "") -> None:
+    print(prefix + f"{'':22s}" + "".join(f" {column:>10s}" for column in stats))
+    for key in next(iter(stats.values())):
+        print(prefix + f"{key:22s}" + "".join(f" {sizes[key]:>10}" for sizes in stats.values()))
 
 
 def cmd_sample(args: argparse.Namespace) -> int:

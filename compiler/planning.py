@@ -9,7 +9,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from tgc import ir
-from tgc.errors import Source
+from tgc.errors import Source, TgcError
 from tgc.validate import parse_plan, validate_plan
 
 
@@ -23,8 +23,15 @@ class PlanReport:
     planner_seconds: float = 0.0
     validate_seconds: float = 0.0
     expansions: int | None = None
+    scrub: str | None = None  # the SCRUB mode of the problem the plan came from
+    scrub_fallback: bool = False  # the instance mode failed and the complete SCRUB planned
     objects_kept: int | None = None
     objects_total: int | None = None
+    facts_kept: int | None = None
+    facts_total: int | None = None
+    stats: dict | None = None  # with --stats: the full and the planned problem's sizes (Fig. 4)
+    replanning_steps: int | None = None  # learned planners: planner calls of the incremental loop
+    objects_used: int | None = None  # learned planners: objects of the last attempt
     message: str = ""
 
     @property
@@ -35,50 +42,82 @@ class PlanReport:
         return {**asdict(self), "wall_seconds": round(self.wall_seconds, 4)}
 
 
+def scrubbed_targets(domain: ir.Domain, problem: ir.Problem, mode: str | None) -> list[tuple[str | None, ir.Problem]]:
+    """The problems to plan on, in order, each tried when the one before fails: the full
+    problem, a SCRUB mode's, or for `instances` that and then the complete `paths` SCRUB."""
+    if mode is None:
+        return [(None, problem)]
+    from tgc.passes.scrub import scrub
+
+    first = scrub(domain, problem, mode)
+    if mode != "instances":
+        return [(mode, first)]
+    complete = scrub(domain, problem, "paths")
+    return [(mode, first)] if first == complete else [(mode, first), ("paths", complete)]
+
+
 def plan(
     domain: ir.Domain,
     problem: ir.Problem,
     planner_name: str,
     timeout: float | None = None,
     memory_mb: int | None = None,
-    scrub: bool = False,
+    scrub: str | None = None,
     started: float | None = None,
+    stats: bool = False,
+    model: str | None = None,
 ) -> PlanReport:
-    """Solve `problem` (SCRUBbed first if asked) and validate the plan on the full problem."""
-    from tgc.backends.pddl import render_domain, render_problem
+    """Solve `problem` (SCRUBbed first in mode `scrub`, falling back as scrubbed_targets says)
+    and validate the plan on the full problem."""
     from tgc.backends.planners import planner
 
     engine = planner(planner_name)
     start = started if started is not None else time.perf_counter()
-    target = problem
-    if scrub:
-        from tgc.passes.scrub import scrub as scrub_pass
+    if hasattr(engine, "plan"):  # a learned planner: its own loop of SCRUB-free subproblems
+        if scrub:
+            raise TgcError(f"planner '{planner_name}' chooses its own objects", hint="drop --scrub")
+        return engine.plan(domain, problem, timeout, memory_mb, model, start)
+    targets = scrubbed_targets(domain, problem, scrub)
+    report = PlanReport("error", planner_name, objects_total=len(problem.objects), facts_total=len(problem.init))
+    for number, (mode, target) in enumerate(targets):
+        left = None if timeout is None else timeout - report.planner_seconds
+        if left is not None and left <= 0:
+            break
+        report.scrub, report.scrub_fallback = mode, number > 0
+        report.objects_kept, report.facts_kept = len(target.objects), len(target.init)
+        attempt(report, engine, domain, problem, target, left, memory_mb, start)
+        start = time.perf_counter()
+        if report.status == "solved":
+            break
+    if stats:
+        from tgc.stats import problem_stats
 
-        target = scrub_pass(domain, problem)
+        report.stats = {"full": problem_stats(domain, problem)}
+        if target is not problem:
+            report.stats["planned"] = problem_stats(domain, target)
+    return report
+
+
+def attempt(report, engine, domain, problem, target, timeout, memory_mb, start) -> None:
+    """One planner run on `target`, its times added to `report`, its plan validated on `problem`."""
+    from tgc.backends.pddl import render_domain, render_problem
+
     handed_domain, handed_problem = engine.prepare(domain, target)
     with tempfile.TemporaryDirectory(prefix="tgc-plan-") as tmp:
         work = Path(tmp)
         (work / "domain.pddl").write_text(render_domain(handed_domain))
         (work / "problem.pddl").write_text(render_problem(handed_problem))
-        compiled = time.perf_counter()
+        report.compile_seconds += time.perf_counter() - start
         result = engine.solve(work / "domain.pddl", work / "problem.pddl", work, timeout, memory_mb)
-    report = PlanReport(
-        result.status,
-        planner_name,
-        compile_seconds=compiled - start,
-        planner_seconds=result.wall,
-        expansions=result.expansions,
-        message=result.message,
-        objects_kept=len(target.objects),
-        objects_total=len(problem.objects),
-    )
+    report.status, report.message, report.expansions = result.status, result.message, result.expansions
+    report.planner_seconds += result.wall
+    report.plan, report.length = [], None
     if result.plan is not None:
         before = time.perf_counter()
         steps = parse_plan(Source("plan", result.plan))
         verdict = validate_plan(domain, problem, steps)
-        report.validate_seconds = time.perf_counter() - before
+        report.validate_seconds += time.perf_counter() - before
         report.plan = [str(s) for s in steps]
         report.length = len(steps)
         if not verdict:
             report.status, report.message = "invalid", verdict.message
-    return report

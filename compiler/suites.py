@@ -201,9 +201,9 @@ def sample(
                     "facts": len(problem.init),
                     "goal_size": sampler.count,
                 }
-                if suite.scrub and part == "test":  # as officially: SCRUB sparsifies the test problems
+                if suite.scrub and part == "test":  # as officially: the authors' SCRUB sparsifies the test problems
                     full = problem
-                    problem = scrub(domain, problem)
+                    problem = scrub(domain, problem, "authors")
                     entry.update(
                         objects=len(problem.objects),
                         facts=len(problem.init),

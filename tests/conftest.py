@@ -5,10 +5,12 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from collections import Counter
 from pathlib import Path
 
 import pytest
 
+from tgc import ir
 from tgc.errors import Source
 from tgc.validate import parse_plan
 
@@ -73,3 +75,15 @@ def up_validates(up_problem, plan_text: str) -> bool:
     ]
     with PlanValidator(problem_kind=up_problem.kind) as validator:
         return validator.validate(up_problem, SequentialPlan(steps)).status.name == "VALID"
+
+
+def needs_more_items_than_exist(problem: ir.Problem) -> bool:
+    """A lifted goal no plan reaches: more unmet class literals for an item class than the
+    class has items (picking an item up deletes its class relation, so one item meets one)."""
+    count = Counter(f.args[1].name for f in problem.init if f.predicate == "itemclass")
+    unmet = Counter(
+        g.args[0].name
+        for g in ir.walk(problem.goal)
+        if isinstance(g, ir.Atom) and g.predicate == "classrelation" and g not in problem.init
+    )
+    return any(unmet[c] > count[c] for c in unmet)

@@ -10,6 +10,7 @@ import pytest
 from conftest import OFFICIAL_PDDL, ROOT, needs_official, run_tgc
 from tgc.backends.planners import PLANNERS
 from tgc.backends.planners.fast_downward import FastDownward
+from tgc.backends.planners.learned import LearnedPlanner
 from tgc.backends.planners.pyperplan import Pyperplan
 from tgc.backends.planners.up_engine import UpEngine
 from tgc.loading import load_domain, load_problem
@@ -24,13 +25,15 @@ FULL = OFFICIAL_PDDL / "taskographyv2tiny1_test" / "problem40.pddl"
 def test_planners_solve_small_official_problems(path):
     domain = load_domain("rearrangement")
     problem = load_problem(path, domain)
-    # pyperplan (~7 s a problem) is tested below; the UP engines time out on these domains (README)
-    fast = [n for n, p in PLANNERS.items() if not isinstance(p, (Pyperplan, UpEngine)) and p.unavailable() is None]
+    # pyperplan (~7 s a problem) is tested below; the UP engines time out on these domains (README);
+    # the learned planners need a model (tests/test_learning.py)
+    slow = (Pyperplan, UpEngine, LearnedPlanner)
+    fast = [n for n, p in PLANNERS.items() if not isinstance(p, slow) and p.unavailable() is None]
     reports = {name: plan(domain, problem, name, timeout=60) for name in fast}
     for name, report in reports.items():
         assert report.status == "solved", (name, report.message)
         assert report.length == len(report.plan) > 0
-    assert reports["fd-opt-lmcut"].length == reports["symk"].length  # both optimal
+    assert reports["fd-opt-lmcut"].length == reports["symk"].length == reports["sat"].length  # all optimal
     assert reports["fd-opt-lmcut"].length <= reports["fd-lama-first"].length
     assert reports["fd-opt-lmcut"].length <= reports["fd-lama"].length
 
@@ -52,7 +55,7 @@ def test_plan_cli_json_and_plan_file(tmp_path):
 def test_scrub_plans_are_validated_on_the_full_problem():
     domain = load_domain("rearrangement")
     problem = load_problem(OFFICIAL_PDDL / "taskographyv2tiny1_test" / "problem90.pddl", domain)
-    report = plan(domain, problem, "fd-lama-first", timeout=60, scrub=True)
+    report = plan(domain, problem, "fd-lama-first", timeout=60, scrub="instances")
     assert report.status == "solved" and report.objects_kept < report.objects_total == len(problem.objects)
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import OFFICIAL_PDDL, ROOT, needs_official, run_tgc, solve_lama_first
+from conftest import OFFICIAL_PDDL, ROOT, needs_more_items_than_exist, needs_official, run_tgc, solve_lama_first
 from tgc import ir
 from tgc.errors import Source, TgcError, read_source
 from tgc.loading import load_domain
@@ -91,7 +91,9 @@ def test_lifted_rules_and_courier_bag(tmp_path):
             assert (ic, rc) not in related
             # weight o_count + r_count - 2 > 0: never a pair with one item and one receptacle
             weight = list(item_class.values()).count(ic) + list(receptacle_class.values()).count(rc) - 2
-            assert weight > 0
+            assert weight > 0 and ic in item_class.values() and rc in receptacle_class.values()
+        # unlike the official sampler's: no class in more goals than it has items, so a plan exists
+        assert not needs_more_items_than_exist(problem)
 
 
 def test_same_inputs_same_bytes(tmp_path):

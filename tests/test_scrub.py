@@ -2,17 +2,29 @@
 
 from __future__ import annotations
 
+import itertools
+import os
 from pathlib import Path
 
+import networkx as nx
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from conftest import OFFICIAL_PDDL, needs_official, run_tgc, solve_lama_first
+from conftest import OFFICIAL_PDDL, needs_more_items_than_exist, needs_official, run_tgc
 from tgc import ir
-from tgc.backends.pddl import render_domain, render_problem
+from tgc.backends.planners import PLANNERS
+from tgc.backends.planners.base import Result
+from tgc.backends.planners.fast_downward import FastDownward
+from tgc.dsl.sampler import load_sampler
 from tgc.errors import Source, read_source
 from tgc.loading import load_domain, load_problem
-from tgc.passes.scrub import scrub
+from tgc.passes.bind import bind
+from tgc.passes.sample import TaskSampler
+from tgc.passes.scrub import rooms_between, scrub
 from tgc.pddl.reader import parse_problem
+from tgc.planning import plan
+from tgc.scenes.generator import generate
 from tgc.suites import sample
 from tgc.validate import parse_plan, validate_plan
 
@@ -37,7 +49,7 @@ def pairs(folder: Path):
 def test_grounded_scrub_is_the_authors(folder):
     """Every grounded official test problem scrubs to exactly the authors' scrubbed problem."""
     for domain, full, official in pairs(folder):
-        ours = scrub(domain, full)
+        ours = scrub(domain, full, "authors")
         assert set(ours.objects) == set(official.objects), official.name
         assert set(ours.init) == set(official.init), official.name
         assert ours.goal == official.goal
@@ -49,7 +61,7 @@ def test_lifted_scrub_keeps_the_goal_classes(folder):
     """Lifted: every instance of a goal class stays, with the way to it; the authors' problem
     additionally keeps the other items inside receptacles of goal classes."""
     for domain, full, official in pairs(folder):
-        ours = scrub(domain, full)
+        ours = scrub(domain, full, "authors")
         kept = {o.name for o in ours.objects}
         assert kept <= {o.name for o in official.objects}, official.name
         goal_classes = {a.name for g in ir.walk(full.goal) if isinstance(g, ir.Atom) for a in g.args}
@@ -58,21 +70,56 @@ def test_lifted_scrub_keeps_the_goal_classes(folder):
                 assert fact.args[0].name in kept
 
 
+def conformance_folders() -> list[Path]:
+    """The issue's conformance set: every shared tiny train and test folder, and the medium
+    training folders, of v2-v5 (full problems)."""
+    if not OFFICIAL_PDDL.is_dir():
+        return []
+    return sorted(p for p in OFFICIAL_PDDL.iterdir() if p.is_dir() and "scrub" not in p.name)
+
+
+def authors_folder(folder: Path) -> Path:
+    """taskographyv2tiny1_test → taskographyv2tiny1scrub_test, taskographyv2tiny1 → …scrub."""
+    base, _, split = folder.name.partition("_")
+    return OFFICIAL_PDDL / (base + "scrub" + ("_" + split if split else ""))
+
+
+def names(problem: ir.Problem) -> set[str]:
+    return {o.name for o in problem.objects}
+
+
 @needs_official
-@pytest.mark.parametrize(
-    "folder,number",
-    [("taskographyv2tiny2_test", 41), ("taskographyv3tiny10bagslots3_test", 45), ("taskographyv4tiny5_test", 96)],
-)
-def test_plans_of_scrubbed_problems_solve_the_full_ones(folder, number, tmp_path):
-    domain = load_domain(BUILTIN[folder[12]])
-    full = load_problem(OFFICIAL_PDDL / folder / f"problem{number}.pddl", domain)
-    small = scrub(domain, full)
-    assert len(small.objects) < len(full.objects)
-    (tmp_path / "d.pddl").write_text(render_domain(domain))
-    (tmp_path / "p.pddl").write_text(render_problem(small))
-    plan = parse_plan(Source("plan", solve_lama_first(tmp_path / "d.pddl", tmp_path / "p.pddl", tmp_path / "fd")))
-    verdict = validate_plan(domain, full, plan)
-    assert verdict, verdict.message
+@pytest.mark.parametrize("folder", conformance_folders(), ids=lambda p: p.name)
+def test_ours_keep_no_more_than_the_authors(folder):
+    """paths ⊆ the authors' scrubbed problem (or, where ../shared has none, our authors mode,
+    which equals theirs on the grounded folders), and instances ⊆ paths."""
+    domain = load_domain(BUILTIN[folder.name[12]])
+    theirs = authors_folder(folder)
+    for path in sorted(folder.glob("problem*.pddl")):
+        full = parse_problem(read_source(path), domain)
+        official = parse_problem(read_source(theirs / path.name), domain) if theirs.is_dir() else None
+        authors = names(official) if official else names(scrub(domain, full, "authors"))
+        paths, instances = scrub(domain, full, "paths"), scrub(domain, full, "instances")
+        assert names(instances) <= names(paths) <= authors, path
+        assert set(paths.init) <= set(full.init) and paths.goal == full.goal
+
+
+STRIDE = 1 if os.environ.get("TGC_CONFORMANCE") == "all" else 10  # CI plans every 10th problem
+
+
+@needs_official
+@pytest.mark.parametrize("folder", conformance_folders(), ids=lambda p: p.name)
+def test_lama_first_solves_our_scrubbed_problems(folder):
+    """`tgc plan --scrub` (instances, falling back to paths) solves within 30 s and the plan
+    validates on the full problem, wherever a plan exists. Every 10th problem per folder here;
+    TGC_CONFORMANCE=all plans them all."""
+    domain = load_domain(BUILTIN[folder.name[12]])
+    for path in sorted(folder.glob("problem*.pddl"))[::STRIDE]:
+        full = load_problem(path, domain)
+        if needs_more_items_than_exist(full):
+            continue  # no plan exists (56 official lifted problems); a planner only times out on them
+        report = plan(domain, full, "fd-lama-first", timeout=30, scrub="instances")
+        assert report.status == "solved", (path, report.status, report.message)
 
 
 def test_scrub_suite_scrubs_the_test_problems(tmp_path):
@@ -87,17 +134,85 @@ def test_scrub_suite_scrubs_the_test_problems(tmp_path):
         small = parse_problem(read_source(tmp_path / "scrub" / "test" / f"problem{number}.pddl"), domain)
         full = parse_problem(read_source(tmp_path / "full" / "test" / f"problem{number}.pddl"), domain)
         assert small.goal == full.goal and set(small.init) < set(full.init)
-        assert small.init == scrub(domain, full).init
+        assert small.init == scrub(domain, full, "authors").init
 
 
 def test_compile_scrub(tmp_path):
+    """The default (paths) drops the bedroom, on no path between the agent and the goal;
+    the authors' mode keeps every room."""
     flat = Path(__file__).parent.parent / "examples" / "scenes" / "flat.yaml"
     goal = "inreceptacle(item20_apple_smallitem, receptacle10_refrigerator)"
-    result = run_tgc("compile", "rearrangement", "--scene", flat, "--goal", goal, "--scrub", "--out", tmp_path)
-    assert result.returncode == 0, result.stderr
-    text = (tmp_path / "problem.pddl").read_text()
-    assert "receptacle10_refrigerator - receptacle" in text and "room3_bedroom - room" in text  # every room stays
-    assert "item22_book_smallitem" not in text and "receptacle13_bed" not in text
+    texts = {}
+    for mode in ([], ["authors"]):
+        out = tmp_path / (mode[0] if mode else "paths")
+        result = run_tgc("compile", "rearrangement", "--scene", flat, "--goal", goal, "--scrub", *mode, "--out", out)
+        assert result.returncode == 0, result.stderr
+        texts[out.name] = (out / "problem.pddl").read_text()
+    for text in texts.values():
+        assert "receptacle10_refrigerator - receptacle" in text and "room2_living_room - room" in text
+        assert "item22_book_smallitem" not in text and "receptacle13_bed" not in text
+    assert "room3_bedroom - room" in texts["authors"] and "room3_bedroom" not in texts["paths"]
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(1, 8), st.floats(0.1, 0.5), st.data())
+def test_rooms_between_are_the_rooms_on_simple_paths(size, density, data):
+    """Against a brute force over every simple path between two terminals."""
+    graph = nx.gnp_random_graph(size, density, seed=data.draw(st.integers(0, 10**6)))
+    terminals = set(data.draw(st.lists(st.sampled_from(range(size)), min_size=1, unique=True)))
+    expected = set(terminals)
+    for a, b in itertools.combinations(sorted(terminals), 2):
+        for path in nx.all_simple_paths(graph, a, b):
+            expected |= set(path)
+    rooms = {str(v): {str(u) for u in graph[v]} for v in graph}
+    assert rooms_between(rooms, {str(t) for t in terminals}) == {str(v) for v in expected}
+
+
+def generated_problem(sampler_name: str, params: dict[str, str], seed: int):
+    sampler = load_sampler(sampler_name, params)
+    domain = load_domain(sampler.domain, sampler.domain_params)
+    scene = generate("tiny", seed)
+    start = next(i for i in domain.scene.inputs if i.name == sampler.start_input)
+    return domain, bind(domain, scene, TaskSampler(sampler, scene, start.where, start.kind).task(seed, 0))
+
+
+GENERATED = [("rearrangement", {"k": "3"}), ("courier", {}), ("lifted-rearrangement", {})]
+
+
+@settings(max_examples=6, deadline=None)
+@given(st.sampled_from(GENERATED), st.integers(0, 1000))
+def test_scrubbed_plans_of_generated_tasks_solve_the_full_problem(case, seed):
+    """Generated scene → sampled task → each SCRUB mode → fd-lama-first → valid on the full
+    problem, and instances ⊆ paths ⊆ authors."""
+    domain, full = generated_problem(*case, seed)
+    kept = {mode: names(scrub(domain, full, mode)) for mode in ("authors", "paths", "instances")}
+    assert kept["instances"] <= kept["paths"] <= kept["authors"]
+    lifted = domain.relations.instances
+    for mode in ("instances",) if lifted else ("authors", "paths"):  # FD needs minutes on lifted authors' ones
+        small = scrub(domain, full, mode)
+        report = plan(domain, small, "fd-lama-first", timeout=60)
+        assert report.status == "solved", (mode, report.message)
+        verdict = validate_plan(domain, full, parse_plan(Source("plan", "\n".join(report.plan))))
+        assert verdict, (mode, verdict.message)
+
+
+def test_a_failed_instance_plan_falls_back_to_the_complete_scrub(monkeypatch):
+    """The instance mode's problem is refused once; the paths mode's plan is then reported."""
+    calls = []
+    real = PLANNERS["fd-lama-first"]
+
+    class RefusesFirst(FastDownward):
+        def solve(self, domain, problem, workdir, timeout, memory_mb):
+            calls.append(len(problem.read_text()))
+            result = real.solve(domain, problem, workdir, timeout, memory_mb)
+            return result if len(calls) > 1 else Result("unsolvable", None, result.wall)
+
+    monkeypatch.setitem(PLANNERS, "refuses-first", RefusesFirst("refuses-first", real.options, optimal=False))
+    domain, full = generated_problem("lifted-rearrangement", {}, 3)
+    report = plan(domain, full, "refuses-first", timeout=60, scrub="instances")
+    assert len(calls) == 2 and calls[0] < calls[1]  # the instance problem is the smaller one
+    assert report.status == "solved" and report.scrub == "paths" and report.scrub_fallback
+    assert report.objects_kept == len(scrub(domain, full, "paths").objects)
 
 
 def test_scrub_needs_declared_relations(tmp_path):
@@ -114,7 +229,7 @@ def test_scrub_needs_declared_relations(tmp_path):
 @needs_official
 def test_scrub_command_with_stats(tmp_path):
     full = OFFICIAL_PDDL / "taskographyv2tiny1_test" / "problem90.pddl"
-    result = run_tgc("scrub", "rearrangement", full, "--out", tmp_path / "small.pddl", "--stats")
+    result = run_tgc("scrub", "rearrangement", full, "--out", tmp_path / "small.pddl", "--stats", "--mode", "authors")
     assert result.returncode == 0, result.stderr
     rows = {line[:22].strip(): line[22:].split() for line in result.stdout.splitlines()[2:]}
     assert rows["objects"] == ["165", "40"]

@@ -6,7 +6,9 @@ from __future__ import annotations
 from tgc.backends.planners.base import STATUSES, Planner, Result
 from tgc.backends.planners.fast_downward import FastDownward
 from tgc.backends.planners.lapkt import Bfws
+from tgc.backends.planners.learned import LEARNED
 from tgc.backends.planners.pyperplan import Pyperplan
+from tgc.backends.planners.sat import SatPlanner
 from tgc.backends.planners.up_engine import UpEngine
 from tgc.errors import TgcError, did_you_mean
 
@@ -21,10 +23,13 @@ PLANNERS: dict[str, Planner] = {
         Pyperplan("pyperplan-astar-hmax", "astar", "hmax", optimal=True),
         Bfws("bfws", "DUAL-BFWS"),
         Bfws("bfws-f5", "BFWS-f5"),
+        SatPlanner("sat", "sequential", optimal=True),
+        SatPlanner("sat-exists-step", "exists-step", optimal=False),
         UpEngine("lpg", "lpg", "up_lpg", imports="pkg_resources"),
         UpEngine("enhsp", "enhsp", "up_enhsp", needs="java"),
         UpEngine("aries", "aries", "up_aries"),
         UpEngine("tamer", "tamer", "up_tamer"),
+        *LEARNED,
     )
 }
 

@@ -50,7 +50,7 @@ class Sampler:
     literal: ir.Atom
     choose: dict[str, str]  # variable → what it ranges over
     count: int
-    distinct: tuple[str, ...]
+    distinct: dict[str, str | None]  # variable → at most once (None), or as often as a count of `weight` says
     where: ir.Formula
     weight: Weight | None
     split: str  # 'grounded' or 'lifted': which scene lists of a suite's split apply
@@ -105,10 +105,18 @@ def load_sampler(ref: str, overrides: dict[str, str] | None = None) -> Sampler:
     count = value(goal["count"])
     if isinstance(count, bool) or not isinstance(count, int) or count < 1:
         raise goal["count"].error(f"count must be a positive number, not {count!r}")
-    distinct = tuple(d.text("a variable") for d in goal["distinct"].items("distinct")) if "distinct" in goal else ()
-    for d in distinct:
-        if d not in choose:
-            raise goal["distinct"].error(f"'{d}' is not a chosen variable", did_you_mean(d, choose))
+    distinct: dict[str, str | None] = {}
+    limits = []  # (count name, where it is written), checked against the weight's counts below
+    if "distinct" in goal:
+        entry = goal["distinct"]
+        pairs = entry.mapping("distinct") if entry.kind == "mapping" else [(d, None) for d in entry.items("distinct")]
+        for key, limit in pairs:
+            name = key.text("a variable")
+            if name not in choose:
+                raise key.error(f"'{name}' is not a chosen variable", did_you_mean(name, choose))
+            distinct[name] = limit.text("a count name") if limit is not None else None
+            if limit is not None:
+                limits.append((distinct[name], limit))
     weight = None
     if "weight" in goal:
         w = fields(goal["weight"], "weight", {"expression": True, "counts": False})
@@ -121,6 +129,12 @@ def load_sampler(ref: str, overrides: dict[str, str] | None = None) -> Sampler:
         builder = Builder(w["expression"].locator(), {**params, **{k: 0 for k in counts}})
         expression = parse(w["expression"].text("an expression"), "value", builder.where)
         weight = Weight(expression, counts, builder)
+    for name, where in limits:
+        if name not in (weight.counts if weight else {}):
+            raise where.error(
+                f"'{name}' is not a count of the weight",
+                hint="distinct: {variable: count} allows a value as many uses as that count of weight.counts",
+            )
     domain_params = {
         k.text("a name"): str(value(v))
         for k, v in (top["domain_parameters"].mapping("domain_parameters") if "domain_parameters" in top else [])

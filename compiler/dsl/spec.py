@@ -36,7 +36,7 @@ SPEC_KEYS = {
     "scrub": False,
 }
 SCENE_KEYS = {"inputs": False, "objects": False, "facts": False}
-SCRUB_KEYS = {"keep": False, "follow": False, "follow_back": False, "connectivity": False}
+SCRUB_KEYS = {"keep": False, "follow": False, "follow_back": False, "connectivity": False, "instances": False}
 SECTIONS = (
     ("parameters", "types", "constants", "predicates", "derived", "actions")
     + tuple(f"scene.{key}" for key in SCENE_KEYS)

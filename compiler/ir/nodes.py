@@ -244,12 +244,14 @@ class ScrubRelations:
     """What SCRUB may rely on, declared in the spec rather than hard-coded to Taskography's names:
     types whose objects every plan may need (`keep`); binary predicates p(x, y) along which a
     kept x keeps y, its ancestor (`follow`), or a kept y keeps x, e.g. a room its door place
-    (`follow_back`); and the room graph's predicates (`connectivity`)."""
+    (`follow_back`); the room graph's predicates (`connectivity`); and p(instance, class)
+    relations whose classes may stand for one instance each (`instances`, lifted goals)."""
 
     keep: tuple[str, ...] = ()
     follow: tuple[str, ...] = ()
     follow_back: tuple[str, ...] = ()
     connectivity: tuple[str, ...] = ()
+    instances: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)

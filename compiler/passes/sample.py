@@ -10,6 +10,7 @@ so the k=1 goal is a prefix of the k=2 and k=10 goals for the same seed.
 from __future__ import annotations
 
 import random
+from collections import Counter
 
 from tgc import ir
 from tgc.dsl.sampler import Sampler
@@ -38,18 +39,32 @@ class TaskSampler:
         names = list(sampler.choose)
         found = {tuple(b[v] for v in names) for b in query.solutions(sampler.where, sampler.choose)}
         self.candidates = sorted(found, key=lambda t: [natural_key(x) for x in t])
-        self.weights = [self._weight(query, dict(zip(names, c))) for c in self.candidates] if sampler.weight else None
+        counted = [self._counts(query, dict(zip(names, c))) for c in self.candidates] if sampler.weight else []
+        self.counts = dict(zip(self.candidates, counted))
+        self.weights = [self._weight(env) for env in counted] if sampler.weight else None
         start = sampler.start_input
         where = ir.combine(ir.And, [start_where, sampler.start_where])
         self.starts = [p for p in self.domains[start_kind] if query.holds(where, {start: p}, {start: start_kind})]
 
-    def _weight(self, query: SceneQuery, binding: dict[str, str]) -> float:
-        weight = self.sampler.weight
-        env = dict(self.sampler.params)
-        for name, (counted, f) in weight.counts.items():
+    def _counts(self, query: SceneQuery, binding: dict[str, str]) -> dict[str, int]:
+        """The weight's counts for one candidate (how many items of its class, ...)."""
+        counts = {}
+        for name, (counted, f) in self.sampler.weight.counts.items():
             solutions = query.solutions(f, {c.name: c.type for c in counted}, binding)
-            env[name] = len({tuple(s[c.name] for c in counted) for s in solutions})
-        return weight.builder.with_env(env).value(weight.expression)
+            counts[name] = len({tuple(s[c.name] for c in counted) for s in solutions})
+        return counts
+
+    def _weight(self, counts: dict[str, int]) -> float:
+        weight = self.sampler.weight
+        return weight.builder.with_env({**self.sampler.params, **counts}).value(weight.expression)
+
+    def _allowed(self, candidate: tuple[str, ...], used: dict[str, Counter], names: list[str]) -> bool:
+        """No `distinct` value used more often than its limit (once, or its count)."""
+        for variable, limit in self.sampler.distinct.items():
+            most = 1 if limit is None else self.counts[candidate][limit]
+            if used[variable][candidate[names.index(variable)]] >= most:
+                return False
+        return True
 
     def task(self, seed: int, index: int, count: int | None = None) -> Task:
         s = self.sampler
@@ -62,13 +77,13 @@ class TaskSampler:
             )
         start = rng.choice(self.starts)
         names = list(s.choose)
-        used: dict[str, set[str]] = {v: set() for v in s.distinct}
+        used: dict[str, Counter] = {v: Counter() for v in s.distinct}
         goals: list[tuple[str, ...]] = []
         for _ in range(count):
             pool = [
                 (c, w)
                 for c, w in zip(self.candidates, self.weights or [1.0] * len(self.candidates))
-                if w > 0 and c not in goals and all(c[names.index(v)] not in used[v] for v in s.distinct)
+                if w > 0 and c not in goals and self._allowed(c, used, names)
             ]
             if not pool:
                 raise TgcError(
@@ -81,7 +96,7 @@ class TaskSampler:
             chosen = rng.choices([c for c, _ in pool], weights=[w for _, w in pool])[0]
             goals.append(chosen)
             for v in s.distinct:
-                used[v].add(chosen[names.index(v)])
+                used[v][chosen[names.index(v)]] += 1
         atoms = [
             ir.Atom(s.literal.predicate, tuple(ir.Constant(dict(zip(names, g))[a.name]) for a in s.literal.args))
             for g in goals

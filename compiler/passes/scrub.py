@@ -3,20 +3,33 @@
 Start from the goal's objects and the objects of the `keep` types (the agent, the bag slots);
 close over the declared relations, from a kept object to its ancestors (`follow`:
 item → location → place → room) and from a kept ancestor to what entering it needs
-(`follow_back`: a room's door place, a place's centre location, a goal class's instances);
-like the authors, keep every room of the room graph (`connectivity`) so any path stays
-possible. Objects outside the closure and the facts that mention them are dropped; a plan of
-the result is a plan of the full problem. Which predicates play which role is declared in the
-domain spec (`scrub:`), so the pass serves any domain that declares them.
+(`follow_back`: a room's door place, a place's centre location, a goal class's instances).
+Objects outside the closure and the facts that mention them are dropped. Which predicates play
+which role is declared in the domain spec (`scrub:`), so the pass serves any domain that
+declares them. Three modes:
+
+- `authors`: the authors' SCRUB, which keeps every room of the room graph (`connectivity`).
+- `paths`: keeps only the rooms on some simple path of the room graph between rooms the
+  closure reached (the agent's, the goal objects'), with what entering them needs. Every other
+  room is a detour no plan needs: rooms carry no state of their own, so a plan of the full
+  problem with its detours cut out is a plan here, and shortest routes, hence optimal plan
+  lengths, survive. A plan of the result is a plan of the full problem (same facts on the
+  kept objects), so this mode is sufficient and complete.
+- `instances`: `paths`, where a goal object with instances (declared `instances:` relations,
+  e.g. a lifted goal's item and receptacle classes) keeps only its instance nearest to the
+  agent along the room graph, one per goal literal, instead of all of them. Sufficient but not
+  complete: a caller plans on it and falls back to `paths` when that fails.
 """
 
 from __future__ import annotations
 
 import dataclasses
-from collections import defaultdict
+from collections import Counter, defaultdict, deque
 
 from tgc import ir
 from tgc.errors import TgcError, did_you_mean
+
+MODES = ("authors", "paths", "instances")
 
 
 def check_scrub_relations(domain: ir.Domain, entries) -> None:
@@ -47,29 +60,197 @@ def _relations(domain: ir.Domain) -> ir.ScrubRelations:
     return domain.relations
 
 
-def scrub(domain: ir.Domain, problem: ir.Problem) -> ir.Problem:
-    """The authors' SCRUB of `problem`."""
+class _Links:
+    """The problem's initial facts along the declared relations, as adjacency lists."""
+
+    def __init__(self, problem: ir.Problem, relations: ir.ScrubRelations, mode: str):
+        self.forward: dict[str, list[str]] = defaultdict(list)
+        self.backward: dict[str, list[str]] = defaultdict(list)
+        self.instances: dict[str, list[str]] = defaultdict(list)  # class → its instances
+        self.rooms: dict[str, set[str]] = defaultdict(set)  # the room graph, undirected
+        skip_back = set(relations.instances) if mode == "instances" else set()
+        for fact in problem.init:
+            if len(fact.args) != 2:
+                continue
+            a, b = (t.name for t in fact.args)
+            if fact.predicate in relations.follow:
+                self.forward[a].append(b)
+            if fact.predicate in relations.follow_back and fact.predicate not in skip_back:
+                self.backward[b].append(a)
+            if fact.predicate in relations.instances:
+                self.instances[b].append(a)
+            if fact.predicate in relations.connectivity:
+                self.rooms[a].add(b)
+                self.rooms[b].add(a)
+
+    def close(self, kept: set[str], frontier) -> set[str]:
+        """`kept` grown by everything the relations lead to from `frontier`."""
+        frontier = list(frontier)
+        while frontier:
+            node = frontier.pop()
+            for other in self.forward.get(node, []) + self.backward.get(node, []):
+                if other not in kept:
+                    kept.add(other)
+                    frontier.append(other)
+        return kept
+
+    def room_distances(self, sources: set[str]) -> dict[str, int]:
+        distance = dict.fromkeys(sources, 0)
+        queue = deque(sources)
+        while queue:
+            room = queue.popleft()
+            for other in self.rooms.get(room, ()):
+                if other not in distance:
+                    distance[other] = distance[room] + 1
+                    queue.append(other)
+        return distance
+
+
+def rooms_between(graph: dict[str, set[str]], terminals: set[str]) -> set[str]:
+    """The vertices on some simple path between two of `terminals`: the blocks (biconnected
+    components) on the block-cut tree's paths between the terminals. Its own Tarjan rather than
+    networkx's, whose import alone (0.11 s) would double `tgc plan --scrub`'s compile time."""
+    kept = set(terminals)
+    for component in _components(graph, terminals):
+        inside = sorted(terminals & component)
+        if len(inside) < 2:
+            continue
+        blocks = _blocks(graph, inside[0])
+        count = Counter(vertex for block in blocks for vertex in block)
+        tree: dict = defaultdict(set)  # the block-cut tree: blocks (frozensets) and cut vertices
+        holder: dict = {}  # a vertex's node in the tree
+        for block in blocks:
+            for vertex in block:
+                if count[vertex] > 1:
+                    tree[block].add(vertex)
+                    tree[vertex].add(block)
+                    holder[vertex] = vertex
+                else:
+                    holder[vertex] = block
+        ends = [holder[t] for t in inside]
+        parent = _tree_parents(tree, ends[0])
+        for end in ends[1:]:
+            while end is not None:
+                kept |= end if isinstance(end, frozenset) else {end}
+                end = parent[end]
+    return kept
+
+
+def _components(graph: dict[str, set[str]], seeds) -> list[set[str]]:
+    seen: set[str] = set()
+    components = []
+    for seed in seeds:
+        if seed in seen:
+            continue
+        component, stack = {seed}, [seed]
+        while stack:
+            for other in graph.get(stack.pop(), ()):
+                if other not in component:
+                    component.add(other)
+                    stack.append(other)
+        seen |= component
+        components.append(component)
+    return components
+
+
+def _blocks(graph: dict[str, set[str]], root: str) -> list[frozenset]:
+    """Tarjan's biconnected components of root's component, by an iterative DFS."""
+    order, low, blocks, edges = {root: 0}, {root: 0}, [], []
+    stack = [(root, None, iter(sorted(graph.get(root, ()))))]
+    while stack:
+        vertex, parent, children = stack[-1]
+        child = next(children, None)
+        if child is None:
+            stack.pop()
+            if parent is not None:
+                low[parent] = min(low[parent], low[vertex])
+                if low[vertex] >= order[parent]:  # parent separates vertex's subtree: one block
+                    block = set()
+                    while True:
+                        a, b = edges.pop()
+                        block |= {a, b}
+                        if (a, b) == (parent, vertex):
+                            break
+                    blocks.append(frozenset(block))
+        elif child not in order:
+            order[child] = low[child] = len(order)
+            edges.append((vertex, child))
+            stack.append((child, vertex, iter(sorted(graph.get(child, ())))))
+        elif child != parent and order[child] < order[vertex]:
+            low[vertex] = min(low[vertex], order[child])
+            edges.append((vertex, child))
+    return blocks
+
+
+def _tree_parents(tree: dict, root) -> dict:
+    parent, queue = {root: None}, deque([root])
+    while queue:
+        node = queue.popleft()
+        for other in tree[node]:
+            if other not in parent:
+                parent[other] = node
+                queue.append(other)
+    return parent
+
+
+def scrub(
+    domain: ir.Domain, problem: ir.Problem, mode: str = "paths", seeds: frozenset[str] = frozenset()
+) -> ir.Problem:
+    """`problem` sparsified for its goal (see the module docstring for the modes); `seeds` are
+    kept like goal objects, with what reaching them needs (SEEK's closure)."""
+    if mode not in MODES:
+        raise TgcError(f"unknown SCRUB mode '{mode}'", hint=did_you_mean(mode, MODES) or "modes: " + ", ".join(MODES))
     relations = _relations(domain)
+    links = _Links(problem, relations, mode)
+    agents = always_needed(domain, problem)
+    literals = [[a.name for a in f.args] for f in ir.walk(problem.goal) if isinstance(f, ir.Atom)]
+    kept = links.close(set(agents), agents)
+    if mode == "instances":
+        kept |= _nearest_instances(links, literals, links.room_distances(kept & links.rooms.keys()))
+    kept |= {name for literal in literals for name in literal} | seeds
+    kept = links.close(kept, kept)
+    if mode == "authors":
+        kept = links.close(kept | links.rooms.keys(), links.rooms.keys())
+    else:
+        while not (between := rooms_between(links.rooms, kept & links.rooms.keys())) <= kept:
+            kept = links.close(kept | between, between - kept)
+    return restrict(problem, kept)
+
+
+def always_needed(domain: ir.Domain, problem: ir.Problem) -> set[str]:
+    """The objects of the `keep` types (the agent, bag slots), which every plan may need."""
     types = ir.TypeHierarchy(domain)
-    kept = {a.name for f in ir.walk(problem.goal) if isinstance(f, ir.Atom) for a in f.args}
-    kept |= {o.name for o in problem.objects if any(types.is_subtype(o.type, t) for t in relations.keep)}
-    forward: dict[str, list[str]] = defaultdict(list)
-    backward: dict[str, list[str]] = defaultdict(list)
-    for fact in problem.init:
-        a, b = (t.name for t in fact.args) if len(fact.args) == 2 else (None, None)
-        if fact.predicate in relations.follow:
-            forward[a].append(b)
-        if fact.predicate in relations.follow_back:
-            backward[b].append(a)
-        if fact.predicate in relations.connectivity:
-            kept |= {a, b}
-    frontier = list(kept)
-    while frontier:
-        node = frontier.pop()
-        for other in forward.get(node, []) + backward.get(node, []):
-            if other not in kept:
-                kept.add(other)
-                frontier.append(other)
+    keep = _relations(domain).keep
+    return {o.name for o in problem.objects if any(types.is_subtype(o.type, t) for t in keep)}
+
+
+def rooms_by_object(domain: ir.Domain, problem: ir.Problem) -> dict[str, set[str]]:
+    """Each object's rooms: the room-graph nodes its closure reaches (a room: itself)."""
+    links = _Links(problem, _relations(domain), "instances")
+    return {o.name: links.close({o.name}, [o.name]) & links.rooms.keys() for o in problem.objects}
+
+
+def restrict(problem: ir.Problem, kept: set[str]) -> ir.Problem:
+    """`problem` with only the `kept` objects and the facts over them."""
     objects = tuple(o for o in problem.objects if o.name in kept)
     init = tuple(f for f in problem.init if all(a.name in kept for a in f.args))
     return dataclasses.replace(problem, objects=objects, init=init)
+
+
+def _nearest_instances(links: _Links, literals: list[list[str]], distance: dict[str, int]) -> set[str]:
+    """For each goal literal, the instance of each of its class arguments nearest to the agent
+    (room hops, then name), a different one per literal while the class has enough."""
+
+    def rank(instance: str) -> tuple[int, str]:
+        rooms = links.close({instance}, [instance]) & distance.keys()
+        return (min((distance[r] for r in rooms), default=len(distance) + 1), instance)
+
+    chosen: set[str] = set()
+    used: dict[str, int] = defaultdict(int)
+    for literal in literals:
+        for name in literal:
+            candidates = sorted(links.instances.get(name, ()), key=rank)
+            if candidates:
+                chosen.add(candidates[used[name] % len(candidates)])
+                used[name] += 1
+    return chosen

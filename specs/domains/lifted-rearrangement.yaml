@@ -59,3 +59,4 @@ scene:
 scrub:
   follow: [itemclass, receptacleclass]        # a kept instance keeps its class,
   follow_back: [itemclass, receptacleclass]   # and a kept class all its instances
+  instances: [itemclass, receptacleclass]     # or, in the instance mode, the nearest one

@@ -11,7 +11,10 @@ goal:
   literal: classrelation(ic, rc)
   count: k
   choose: {ic: iclass, rc: rclass}
-  where: "not (exists(i: item, r: receptacle): supports(r, i) and classof(i, ic) and classof(r, rc))"
+  distinct: {ic: items}   # unlike Taskography's: a class in no more goals than it has items (one item meets one)
+  where: |                          # not met yet, and an item and a receptacle of the classes exist
+    not (exists(i: item, r: receptacle): supports(r, i) and classof(i, ic) and classof(r, rc))
+    and (exists(i: item): classof(i, ic)) and (exists(r: receptacle): classof(r, rc))
   weight:                           # o_count + r_count - 2, as Taskography's sampler
     expression: items + receptacles - 2
     counts:

@@ -1,0 +1,112 @@
+"""tgc's SAT planner: ground, encode for horizons T = T0, T0+1, … (Kautz & Selman's linear
+schedule, Rintanen's algorithm S) and solve each CNF with python-sat's CaDiCaL, until one is
+satisfiable; decode the model into a plan.
+
+T0 is the h_max layer of the goal (a lower bound on the plan length), so the sequential
+encoding still returns an optimal plan. The solving runs in a child process (`python -m
+tgc.backends.planners.sat DOMAIN PROBLEM`) under tgc's hard limits like every other planner.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import sys
+from pathlib import Path
+
+from tgc.backends.planners.base import Planner, Result, finish, limits_status
+from tgc.backends.planners.runner import run_limited
+
+SOLVER = "cadical153"
+UNSOLVABLE_EXIT = 11  # as Fast Downward's
+
+
+class SatPlanner(Planner):
+    engine = f"tgc's SAT encodings + python-sat ({SOLVER})"
+
+    def __init__(self, name: str, encoding: str, optimal: bool):
+        self.name, self.encoding, self.optimal = name, encoding, optimal
+
+    def unavailable(self) -> str | None:
+        return None if importlib.util.find_spec("pysat") else "python-sat is not installed (pip install python-sat)"
+
+    def solve(self, domain: Path, problem: Path, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:
+        command = [sys.executable, "-m", "tgc.backends.planners.sat", str(domain), str(problem), self.encoding]
+        run = run_limited(command, workdir, timeout, memory_mb)
+        plan = workdir / "plan"
+        text = plan.read_text() if plan.is_file() else None
+        status = limits_status(run, memory_mb)
+        if status is None:
+            status = "solved" if text is not None else "unsolvable" if run.returncode == UNSOLVABLE_EXIT else "error"
+        return finish(run, status, text, [])
+
+
+def goal_layer(problem) -> int | None:
+    """The first layer of the relaxed planning graph where the goal holds (h_max), or None."""
+    reached, layer = set(problem.init), 0
+    goal = set(problem.goal)
+    while not goal <= reached:
+        new = {
+            f
+            for a in problem.actions
+            if set(a.pre) <= reached
+            for effect in (a, *a.conditional)
+            if set(getattr(effect, "when", ())) <= reached
+            for f in effect.add
+        } - reached
+        if not new:
+            return None
+        reached |= new
+        layer += 1
+    return layer
+
+
+def solve_horizons(ground_problem, encoding: str, log=print) -> list[str] | None:
+    """The plan of the first satisfiable horizon from the h_max bound up; None when the goal is
+    not even relaxed-reachable."""
+    from pysat.solvers import Solver
+
+    from tgc.backends.sat import decode, encode
+
+    start = goal_layer(ground_problem) if ground_problem.goal_reachable else None
+    if start is None:
+        return None
+    horizon = start
+    while True:
+        enc = encode(ground_problem, horizon, encoding, mutexes=True)
+        with Solver(name=SOLVER, bootstrap_with=enc.clauses) as solver:
+            satisfiable = solver.solve()
+            log(
+                f"horizon {horizon}: {len(enc.names)} variables, {len(enc.clauses)} clauses, "
+                f"{'satisfiable' if satisfiable else 'unsatisfiable'}",
+                flush=True,
+            )
+            if satisfiable:
+                names = {str(v): n for v, n in enumerate(enc.names, 1)}
+                return decode(names, solver.get_model())
+        horizon += 1
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description="tgc's SAT planner on a PDDL domain and problem")
+    parser.add_argument("domain")
+    parser.add_argument("problem")
+    parser.add_argument("encoding")
+    args = parser.parse_args()
+    from tgc.errors import read_source
+    from tgc.passes.ground import ground
+    from tgc.pddl.reader import parse_domain, parse_problem
+
+    domain = parse_domain(read_source(args.domain))
+    grounded = ground(domain, parse_problem(read_source(args.problem), domain))
+    print(f"grounded: {len(grounded.fluents)} fluents, {len(grounded.actions)} actions", flush=True)
+    plan = solve_horizons(grounded, args.encoding)
+    if plan is None:
+        print("the goal is not relaxed-reachable: unsolvable")
+        return UNSOLVABLE_EXIT
+    Path("plan").write_text("".join(step + "\n" for step in plan))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

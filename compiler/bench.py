@@ -1,0 +1,297 @@
+"""`tgc bench`: run planners over suites, every job in its own process under hard limits, with
+results in SQLite.
+
+A job is (suite, problem, planner, scrub). Each runs as `tgc plan ... --json` in a child
+process of its own (the planner a grandchild with tgc's limits), so a crash, a hang or a leak
+takes nothing else down. Only the runner writes the database, one committed row per finished
+job, keyed by the job: running the same command again skips finished jobs, and a runner
+killed at any moment loses no finished row and duplicates none. Jobs run on a local pool, or
+on a Dask cluster (`--cluster tcp://HOST:PORT`, or `local:N` for a LocalCluster) whose workers
+run the same function.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from tgc import __version__
+from tgc.errors import TgcError
+
+SATISFICING_TIMEOUT, OPTIMAL_TIMEOUT = 30.0, 600.0  # the paper's limits
+GRACE = 60.0  # beyond the planner's limit, for compiling, SCRUB and validation
+
+COLUMNS = {
+    "suite": "TEXT NOT NULL",
+    "problem": "TEXT NOT NULL",
+    "planner": "TEXT NOT NULL",
+    "scrub": "INTEGER NOT NULL",
+    "status": "TEXT NOT NULL",
+    "length": "INTEGER",
+    "wall_seconds": "REAL",
+    "compile_seconds": "REAL",
+    "planner_seconds": "REAL",
+    "validate_seconds": "REAL",
+    "expansions": "INTEGER",
+    "objects_kept": "INTEGER",
+    "objects_total": "INTEGER",
+    "validated": "INTEGER NOT NULL",
+    "message": "TEXT",
+    "tgc_version": "TEXT NOT NULL",
+    "machine": "TEXT NOT NULL",
+    "timestamp": "TEXT NOT NULL",
+}
+KEY = ("suite", "problem", "planner", "scrub")
+
+
+@dataclass(frozen=True)
+class Suite:
+    name: str
+    domain: str  # a built-in domain name or a spec / PDDL path, as `tgc plan` takes it
+    params: dict[str, str]
+    problems: tuple[tuple[str, str], ...]  # (name in the suite, path)
+
+
+@dataclass(frozen=True)
+class Job:
+    suite: str
+    problem: str
+    path: str
+    domain: str
+    params: dict[str, str] = field(hash=False)
+    planner: str
+    scrub: bool
+    timeout: float
+    memory_mb: int | None
+    model: str | None = None
+
+    @property
+    def key(self) -> tuple:
+        return (self.suite, self.problem, self.planner, int(self.scrub))
+
+
+# ----------------------------------------------------------------- suites
+
+OFFICIAL_DOMAINS = {
+    "1": "flat-rearrangement",
+    "2": "rearrangement",
+    "3": "courier",
+    "4": "lifted-rearrangement",
+    "5": "lifted-courier",
+}
+
+
+def resolve_suite(ref: str, split: str) -> Suite:
+    """A folder written by `tgc sample` (manifest.json), an official folder of problem*.pddl
+    (taskographyv<N>..., its domain the built-in of version N), or a built-in suite name, sampled
+    from generated scenes (seed 0) into the user cache the first time."""
+    path = Path(ref)
+    if not path.is_dir():
+        from tgc.suites import suites
+
+        if ref not in suites():
+            raise TgcError(
+                f"'{ref}' is neither a suite folder nor a built-in suite",
+                hint="give a folder written by `tgc sample`, an official folder, or a name of `tgc suites`",
+            )
+        path = _sampled(ref)
+    manifest = path / "manifest.json"
+    if manifest.is_file():
+        from tgc.dsl.sampler import load_sampler
+
+        info = json.loads(manifest.read_text())
+        sampler = load_sampler(info["sampler"], {k: str(v) for k, v in info["params"].items()})
+        files = [p["file"] for p in info["problems"] if p["split"] == split]
+        return Suite(info["suite"], sampler.domain, sampler.domain_params, tuple((f, str(path / f)) for f in files))
+    problems = sorted(path.glob("problem*.pddl"), key=lambda p: (len(p.stem), p.stem))
+    version = path.name[len("taskographyv") : len("taskographyv") + 1] if path.name.startswith("taskographyv") else ""
+    if not problems or version not in OFFICIAL_DOMAINS:
+        raise TgcError(f"{path}: neither a `tgc sample` folder (manifest.json) nor an official taskographyv<N> folder")
+    folder_split = "test" if path.name.endswith("_test") else "train"
+    if folder_split != split:
+        raise TgcError(f"{path} holds {folder_split} problems, not {split}", hint=f"pass --split {folder_split}")
+    return Suite(path.name, OFFICIAL_DOMAINS[version], {}, tuple((p.name, str(p)) for p in problems))
+
+
+def _sampled(name: str) -> Path:
+    from tgc.cache import cache_dir
+    from tgc.suites import sample, suites
+
+    root = cache_dir() or Path(".tgc-cache")
+    out = root / "suites" / f"{name}-seed0-{__version__}"
+    if not (out / "manifest.json").is_file():
+        sample(name, out, seed=0, generate=suites()[name].split)
+    return out
+
+
+def jobs_for(
+    suites: list[Suite],
+    planners: list[str],
+    scrub: str,
+    timeout: float | None,
+    memory_mb: int | None,
+    limit: int | None,
+    model: str | None = None,
+) -> list[Job]:
+    from tgc.backends.planners import planner
+
+    modes = {"both": (False, True), "on": (True,), "off": (False,)}[scrub]
+    engines = {name: planner(name) for name in planners}  # unknown or unavailable: a clear error now
+    return [
+        Job(
+            suite.name,
+            problem,
+            path,
+            suite.domain,
+            suite.params,
+            name,
+            mode,
+            timeout or (OPTIMAL_TIMEOUT if engines[name].optimal else SATISFICING_TIMEOUT),
+            memory_mb,
+            str(Path(model).resolve()) if model else None,
+        )
+        for suite in suites
+        for problem, path in suite.problems[:limit]
+        for name in planners
+        for mode in modes
+        if not (mode and hasattr(engines[name], "plan"))  # a learned planner chooses its own objects
+    ]
+
+
+# ------------------------------------------------------------------- jobs
+
+
+def run_job(job: Job) -> dict:
+    """One `tgc plan --json` process for `job`, killed with its process group past its limit."""
+    command = [sys.executable, "-m", "tgc", "plan", job.domain, job.path, "--planner", job.planner, "--json"]
+    command += ["--timeout", str(job.timeout)]
+    command += ["--memory", str(job.memory_mb)] if job.memory_mb else []
+    command += ["--scrub"] if job.scrub else []
+    command += ["--model", job.model] if job.model else []
+    for key, value in sorted(job.params.items()):
+        command += ["--param", f"{key}={value}"]
+    start = time.perf_counter()
+    process = subprocess.Popen(
+        command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
+    )
+    try:
+        out, err = process.communicate(timeout=job.timeout + GRACE)
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)
+        out, err = process.communicate()
+        out = json.dumps({"status": "timeout", "message": f"killed past {job.timeout + GRACE:.0f} s"})
+    report = json.loads(out) if out.startswith("{") else {"status": "error", "message": (err or out).strip()[-2000:]}
+    row = {column: report.get(column) for column in COLUMNS}
+    row.update(
+        suite=job.suite,
+        problem=job.problem,
+        planner=job.planner,
+        scrub=int(job.scrub),
+        wall_seconds=round(time.perf_counter() - start, 4),
+        validated=int(report.get("status") == "solved"),  # tgc plan validates every plan on the full problem
+        tgc_version=__version__,
+        machine=f"{platform.node()} ({platform.machine()}, {os.cpu_count()} CPUs)",
+        timestamp=time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+    )
+    return row
+
+
+# -------------------------------------------------------------- database
+
+
+def open_db(path: str | Path) -> sqlite3.Connection:
+    db = sqlite3.connect(path)
+    columns = ", ".join(f"{name} {kind}" for name, kind in COLUMNS.items())
+    db.execute(f"CREATE TABLE IF NOT EXISTS results ({columns}, PRIMARY KEY ({', '.join(KEY)}))")
+    db.commit()
+    return db
+
+
+def finished(db: sqlite3.Connection) -> set[tuple]:
+    return set(db.execute(f"SELECT {', '.join(KEY)} FROM results"))
+
+
+def store(db: sqlite3.Connection, row: dict) -> None:
+    names = list(COLUMNS)
+    db.execute(
+        f"INSERT OR IGNORE INTO results ({', '.join(names)}) VALUES ({', '.join('?' * len(names))})",
+        [row[n] for n in names],
+    )
+    db.commit()  # one transaction per row: a kill loses no finished row
+
+
+# ---------------------------------------------------------------- runner
+
+
+def _completed(jobs: list[Job], workers: int, cluster: str | None):
+    """(job, row) as each job finishes, on a local pool or a Dask cluster."""
+    if cluster is None:
+        with ThreadPoolExecutor(max_workers=workers) as pool:  # each thread waits on its own process
+            futures = {pool.submit(run_job, job): job for job in jobs}
+            for future in as_completed(futures):
+                yield futures[future], future.result()
+        return
+    try:
+        from dask.distributed import Client, LocalCluster
+        from dask.distributed import as_completed as dask_completed
+    except ImportError:
+        raise TgcError("--cluster needs Dask", hint="pip install 'tgc[dask]'") from None
+    local = cluster.startswith("local:")
+    if local and not cluster[6:].isdigit():
+        raise TgcError(f"--cluster {cluster}: local:N takes a number of workers, e.g. local:4")
+    spawned = LocalCluster(n_workers=int(cluster[6:]), threads_per_worker=1, processes=True) if local else None
+    try:
+        with Client(spawned or cluster, timeout="10s") as client:
+            futures = client.map(run_job, jobs, pure=False)
+            by_key = {f.key: job for f, job in zip(futures, jobs)}
+            for future in dask_completed(futures):
+                yield by_key[future.key], future.result()
+    except OSError as error:
+        raise TgcError(f"cannot reach the Dask scheduler at {cluster}: {error}") from None
+    finally:
+        if spawned is not None:
+            spawned.close()
+
+
+@dataclass
+class Summary:
+    total: int
+    skipped: int
+    done: int = 0
+    failed: int = 0
+    statuses: dict[str, int] = field(default_factory=dict)
+
+
+def bench(jobs: list[Job], db_path: str | Path, workers: int, cluster: str | None, progress: bool) -> Summary:
+    db = open_db(db_path)
+    done_before = finished(db)
+    todo = [job for job in jobs if job.key not in done_before]
+    summary = Summary(len(jobs), len(jobs) - len(todo))
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(jobs), initial=summary.skipped, unit="job", file=sys.stderr, dynamic_ncols=True)
+    try:
+        for _, row in _completed(todo, workers, cluster):
+            store(db, row)
+            summary.done += 1
+            summary.statuses[row["status"]] = summary.statuses.get(row["status"], 0) + 1
+            summary.failed += row["status"] != "solved"
+            if bar is not None:
+                bar.set_postfix(failed=summary.failed)
+                bar.update()
+    finally:
+        if bar is not None:
+            bar.close()
+        db.close()
+    return summary

@@ -1,0 +1,111 @@
+"""`tgc bench` and `tgc report`: jobs, resuming, a SIGKILLed runner, a Dask LocalCluster, tables
+and plots."""
+
+from __future__ import annotations
+
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+
+import pytest
+
+from conftest import OFFICIAL_PDDL, needs_official, run_tgc
+
+SUITE = OFFICIAL_PDDL / "taskographyv2tiny1scrub_test"
+
+
+def rows(db) -> list[tuple]:
+    with sqlite3.connect(db) as connection:
+        return sorted(connection.execute("SELECT suite, problem, planner, scrub, status, length FROM results"))
+
+
+def bench(db, *extra: str, limit: int = 2):
+    args = ["bench", "--suite", SUITE, "--planners", "fd-lama-first", "--limit", str(limit), "--db", db, *extra]
+    return run_tgc(*args)
+
+
+@needs_official
+def test_bench_runs_skips_and_reports(tmp_path):
+    db = tmp_path / "r.sqlite"
+    first = bench(db, "--scrub", "both", "--workers", "2")
+    assert first.returncode == 0, first.stderr
+    assert "4 jobs: 0 already" in first.stdout and "4 solved" in first.stdout
+    assert first.stderr == ""  # no progress bar without a terminal
+    stored = rows(db)
+    assert len(stored) == 4 and {r[3] for r in stored} == {0, 1} and all(r[4] == "solved" for r in stored)
+    again = bench(db, "--scrub", "both")
+    assert "4 jobs: 4 already" in again.stdout and rows(db) == stored
+    with sqlite3.connect(db) as connection:
+        kept, total, validated, version = connection.execute(
+            "SELECT objects_kept, objects_total, validated, tgc_version FROM results WHERE scrub = 1"
+        ).fetchone()
+    assert kept < total and validated == 1 and version
+    md = run_tgc("report", "--db", db)
+    assert md.returncode == 0 and "| fd-lama-first +scrub |" in md.stdout and "**0.00**" in md.stdout
+    latex = run_tgc("report", "--db", db, "--format", "latex", "--plot", tmp_path / "plot.png")
+    assert "\\begin{tabular}" in latex.stdout and "\\textbf{" in latex.stdout
+    assert (tmp_path / "plot.png").read_bytes()[:4] == b"\x89PNG"
+    csv = run_tgc("report", "--db", db, "--format", "csv")
+    assert csv.stdout.splitlines()[0] == "suite,planner,jobs,length,time,fail" and len(csv.stdout.splitlines()) == 3
+
+
+@needs_official
+def test_a_sigkilled_runner_loses_and_duplicates_nothing(tmp_path):
+    db = tmp_path / "r.sqlite"
+    command = [sys.executable, "-m", "tgc", "bench", "--suite", str(SUITE), "--planners", "fd-lama-first,sat"]
+    command += ["--limit", "6", "--db", str(db), "--quiet"]
+    runner = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and (not db.exists() or len(rows(db)) < 3):
+        time.sleep(0.2)
+    os.kill(runner.pid, signal.SIGKILL)
+    runner.wait()
+    before = rows(db)
+    assert 3 <= len(before) < 12
+    resumed = run_tgc(*command[3:])
+    assert resumed.returncode == 0, resumed.stderr
+    after = rows(db)
+    assert len(after) == len(set(r[:4] for r in after)) == 12 and set(before) <= set(after)
+    assert f"{len(before)} already" in resumed.stdout
+
+
+@needs_official
+def test_a_dask_local_cluster_gives_the_local_rows(tmp_path):
+    pytest.importorskip("dask.distributed")
+    local, dask = bench(tmp_path / "local.sqlite"), bench(tmp_path / "dask.sqlite", "--cluster", "local:2")
+    assert local.returncode == dask.returncode == 0, dask.stderr
+    assert rows(tmp_path / "local.sqlite") == rows(tmp_path / "dask.sqlite")
+
+
+def test_a_builtin_suite_is_sampled_once(tmp_path):
+    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path / "cache")}
+    command = [sys.executable, "-m", "tgc", "bench", "--suite", "taskographyv2tiny1", "--planners", "fd-lama-first"]
+    command += ["--limit", "1", "--db", str(tmp_path / "r.sqlite")]
+    result = subprocess.run(command, capture_output=True, text=True, env=env)
+    assert result.returncode == 0, result.stderr
+    ((suite, problem, planner, scrub, status, _),) = rows(tmp_path / "r.sqlite")
+    assert (suite, planner, scrub, status) == ("taskographyv2tiny1", "fd-lama-first", 0, "solved")
+    assert problem == "test/problem40.pddl"  # the first test problem of the sampled suite
+    assert len(list((tmp_path / "cache" / "tgc" / "suites").iterdir())) == 1
+
+
+@needs_official
+def test_bad_input(tmp_path):
+    unknown = run_tgc("bench", "--suite", "taskographyv2tiny7", "--planners", "fd-lama-first", "--db", tmp_path / "r")
+    assert unknown.returncode == 2 and "neither a suite folder nor a built-in suite" in unknown.stderr
+    planner = run_tgc("bench", "--suite", SUITE, "--planners", "fd-lama-frist", "--db", tmp_path / "r")
+    assert planner.returncode == 2 and "did you mean fd-lama-first" in planner.stderr
+    split = run_tgc(
+        "bench", "--suite", SUITE, "--planners", "fd-lama-first", "--split", "train", "--db", tmp_path / "r"
+    )
+    assert split.returncode == 2 and "pass --split test" in split.stderr
+    missing = run_tgc("report", "--db", tmp_path / "none.sqlite")
+    assert missing.returncode == 2 and "no results database" in missing.stderr
+    (tmp_path / "junk.sqlite").write_text("not a database")
+    junk = run_tgc("report", "--db", tmp_path / "junk.sqlite")
+    assert junk.returncode == 2 and "not a tgc results database" in junk.stderr
+    dead = bench(tmp_path / "r.sqlite", "--cluster", "tcp://127.0.0.1:9")
+    assert dead.returncode == 2 and "cannot reach the Dask scheduler" in dead.stderr

@@ -1,0 +1,144 @@
+"""The learned planners: graphs, a small trained model, the threshold schedules, SEEK's closure,
+the replanning counter, and plans of tiny official test problems."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import subprocess
+import sys
+
+import pytest
+
+from conftest import OFFICIAL_PDDL, ROOT, needs_official, run_tgc
+from tgc.learning.graphs import Vocabulary, problem_graph
+from tgc.learning.incremental import incremental, kept_objects, object_thresholds, room_thresholds
+from tgc.loading import load_domain, load_problem
+from tgc.passes.scrub import rooms_by_object, scrub
+from tgc.planning import PlanReport, plan
+
+torch = pytest.importorskip("torch")
+TRAIN = OFFICIAL_PDDL / "taskographyv2tiny1"
+TEST = OFFICIAL_PDDL / "taskographyv2tiny1_test"
+
+
+@pytest.fixture(scope="module")
+def model(tmp_path_factory):
+    if not TRAIN.is_dir():
+        pytest.skip(f"needs the official benchmark at {OFFICIAL_PDDL}")
+    out = tmp_path_factory.mktemp("model") / "model.pt"
+    result = run_tgc("train", TRAIN, "--epochs", "4", "--limit", "6", "--seed", "1", "--out", out)
+    assert result.returncode == 0, result.stderr
+    assert "trained on 6 of 6 training problems" in result.stdout and "best validation loss" in result.stdout
+    return out
+
+
+def test_graph_features():
+    domain = load_domain("rearrangement")
+    problem = load_problem(ROOT / "examples" / "apartment" / "problem.pddl", domain)
+    vocabulary = Vocabulary.of(domain)
+    graph = problem_graph(domain, problem, vocabulary)
+    assert len(graph.nodes) == len(problem.objects) and all(len(r) == vocabulary.node_features for r in graph.nodes)
+    binary = sum(1 for f in problem.init if len(f.args) == 2)
+    assert 0 < len(graph.edges) <= 2 * binary + 4 and len(graph.senders) == len(graph.receivers) == len(graph.edges)
+
+
+@needs_official
+def test_scores_are_probabilities(model):
+    from tgc.learning.model import Model
+
+    loaded = Model.load(model)
+    domain = load_domain("rearrangement")
+    problem = load_problem(TEST / "problem90.pddl", domain)
+    for which in ("objects", "rooms"):
+        scores = loaded.scores(problem_graph(domain, problem, loaded.vocabulary), which)
+        assert set(scores) == {o.name for o in problem.objects} and all(0 <= s <= 1 for s in scores.values())
+
+
+def test_threshold_schedules():
+    scores = {"a": 0.95, "b": 0.5, "c": 0.5, "d": 0.01}
+    thresholds = list(object_thresholds(scores))
+    assert thresholds[0] == 0.9 and len(thresholds) == 3  # 0.9 (a), 0.9^7 (b, c), 0.9^44 (d)
+    assert thresholds[1] == pytest.approx(0.9**7) and thresholds[2] == pytest.approx(0.9**44)
+    assert list(room_thresholds()) == [0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1, 0.0]
+
+
+def apartment():
+    domain = load_domain("rearrangement")
+    return domain, load_problem(ROOT / "examples" / "apartment" / "problem.pddl", domain)
+
+
+def test_seek_brings_what_reaching_an_object_needs():
+    """With the goal apple → refrigerator, the shelf as a seed brings its location, place and
+    room, which the goal alone does not keep."""
+    domain, problem = apartment()
+    problem = dataclasses.replace(problem, goal=problem.goal.operands[0])
+    seed = "receptacle3_shelf"
+    with_seed = {o.name for o in scrub(domain, problem, "instances", seeds=frozenset({seed})).objects}
+    without = {o.name for o in scrub(domain, problem, "instances").objects}
+    location = next(
+        f.args[1].name for f in problem.init if f.predicate == "receptacleatlocation" and f.args[0].name == seed
+    )
+    assert {seed, location} | rooms_by_object(domain, problem)[seed] <= with_seed
+    assert seed not in without and location not in without
+
+
+def test_the_replanning_counter_counts_distinct_attempts():
+    """A solver that succeeds only once the object 'late' is in: thresholds that add nothing
+    new are skipped, and each planner call counts."""
+    domain, problem = apartment()
+    names = sorted(o.name for o in problem.objects)
+    late = names[-1]
+    scores = {n: 0.95 if i % 3 == 0 else 0.5 for i, n in enumerate(names)}
+    scores[late] = 0.2
+    calls = []
+
+    def solve(sub, left):
+        calls.append({o.name for o in sub.objects})
+        return PlanReport("solved" if late in calls[-1] else "unsolvable", "fake")
+
+    choose = lambda t, always: kept_objects(problem, scores, t, always)
+    report, steps, used = incremental(domain, problem, choose, object_thresholds(scores), False, solve, None)
+    assert report.status == "solved" and steps == len(calls) == 3 and late in calls[-1]
+    assert used == len(calls[-1]) and len(calls[0]) < len(calls[1]) < len(calls[2])
+
+
+@needs_official
+@pytest.mark.parametrize("name", ["ploi", "ploi+seek", "hier+seek", "random", "random+seek"])
+def test_learned_planners_solve_tiny_test_problems(model, name):
+    domain = load_domain("rearrangement")
+    for number in (90, 91):
+        problem = load_problem(TEST / f"problem{number}.pddl", domain)
+        report = plan(domain, problem, name, timeout=120, model=str(model))
+        assert report.status == "solved", report.message  # validated on the full problem
+        assert report.replanning_steps >= 1 and 0 < report.objects_used <= len(problem.objects)
+
+
+@needs_official
+def test_plan_json_and_bad_models(model, tmp_path):
+    problem = TEST / "problem90.pddl"
+    result = run_tgc("plan", "rearrangement", problem, "--planner", "ploi+seek", "--model", model, "--json")
+    report = json.loads(result.stdout)
+    assert result.returncode == 0 and report["status"] == "solved"
+    assert report["replanning_steps"] >= 1 and 0 < report["objects_used"] <= report["objects_total"]
+    missing = run_tgc("plan", "rearrangement", problem, "--planner", "ploi")
+    assert missing.returncode == 2 and "needs a trained model" in missing.stderr
+    (tmp_path / "junk.pt").write_text("junk")
+    junk = run_tgc("plan", "rearrangement", problem, "--planner", "ploi", "--model", tmp_path / "junk.pt")
+    assert junk.returncode == 2 and "not a model written by `tgc train`" in junk.stderr
+
+
+def test_the_core_runs_without_torch():
+    code = (
+        "import sys; sys.modules['torch'] = None\n"
+        "from tgc.backends.planners import PLANNERS\n"
+        "print(PLANNERS['ploi'].unavailable()); print(PLANNERS['random'].unavailable())\n"
+        "from tgc.errors import TgcError\n"
+        "try:\n    import tgc.learning.model\nexcept TgcError as error:\n    print(error.hint)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.splitlines()
+    assert out == [
+        "PyTorch is not installed (pip install 'tgc[learn]')",
+        "None",
+        "pip install 'tgc[learn]' (CPU build: torch)",
+    ]
