@@ -45,6 +45,8 @@ COLUMNS = {
     "objects_kept": "INTEGER",
     "objects_total": "INTEGER",
     "validated": "INTEGER NOT NULL",
+    "replanning_steps": "INTEGER",
+    "objects_used": "INTEGER",
     "message": "TEXT",
     "tgc_version": "TEXT NOT NULL",
     "machine": "TEXT NOT NULL",
@@ -212,6 +214,10 @@ def open_db(path: str | Path) -> sqlite3.Connection:
     db = sqlite3.connect(path)
     columns = ", ".join(f"{name} {kind}" for name, kind in COLUMNS.items())
     db.execute(f"CREATE TABLE IF NOT EXISTS results ({columns}, PRIMARY KEY ({', '.join(KEY)}))")
+    present = {row[1] for row in db.execute("PRAGMA table_info(results)")}
+    for name, kind in COLUMNS.items():  # a database of an older tgc: add what it lacks
+        if name not in present:
+            db.execute(f"ALTER TABLE results ADD COLUMN {name} {kind.replace(' NOT NULL', '')}")
     db.commit()
     return db
 

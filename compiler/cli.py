@@ -205,12 +205,14 @@ def cmd_train(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    from tgc.report import plot, read_rows, render
+    from tgc.report import learned_table, plot, read_rows, render
 
     rows = read_rows(args.db)
     if not rows:
         raise TgcError(f"{args.db} holds no results yet", hint="run `tgc bench` first")
     print(render(rows, args.format), end="")
+    if args.format == "md" and (learned := learned_table(rows)):
+        print("\nLearned planners (the paper's Table 3):\n\n" + learned, end="")
     if args.plot:
         plot(rows, args.plot)
         print(args.plot, file=sys.stderr)

@@ -1,8 +1,11 @@
 """`tgc report`: the paper's Table 1 from a results database (Len., Time, Fail per planner and
-suite, the best of each column marked) as Markdown, LaTeX or CSV, and plots.
+suite, the best of each column marked) as Markdown, LaTeX or CSV, and plots; where learned
+planners ran, also its Table 3 (%Succ., Len., %Used, Time, #Replan).
 
-Len. and Time are means over the solved jobs (Time: the planner's seconds), Fail the share of
-jobs not solved; a planner run with SCRUB is its own row (`planner +scrub`).
+Len. and Time are means over the solved jobs (Time: the planner's seconds; Table 3: the whole
+job's wall seconds, as the paper's), Fail the share of jobs not solved, %Used the mean share of
+objects the last attempt planned on, #Replan the planner calls beyond the first, summed; a
+planner run with SCRUB is its own row (`planner +scrub`).
 """
 
 from __future__ import annotations
@@ -106,6 +109,34 @@ def render(rows: list[dict], fmt: str) -> str:
         ).replace("_", "\\_")
         + "\n"
     )
+
+
+def learned_table(rows: list[dict]) -> str:
+    """Table 3 in Markdown for the jobs of learned planners (those with replanning steps)."""
+    learned = [r for r in rows if r.get("replanning_steps") is not None]
+    if not learned:
+        return ""
+    suites = sorted({r["suite"] for r in learned})
+    header = ["Planner"] + [f"{s} {m}" for s in suites for m in ("%Succ.", "Len.", "%Used", "Time", "#Replan")]
+    lines = [header, ["---"] * len(header)]
+    for p in sorted({label(r) for r in learned}):
+        row = [p]
+        for s in suites:
+            jobs = [r for r in learned if label(r) == p and r["suite"] == s]
+            solved = [r for r in jobs if r["status"] == "solved"]
+            if not jobs:
+                row += ["-"] * 5
+                continue
+            mean = lambda values: f"{statistics.mean(values):.2f}" if values else "-"
+            row += [
+                f"{len(solved) / len(jobs):.2f}",
+                mean([r["length"] for r in solved]),
+                mean([r["objects_used"] / r["objects_total"] for r in solved if r["objects_total"]]),
+                mean([r["wall_seconds"] for r in solved]),
+                str(sum(max(r["replanning_steps"] - 1, 0) for r in jobs)),
+            ]
+        lines.append(row)
+    return "\n".join("| " + " | ".join(r) + " |" for r in lines) + "\n"
 
 
 def _number(value: float | None) -> str:

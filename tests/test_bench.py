@@ -53,6 +53,16 @@ def test_bench_runs_skips_and_reports(tmp_path):
 
 
 @needs_official
+def test_learned_planners_get_the_papers_table_3(tmp_path):
+    db = tmp_path / "r.sqlite"
+    result = run_tgc("bench", "--suite", SUITE, "--planners", "random,random+seek", "--limit", "2", "--db", db)
+    assert result.returncode == 0 and "4 run (4 solved)" in result.stdout, result.stderr
+    report = run_tgc("report", "--db", db).stdout
+    table = report.split("Learned planners (the paper's Table 3):")[1]
+    assert "%Succ." in table and "#Replan" in table and "| random+seek | 1.00 |" in table
+
+
+@needs_official
 def test_a_sigkilled_runner_loses_and_duplicates_nothing(tmp_path):
     db = tmp_path / "r.sqlite"
     command = [sys.executable, "-m", "tgc", "bench", "--suite", str(SUITE), "--planners", "fd-lama-first,sat"]
