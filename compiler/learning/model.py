@@ -24,6 +24,10 @@ except ImportError:  # pragma: no cover - exercised where torch is absent
         "the learned planners and `tgc train` need PyTorch", hint="pip install 'tgc[learn]' (CPU build: torch)"
     ) from None
 
+# The graphs are small (hundreds of nodes): one thread is 40x faster than intra-op threads
+# contending with the planners that run beside the model.
+torch.set_num_threads(1)
+
 HIDDEN = 32
 STEPS = 3
 POSITIVE_WEIGHT = 10.0
