@@ -524,10 +524,11 @@ def cmd_validate(args: argparse.Namespace) -> int:
 def cmd_planners(args: argparse.Namespace) -> int:
     from tgc.backends.planners import PLANNERS
 
-    print(f"{'planner':22s} {'kind':12s} {'engine':36s} runs here")
+    width = max(len(p.engine) for p in PLANNERS.values())
+    print(f"{'planner':22s} {'kind':12s} {'engine':{width}s} runs here")
     for p in PLANNERS.values():
         reason = p.unavailable()
-        print(f"{p.name:22s} {p.kind:12s} {p.engine:36s} {'yes' if reason is None else 'no: ' + reason}")
+        print(f"{p.name:22s} {p.kind:12s} {p.engine:{width}s} {'yes' if reason is None else 'no: ' + reason}")
     return EXIT_OK
 
 

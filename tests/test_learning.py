@@ -3,7 +3,6 @@ the replanning counter, and plans of tiny official test problems."""
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import subprocess
 import sys
@@ -14,7 +13,7 @@ from conftest import OFFICIAL_PDDL, ROOT, needs_official, run_tgc
 from tgc.learning.graphs import Vocabulary, problem_graph
 from tgc.learning.incremental import incremental, kept_objects, object_thresholds, room_thresholds
 from tgc.loading import load_domain, load_problem
-from tgc.passes.scrub import rooms_by_object, scrub
+from tgc.passes.scrub import ancestors, rooms_by_object
 from tgc.planning import PlanReport, plan
 
 torch = pytest.importorskip("torch")
@@ -68,19 +67,21 @@ def apartment():
     return domain, load_problem(ROOT / "examples" / "apartment" / "problem.pddl", domain)
 
 
-def test_seek_brings_what_reaching_an_object_needs():
-    """With the goal apple → refrigerator, the shelf as a seed brings its location, place and
-    room, which the goal alone does not keep."""
+def test_seek_adds_hierarchy_ancestors():
+    """SEEK's closure of the shelf is the shelf, its location, place and room: ancestors only,
+    not the room's door (that is SCRUB's follow_back)."""
     domain, problem = apartment()
-    problem = dataclasses.replace(problem, goal=problem.goal.operands[0])
     seed = "receptacle3_shelf"
-    with_seed = {o.name for o in scrub(domain, problem, "instances", seeds=frozenset({seed})).objects}
-    without = {o.name for o in scrub(domain, problem, "instances").objects}
+    kept = ancestors(domain, problem, {seed})
     location = next(
         f.args[1].name for f in problem.init if f.predicate == "receptacleatlocation" and f.args[0].name == seed
     )
-    assert {seed, location} | rooms_by_object(domain, problem)[seed] <= with_seed
-    assert seed not in without and location not in without
+    place = next(
+        f.args[1].name for f in problem.init if f.predicate == "locationinplace" and f.args[0].name == location
+    )
+    room = next(f.args[1].name for f in problem.init if f.predicate == "placeinroom" and f.args[0].name == place)
+    assert kept == {seed, location, place, room}
+    assert rooms_by_object(domain, problem)[seed] == {room}
 
 
 def test_the_replanning_counter_counts_distinct_attempts():

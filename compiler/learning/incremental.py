@@ -4,8 +4,8 @@ Goal objects and the objects of the domain's `keep` types are always kept. The t
 at γ and decays geometrically (t ← γ·t) until some object not yet kept passes it; the problem
 induced by the kept objects is planned with fd-lama-first in the time left and the plan
 validated on the full problem; each planner call is a replanning step. With SEEK every kept
-object brings what reaching it needs (SCRUB's closure from it: its ancestors, their doors, the
-rooms on the way). The hierarchical variant keeps whole rooms instead: room scores against a
+object brings its hierarchy ancestors (location, place, room: SCRUB's `follow` relations).
+The hierarchical variant keeps whole rooms instead: room scores against a
 threshold from 0.9 down by 0.1 a step. It stops when a plan validates or every object has been
 tried.
 """
@@ -17,7 +17,7 @@ from collections.abc import Callable, Iterator
 
 from tgc import ir
 from tgc.learning.graphs import goal_objects
-from tgc.passes.scrub import always_needed, restrict, scrub
+from tgc.passes.scrub import always_needed, ancestors, restrict
 
 GAMMA = 0.9
 FLOOR = 1e-4  # below it, every object is in
@@ -71,7 +71,7 @@ def incremental(
     for threshold in [*thresholds, None]:  # None: every object, whatever the schedule reached
         kept = everything if threshold is None else choose(threshold, always)
         if seek and threshold is not None:
-            kept = {o.name for o in scrub(domain, problem, "instances", seeds=frozenset(kept)).objects}
+            kept = ancestors(domain, problem, kept)
         if kept == tried:
             continue
         left = None if timeout is None else timeout - (time.perf_counter() - start)

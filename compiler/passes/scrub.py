@@ -224,6 +224,14 @@ def always_needed(domain: ir.Domain, problem: ir.Problem) -> set[str]:
     return {o.name for o in problem.objects if any(types.is_subtype(o.type, t) for t in keep)}
 
 
+def ancestors(domain: ir.Domain, problem: ir.Problem, names: set[str]) -> set[str]:
+    """`names` with their hierarchy ancestors: the closure over the `follow` relations only
+    (an item's location, place and room), as SEEK adds them."""
+    links = _Links(problem, _relations(domain), "instances")
+    links.backward.clear()
+    return links.close(set(names), names)
+
+
 def rooms_by_object(domain: ir.Domain, problem: ir.Problem) -> dict[str, set[str]]:
     """Each object's rooms: the room-graph nodes its closure reaches (a room: itself)."""
     links = _Links(problem, _relations(domain), "instances")
