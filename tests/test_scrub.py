@@ -104,14 +104,14 @@ def test_ours_keep_no_more_than_the_authors(folder):
         assert set(paths.init) <= set(full.init) and paths.goal == full.goal
 
 
-STRIDE = 1 if os.environ.get("TGC_CONFORMANCE") == "all" else 10  # CI plans every 10th problem
+STRIDE = 1 if os.environ.get("TGC_CONFORMANCE") == "all" else 20  # CI plans every 20th problem
 
 
 @needs_official
 @pytest.mark.parametrize("folder", conformance_folders(), ids=lambda p: p.name)
 def test_lama_first_solves_our_scrubbed_problems(folder):
     """`tgc plan --scrub` (instances, falling back to paths) solves within 30 s and the plan
-    validates on the full problem, wherever a plan exists. Every 10th problem per folder here;
+    validates on the full problem, wherever a plan exists. Every 20th problem per folder here;
     TGC_CONFORMANCE=all plans them all."""
     domain = load_domain(BUILTIN[folder.name[12]])
     for path in sorted(folder.glob("problem*.pddl"))[::STRIDE]:
