@@ -165,7 +165,7 @@ def jobs_for(
         for problem, path in suite.problems[:limit]
         for name in planners
         for mode in modes
-        if not (mode and hasattr(engines[name], "plan"))  # a learned planner chooses its own objects
+        if not (mode and engines[name].chooses_objects)  # a learned planner picks its own objects
     ]
 
 

@@ -73,10 +73,10 @@ def plan(
 
     engine = planner(planner_name)
     start = started if started is not None else time.perf_counter()
-    if hasattr(engine, "plan"):  # a learned planner: its own loop of SCRUB-free subproblems
+    if engine.chooses_objects:  # a learned planner: its own loop of subproblems
         if scrub:
             raise TgcError(f"planner '{planner_name}' chooses its own objects", hint="drop --scrub")
-        return engine.plan(domain, problem, timeout, memory_mb, model, start)
+        return engine.plan_ir(domain, problem, timeout, memory_mb, model, start)
     targets = scrubbed_targets(domain, problem, scrub)
     report = PlanReport("error", planner_name, objects_total=len(problem.objects), facts_total=len(problem.init))
     for number, (mode, target) in enumerate(targets):

@@ -42,6 +42,14 @@ def test_graph_features():
     assert 0 < len(graph.edges) <= 2 * binary + 4 and len(graph.senders) == len(graph.receivers) == len(graph.edges)
 
 
+def test_a_graph_without_edges_scores():
+    from tgc.learning.graphs import Graph
+    from tgc.learning.model import Scorer, tensors
+
+    graph = Graph(("a", "b"), [[1.0, 0.0], [0.0, 1.0]], [], [], [], 4)
+    assert Scorer(2, 4)(*tensors(graph)).shape == (2,)
+
+
 @needs_official
 def test_scores_are_probabilities(model):
     from tgc.learning.model import Model

@@ -23,6 +23,7 @@ class Planner:
     name: str
     engine: str
     optimal: bool
+    chooses_objects = False  # True: it plans on the IR itself (plan_ir), picking its own subproblems
 
     @property
     def kind(self) -> str:
@@ -38,6 +39,10 @@ class Planner:
         raise NotImplementedError
 
     def solve(self, domain: Path, problem: Path, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:
+        raise NotImplementedError
+
+    def plan_ir(self, domain, problem, timeout, memory_mb, model, start):
+        """For planners that choose their own objects: the PlanReport of planning `problem`."""
         raise NotImplementedError
 
 

@@ -8,15 +8,15 @@ from __future__ import annotations
 import importlib.util
 import random
 import time
-from pathlib import Path
 
-from tgc.backends.planners.base import Planner, Result
+from tgc.backends.planners.base import Planner
 
 INNER = "fd-lama-first"
 
 
 class LearnedPlanner(Planner):
     optimal = False
+    chooses_objects = True
 
     def __init__(self, name: str, scoring: str, seek: bool):
         self.name, self.scoring, self.seek = name, scoring, seek
@@ -28,10 +28,7 @@ class LearnedPlanner(Planner):
             return None
         return "PyTorch is not installed (pip install 'tgc[learn]')"
 
-    def solve(self, domain: Path, problem: Path, workdir: Path, timeout, memory_mb) -> Result:
-        raise NotImplementedError("learned planners plan on the IR: tgc.planning.plan runs them")
-
-    def plan(self, domain, problem, timeout, memory_mb, model_path, start):
+    def plan_ir(self, domain, problem, timeout, memory_mb, model_path, start):
         """The report of the incremental loop, with its replanning steps and objects used."""
         from tgc.errors import TgcError
         from tgc.learning.graphs import Vocabulary, problem_graph

@@ -43,6 +43,7 @@ class Graph:
     senders: list[int]
     receivers: list[int]
     edges: list[list[float]]
+    edge_width: int  # features per edge, so a graph without edges still has its shape
 
 
 def goal_atoms(problem: ir.Problem) -> list[ir.Atom]:
@@ -78,4 +79,5 @@ def problem_graph(domain: ir.Domain, problem: ir.Problem, vocabulary: Vocabulary
                 for (a, b), direction in (((args[0], args[1]), 0), ((args[1], args[0]), 1)):
                     edges.setdefault((a, b), [0.0] * vocabulary.edge_features)[base + direction] = 1.0
     pairs = sorted(edges)
-    return Graph(objects, nodes, [a for a, _ in pairs], [b for _, b in pairs], [edges[p] for p in pairs])
+    senders, receivers = [a for a, _ in pairs], [b for _, b in pairs]
+    return Graph(objects, nodes, senders, receivers, [edges[p] for p in pairs], vocabulary.edge_features)

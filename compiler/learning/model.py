@@ -55,12 +55,11 @@ class Scorer(nn.Module):
 
 
 def tensors(graph: Graph):
-    edges = graph.edges or [[0.0] * 0]
     return (
         torch.tensor(graph.nodes, dtype=torch.float32),
         torch.tensor(graph.senders, dtype=torch.long),
         torch.tensor(graph.receivers, dtype=torch.long),
-        torch.tensor(edges, dtype=torch.float32).reshape(len(graph.senders), -1),
+        torch.tensor(graph.edges, dtype=torch.float32).reshape(len(graph.senders), graph.edge_width),
     )
 
 
