@@ -15,9 +15,7 @@ from __future__ import annotations
 import json
 import os
 import platform
-import signal
 import sqlite3
-import subprocess
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
@@ -25,6 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from tgc import __version__
+from tgc.backends.planners.runner import run_limited
 from tgc.errors import TgcError
 
 SATISFICING_TIMEOUT, OPTIMAL_TIMEOUT = 30.0, 600.0  # the paper's limits
@@ -173,7 +172,8 @@ def jobs_for(
 
 
 def run_job(job: Job) -> dict:
-    """One `tgc plan --json` process for `job`, killed with its process group past its limit."""
+    """One `tgc plan --json` process for `job` (tgc's runner: its own session, killed with its
+    process group past the limit)."""
     command = [sys.executable, "-m", "tgc", "plan", job.domain, job.path, "--planner", job.planner, "--json"]
     command += ["--timeout", str(job.timeout)]
     command += ["--memory", str(job.memory_mb)] if job.memory_mb else []
@@ -182,14 +182,9 @@ def run_job(job: Job) -> dict:
     for key, value in sorted(job.params.items()):
         command += ["--param", f"{key}={value}"]
     start = time.perf_counter()
-    process = subprocess.Popen(
-        command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
-    )
-    try:
-        out, err = process.communicate(timeout=job.timeout + GRACE)
-    except subprocess.TimeoutExpired:
-        os.killpg(process.pid, signal.SIGKILL)
-        out, err = process.communicate()
+    run = run_limited(command, Path.cwd(), job.timeout + GRACE, None)  # the planner's own limits are inside
+    out, err = run.stdout, run.stderr
+    if run.timed_out:
         out = json.dumps({"status": "timeout", "message": f"killed past {job.timeout + GRACE:.0f} s"})
     report = json.loads(out) if out.startswith("{") else {"status": "error", "message": (err or out).strip()[-2000:]}
     row = {column: report.get(column) for column in COLUMNS}

@@ -227,9 +227,8 @@ def always_needed(domain: ir.Domain, problem: ir.Problem) -> set[str]:
 def ancestors(domain: ir.Domain, problem: ir.Problem, names: set[str]) -> set[str]:
     """`names` with their hierarchy ancestors: the closure over the `follow` relations only
     (an item's location, place and room), as SEEK adds them."""
-    links = _Links(problem, _relations(domain), "instances")
-    links.backward.clear()
-    return links.close(set(names), names)
+    follow = dataclasses.replace(_relations(domain), follow_back=(), connectivity=())
+    return _Links(problem, follow, "paths").close(set(names), names)
 
 
 def rooms_by_object(domain: ir.Domain, problem: ir.Problem) -> dict[str, set[str]]:
