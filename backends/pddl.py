@@ -7,6 +7,7 @@ data), so the same IR gives byte-identical files on every run and machine.
 from __future__ import annotations
 
 from functools import lru_cache
+from pathlib import Path
 from typing import Iterable
 
 import jinja2
@@ -119,3 +120,11 @@ def render_domain(domain: ir.Domain) -> str:
 
 def render_problem(problem: ir.Problem) -> str:
     return _environment().get_template("problem.pddl.j2").render(problem=problem)
+
+
+def write_pddl(domain: ir.Domain, problem: ir.Problem, folder: Path) -> tuple[Path, Path]:
+    """domain.pddl and problem.pddl in `folder`, as planners are handed them."""
+    paths = folder / "domain.pddl", folder / "problem.pddl"
+    paths[0].write_text(render_domain(domain))
+    paths[1].write_text(render_problem(problem))
+    return paths

@@ -23,7 +23,7 @@ import json
 from collections import defaultdict
 from dataclasses import astuple, dataclass, field
 
-from tgc.passes.ground import GroundProblem
+from tgc.passes.ground import GroundProblem, mutex_groups
 
 ENCODINGS = ("sequential", "exists-step")
 
@@ -141,31 +141,6 @@ def _exists_step(enc: Encoding, t: int) -> None:
                 if chain is not None:
                     enc.clauses.append([-chain, link])
                 chain = link
-
-
-def mutex_groups(problem: GroundProblem) -> list[list[int]]:
-    """Fluent groups p(x.., _, ..x) (one argument free) of which at most one is ever true: at
-    most one initially, and every action that adds one adds only one and deletes one it needs
-    (and none adds one conditionally)."""
-    candidates = defaultdict(list)
-    for f, atom in enumerate(problem.fluents):
-        for position in range(1, len(atom)):
-            candidates[(atom[0], position, atom[1:position] + atom[position + 1 :])].append(f)
-    groups = []
-    for key in sorted(candidates):
-        group = set(candidates[key])
-        if len(group) < 2 or len(group & problem.init) > 1:
-            continue
-        balanced = all(
-            len(added) <= 1
-            and (not added - set(a.pre) or group & set(a.pre) & set(a.delete))
-            and not any(group & set(c.add) for c in a.conditional)
-            for a in problem.actions
-            if (added := group & set(a.add)) or a.conditional
-        )
-        if balanced:
-            groups.append(sorted(group))
-    return groups
 
 
 def dimacs(enc: Encoding) -> str:

@@ -113,6 +113,8 @@ def cmd_compile(args: argparse.Namespace) -> int:
         return EXIT_OK
     if args.to == "sat":
         return _compile_sat(args, domain, problem)
+    if args.to == "sas":
+        return _compile_sas(args, domain, problem)
     from tgc.backends.up import summary, to_up
 
     info = summary(to_up(domain, problem))
@@ -142,6 +144,20 @@ def _compile_sat(args: argparse.Namespace, domain, problem) -> int:
         f"actions, {len(encoding.names)} variables, {len(encoding.clauses)} clauses"
         + ("" if grounded.goal_reachable else "; the goal is not relaxed-reachable (unsatisfiable at any horizon)")
     )
+    return EXIT_OK
+
+
+def _compile_sas(args: argparse.Namespace, domain, problem) -> int:
+    from tgc.backends.sas import sas_task
+    from tgc.passes.ground import ground
+
+    if problem is None or args.out is None:
+        raise TgcError("--to sas needs a problem (--problem or --scene) and --out DIR")
+    task = sas_task(ground(domain, problem))
+    write_files(Path(args.out), {"output.sas": task})
+    print(Path(args.out) / "output.sas")
+    counts = {key: task.count(f"begin_{key}") for key in ("variable", "mutex_group", "operator")}
+    print(f"  {counts['variable']} variables, {counts['mutex_group']} mutex groups, {counts['operator']} operators")
     return EXIT_OK
 
 
@@ -271,12 +287,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     compile_.add_argument(
         "--to",
-        choices=["pddl", "up", "sat"],
+        choices=["pddl", "up", "sat", "sas"],
         default="pddl",
         help="pddl: write DIR/domain.pddl (and DIR/problem.pddl); "
         "up: build a unified-planning problem and print its kind and counts; "
-        "sat: ground the problem and write DIR/problem.cnf (DIMACS) and DIR/varmap.json for --horizon T "
-        "(default: pddl)",
+        "sat: ground the problem and write DIR/problem.cnf (DIMACS) and DIR/varmap.json for --horizon T; "
+        "sas: ground it and write Fast Downward's SAS+ input, DIR/output.sas (default: pddl)",
     )
     compile_.add_argument("--horizon", type=int, metavar="T", help="--to sat: the number of steps")
     compile_.add_argument(

@@ -100,15 +100,18 @@ def plan(
 
 def attempt(report, engine, domain, problem, target, timeout, memory_mb, start) -> None:
     """One planner run on `target`, its times added to `report`, its plan validated on `problem`."""
-    from tgc.backends.pddl import render_domain, render_problem
-
     handed_domain, handed_problem = engine.prepare(domain, target)
     with tempfile.TemporaryDirectory(prefix="tgc-plan-") as tmp:
         work = Path(tmp)
-        (work / "domain.pddl").write_text(render_domain(handed_domain))
-        (work / "problem.pddl").write_text(render_problem(handed_problem))
-        report.compile_seconds += time.perf_counter() - start
-        result = engine.solve(work / "domain.pddl", work / "problem.pddl", work, timeout, memory_mb)
+        if engine.translates_ir:
+            report.compile_seconds += time.perf_counter() - start
+            result = engine.solve_ir(handed_domain, handed_problem, work, timeout, memory_mb)
+        else:
+            from tgc.backends.pddl import write_pddl
+
+            files = write_pddl(handed_domain, handed_problem, work)
+            report.compile_seconds += time.perf_counter() - start
+            result = engine.solve(*files, work, timeout, memory_mb)
     report.status, report.message, report.expansions = result.status, result.message, result.expansions
     report.planner_seconds += result.wall
     report.plan, report.length = [], None

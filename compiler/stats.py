@@ -11,16 +11,14 @@ from tgc import ir
 
 
 def problem_stats(domain: ir.Domain, problem: ir.Problem, timeout: float = 600) -> dict[str, int | str]:
-    from tgc.backends.pddl import render_domain, render_problem
+    from tgc.backends.pddl import write_pddl
     from tgc.backends.planners.fast_downward import translator
     from tgc.backends.planners.runner import run_limited
 
     stats: dict[str, int | str] = {"objects": len(problem.objects), "initial facts": len(problem.init)}
     with tempfile.TemporaryDirectory(prefix="tgc-stats-") as tmp:
         work = Path(tmp)
-        (work / "domain.pddl").write_text(render_domain(domain))
-        (work / "problem.pddl").write_text(render_problem(problem))
-        log = run_limited(translator(work / "domain.pddl", work / "problem.pddl"), work, timeout, None).stdout
+        log = run_limited(translator(*write_pddl(domain, problem, work)), work, timeout, None).stdout
     for key, pattern in (
         ("ground operators", r"Translator operators: (\d+)"),
         ("state variables", r"Translator variables: (\d+)"),

@@ -13,9 +13,9 @@ from test_golden import check_golden
 
 from conftest import OFFICIAL_PDDL, ROOT, needs_official, run_tgc
 from tgc.backends.pddl import render_problem
-from tgc.backends.sat import encode, mutex_groups
+from tgc.backends.sat import encode
 from tgc.loading import load_domain, load_problem
-from tgc.passes.ground import ground
+from tgc.passes.ground import ground, mutex_groups
 from tgc.passes.scrub import scrub
 from tgc.planning import plan
 from tgc.stats import problem_stats

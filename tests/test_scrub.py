@@ -202,9 +202,9 @@ def test_a_failed_instance_plan_falls_back_to_the_complete_scrub(monkeypatch):
     real = PLANNERS["fd-lama-first"]
 
     class RefusesFirst(FastDownward):
-        def solve(self, domain, problem, workdir, timeout, memory_mb):
-            calls.append(len(problem.read_text()))
-            result = real.solve(domain, problem, workdir, timeout, memory_mb)
+        def solve_ir(self, domain, problem, workdir, timeout, memory_mb):
+            calls.append(len(problem.objects))
+            result = real.solve_ir(domain, problem, workdir, timeout, memory_mb)
             return result if len(calls) > 1 else Result("unsolvable", None, result.wall)
 
     monkeypatch.setitem(PLANNERS, "refuses-first", RefusesFirst("refuses-first", real.options, optimal=False))

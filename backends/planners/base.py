@@ -24,6 +24,7 @@ class Planner:
     engine: str
     optimal: bool
     chooses_objects = False  # True: it plans on the IR itself (plan_ir), picking its own subproblems
+    translates_ir = False  # True: it takes the IR itself (solve_ir) and translates it within its limits
 
     @property
     def kind(self) -> str:
@@ -39,6 +40,9 @@ class Planner:
         raise NotImplementedError
 
     def solve(self, domain: Path, problem: Path, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:
+        raise NotImplementedError
+
+    def solve_ir(self, domain, problem, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:
         raise NotImplementedError
 
     def plan_ir(self, domain, problem, timeout, memory_mb, model, start):

@@ -61,12 +61,24 @@ def translator(domain: Path, problem: Path) -> list[str]:
     return [sys.executable, "-S", "-c", run, str(domain), str(problem), "--sas-file", "output.sas"]
 
 
+def search(search_options: list[str]) -> list[str]:
+    """The search binary of the up-fast-downward build, reading a SAS+ task on its input."""
+    return [
+        str(driver().parent / "builds" / "release" / "bin" / "downward"),
+        *search_options,
+        "--internal-plan-file",
+        "plan",
+    ]
+
+
 def translate_and_search(search_options: list[str], domain: Path, problem: Path) -> list[str]:
     """One shell command that runs the translator, then the search on its output, as the
     driver would; the exit code is the failing component's."""
-    search = [str(driver().parent / "builds" / "release" / "bin" / "downward"), *search_options]
-    search += ["--internal-plan-file", "plan"]
-    return ["/bin/sh", "-c", f"{shlex.join(translator(domain, problem))} && exec {shlex.join(search)} < output.sas"]
+    return [
+        "/bin/sh",
+        "-c",
+        f"{shlex.join(translator(domain, problem))} && exec {shlex.join(search(search_options))} < output.sas",
+    ]
 
 
 class FastDownward(Planner):
@@ -81,14 +93,38 @@ class FastDownward(Planner):
     def unavailable(self) -> str | None:
         return None if driver(self.wheel) else f"{self.wheel} is not installed (pip install {self.wheel})"
 
+    @property
+    def translates_ir(self) -> bool:
+        return self.wheel == "up-fast-downward"
+
+    def search_options(self) -> list[str]:
+        return aliases()[self.options[1]] if self.options[0] == "--alias" else self.options
+
     def solve(self, domain: Path, problem: Path, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:
-        if self.wheel == "up-fast-downward":
-            options = aliases()[self.options[1]] if self.options[0] == "--alias" else self.options
-            command = translate_and_search(options, domain, problem)
+        if self.translates_ir:
+            command = translate_and_search(self.search_options(), domain, problem)
         else:
             command = [sys.executable, str(driver(self.wheel)), "--plan-file", "plan", str(domain), str(problem)]
             command += self.options
-        run = run_limited(command, workdir, timeout, memory_mb)
+        return self._result(run_limited(command, workdir, timeout, memory_mb), workdir, memory_mb)
+
+    def solve_ir(self, domain, problem, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:
+        """tgc's own SAS+ translation, then the search; both in the planner's process, under
+        its limits. Where tgc cannot translate the problem, Fast Downward's translator runs."""
+
+        def prepare():
+            from tgc.backends.pddl import write_pddl
+            from tgc.backends.sas import translate
+
+            task = translate(domain, problem)
+            if task is None:
+                return translate_and_search(self.search_options(), *write_pddl(domain, problem, workdir)), None
+            (workdir / "output.sas").write_text(task)
+            return search(self.search_options()), workdir / "output.sas"
+
+        return self._result(run_limited(prepare, workdir, timeout, memory_mb), workdir, memory_mb)
+
+    def _result(self, run, workdir: Path, memory_mb: int | None) -> Result:
         plans = sorted(workdir.glob("plan*"), key=lambda p: int(p.suffix[1:]) if p.suffix[1:].isdigit() else 0)
         text = plans[-1].read_text() if plans else None  # an anytime search's last plan is its best
         expansions = re.findall(r"Expanded (\d+) state", run.stdout)

@@ -4,8 +4,9 @@ The fluents are the atoms of predicates that some effect changes; every other pr
 static and folded away (a static precondition is decided while grounding and never reaches
 the result). An action is instantiated where its positive preconditions can hold in the
 delete relaxation: a fixpoint over the atoms reachable so far, joining each action's
-precondition atoms against indexes of the static and reachable facts (static atoms first, most
-bound first). Fluents, actions and their literals come out sorted, so every consumer (the SAT
+precondition atoms against indexes of the static and reachable facts (next the atom with the
+fewest facts per key), semi-naively (after the first round, only bindings that use a fact new in
+the round before are joined). Fluents, actions and their literals come out sorted, so every consumer (the SAT
 encodings above all) is deterministic. Preconditions, goals and effect conditions must ground to
 conjunctions of literals once static parts are folded; quantifiers expand over the objects.
 Fluents no ground action changes are folded too, into their initial value.
@@ -71,6 +72,7 @@ class _Grounder:
         for o in sorted(objects, key=lambda o: o.name):
             for t in {o.type, *types.ancestors(o.type)}:
                 self.of_type[t].append(o.name)
+        self.of_type_set = {t: frozenset(names) for t, names in self.of_type.items()}
         self.fluent_predicates = {
             e.atom.predicate
             for a in self.domain.actions
@@ -84,6 +86,7 @@ class _Grounder:
             (self.reached if fact.predicate in self.fluent_predicates else self.static).add(atom)
         self.init = set(self.reached)
         self._indexes: dict[tuple, dict] = {}
+        self._plans: dict[tuple, tuple] = {}
 
     # ----------------------------------------------------------------- joins
 
@@ -101,49 +104,72 @@ class _Grounder:
         self._indexes[key] = (len(facts), index)
         return index
 
-    def _join_order(self, action: ir.Action) -> list[ir.Atom]:
-        """The action's top-level positive precondition atoms, static first, most bound next."""
-        atoms = [c for c in _conjuncts(action.precondition) if isinstance(c, ir.Atom)]
-        order, bound = [], set()
-        while atoms:
-            best = max(
-                atoms,
-                key=lambda a: (
-                    a.predicate not in self.fluent_predicates,
-                    sum(isinstance(t, ir.Variable) and t.name in bound for t in a.args),
-                ),
-            )
-            atoms.remove(best)
-            order.append(best)
-            bound |= {t.name for t in best.args if isinstance(t, ir.Variable)}
-        return order
+    def _join_plan(self, action: ir.Action, atoms: list[ir.Atom], bound: frozenset[str]) -> list[tuple]:
+        """`atoms` in join order, each with the positions bound when it is reached and the
+        variables it binds: next, the atom with the smallest mean number of facts per key."""
+        plan, bound, atoms = [], set(bound), list(atoms)
 
-    def bindings(self, action: ir.Action, order: list[ir.Atom]):
-        """Every parameter binding whose join atoms hold (statics, or reached so far)."""
+        def positions(a: ir.Atom) -> tuple[int, ...]:
+            return tuple(j for j, t in enumerate(a.args) if not isinstance(t, ir.Variable) or t.name in bound)
+
+        def mean(a: ir.Atom) -> float:
+            index = self._index(a.predicate, positions(a))
+            return sum(map(len, index.values())) / max(1, len(index))
+
+        while atoms:
+            atom = min(atoms, key=mean)
+            atoms.remove(atom)
+            keys = [(isinstance(atom.args[j], ir.Variable), atom.args[j].name) for j in positions(atom)]
+            binds = [(j, t.name) for j, t in enumerate(atom.args) if j not in positions(atom)]
+            plan.append((atom.predicate, positions(atom), keys, binds))
+            bound |= {name for _, name in binds}
+        free = [p.name for p in action.parameters if p.name not in bound]
+        return plan, free
+
+    def bindings(self, action: ir.Action, atoms: list[ir.Atom], seed: dict[str, str] | None = None, plan_key=None):
+        """Every parameter binding that extends `seed` and makes `atoms` hold (statics, or
+        facts reached so far), by a join in _join_plan's order (planned once per `plan_key`)."""
+        seed = seed or {}
+        key = (action.name, plan_key)
+        if key not in self._plans:
+            self._plans[key] = self._join_plan(action, atoms, frozenset(seed))
+        plan, free = self._plans[key]
         types = {p.name: p.type for p in action.parameters}
-        allowed = {name: set(self.of_type.get(t, ())) for name, t in types.items()}
+        allowed = {name: self.of_type_set.get(t, frozenset()) for name, t in types.items()}
+        free_values = [self.of_type.get(types[n], ()) for n in free]
 
         def extend(i: int, binding: dict[str, str]):
-            if i == len(order):
-                free = [p.name for p in action.parameters if p.name not in binding]
-                for values in itertools.product(*(self.of_type.get(types[n], ()) for n in free)):
+            if i == len(plan):
+                for values in itertools.product(*free_values):
                     yield {**binding, **dict(zip(free, values))}
                 return
-            atom = order[i]
-            positions = tuple(j for j, t in enumerate(atom.args) if not isinstance(t, ir.Variable) or t.name in binding)
-            key = tuple(
-                binding[t.name] if isinstance(t, ir.Variable) else t.name for t in (atom.args[j] for j in positions)
-            )
-            for fact in self._index(atom.predicate, positions).get(key, ()):
+            predicate, positions, keys, binds = plan[i]
+            key = tuple(binding[name] if variable else name for variable, name in keys)
+            for fact in self._index(predicate, positions).get(key, ()):
                 new = dict(binding)
-                for term, value in zip(atom.args, fact[1:]):
-                    if isinstance(term, ir.Variable):
-                        if new.setdefault(term.name, value) != value or value not in allowed.get(term.name, ()):
-                            break
+                for j, name in binds:
+                    value = fact[1 + j]
+                    if new.setdefault(name, value) != value or value not in allowed[name]:
+                        break
                 else:
                     yield from extend(i + 1, new)
 
-        yield from extend(0, {})
+        yield from extend(0, seed)
+
+    def _new_bindings(self, action: ir.Action, atoms: list[ir.Atom], new: set[Atom]):
+        """The bindings in which some fluent atom of `atoms` matches a fact of `new` (semi-naive
+        evaluation: a binding all of whose facts were reached before was found before)."""
+        types = {p.name: p.type for p in action.parameters}
+        allowed = {name: self.of_type_set.get(t, frozenset()) for name, t in types.items()}
+        by_predicate = defaultdict(list)
+        for fact in new:
+            by_predicate[fact[0]].append(fact)
+        for number, atom in enumerate(atoms):
+            rest = [a for a in atoms if a is not atom]
+            for fact in by_predicate.get(atom.predicate, ()):  # a static atom's are never new
+                seed = _unify(atom, fact, {}, allowed)
+                if seed is not None:
+                    yield from self.bindings(action, rest, seed, plan_key=number)
 
     # ------------------------------------------------------------- formulas
 
@@ -221,26 +247,36 @@ class _Grounder:
     # ------------------------------------------------------------- the pass
 
     def reach(self) -> None:
-        orders = {a.name: self._join_order(a) for a in self.domain.actions}
-        needs = {
-            a.name: {f.predicate for f in ir.walk(a.precondition) if isinstance(f, ir.Atom)} & self.fluent_predicates
-            for a in self.domain.actions
-        }
-        first, changed = True, set(self.fluent_predicates)
-        while changed:
-            before = len(self.reached)
-            grown: set[str] = set()
+        """The relaxed-reachable fluents (self.reached) and action bindings (self.found)."""
+        self.schemas = {a.name: _Schema(a, self.fluent_predicates) for a in self.domain.actions}
+        self.found = {a.name: {} for a in self.domain.actions}
+        new, first = set(self.reached), True
+        while new or first:
+            grown: set[Atom] = set()
+            changed = {a[0] for a in new}
             for action in self.domain.actions:
-                if not first and not needs[action.name] & changed:
+                schema = self.schemas[action.name]
+                if not first and not schema.needs & changed:
                     continue
-                new = []
-                for binding in self.bindings(action, orders[action.name]):
-                    if self.literals(action.precondition, binding, relaxed=True) is not None:
+                if first or not schema.incremental:
+                    candidates = self.bindings(action, schema.joins)
+                else:
+                    candidates = self._new_bindings(action, schema.joins, new)
+                found = self.found[action.name]
+                for binding in candidates:
+                    key = tuple(binding[p.name] for p in action.parameters)
+                    if key in found and schema.incremental:
+                        continue
+                    if any(self.literals(c, binding, relaxed=True) is None for c in schema.residual):
+                        continue
+                    found[key] = binding
+                    if schema.adds is not None:
+                        grown.update(a for a in (add(binding) for add in schema.adds) if a not in self.reached)
+                    else:
                         for _, adds, _ in self.effects(action.effects, binding, relaxed=True):
-                            new += (a for a in adds if a not in self.reached)
-                self.reached.update(new)
-                grown |= {a[0] for a in new}
-            first, changed = False, grown if len(self.reached) > before else set()
+                            grown.update(a for a in adds if a not in self.reached)
+            self.reached |= grown
+            new, first = grown, False
 
     def ground(self) -> GroundProblem:
         try:
@@ -287,26 +323,40 @@ class _Grounder:
         )
 
     def _instances(self):
-        """(name, args, main, conditional...) of every relaxed-reachable instance, each effect
-        group a (when, when_false, add, delete) of atom sets: main's `when` is the precondition."""
+        """Every relaxed-reachable instance (see _instance), each effect group a (when,
+        when_false, add, delete) of atom sets."""
         for action in sorted(self.domain.actions, key=lambda a: a.name):
-            for binding in self.bindings(action, self._join_order(action)):
-                pre = self.literals(action.precondition, binding, relaxed=False)
-                if pre is None or any(positive and atom not in self.reached for atom, positive in pre):
-                    continue
-                groups = self.effects(action.effects, binding, relaxed=False)
-                parts = []
-                for condition, adds, deletes in [(pre, *groups[0][1:]), *groups[1:]]:
-                    add = set(adds)
-                    parts.append(
-                        (
-                            {a for a, positive in condition if positive},
-                            {a for a, positive in condition if not positive and a in self.reached},  # else false
-                            add,
-                            {a for a in deletes if a in self.reached} - add,  # add wins, as in PDDL
-                        )
-                    )
-                yield (action.name, tuple(binding[p.name] for p in action.parameters), *parts)
+            schema = self.schemas[action.name]
+            for _, binding in sorted(self.found[action.name].items()):
+                pre = [(atom(binding), True) for atom in schema.fluent_joins]
+                for c in schema.residual:
+                    got = self.literals(c, binding, relaxed=False)
+                    if got is None:
+                        break
+                    pre += got
+                else:
+                    if any(positive and atom not in self.reached for atom, positive in pre):
+                        continue
+                    if schema.adds is not None:
+                        groups = [([], [add(binding) for add in schema.adds], [d(binding) for d in schema.deletes])]
+                    else:
+                        groups = self.effects(action.effects, binding, relaxed=False)
+                    yield self._instance(action, binding, pre, groups)
+
+    def _instance(self, action: ir.Action, binding: dict[str, str], pre, groups):
+        """(name, args, main, conditional...): main's `when` is the precondition."""
+        parts = []
+        for condition, adds, deletes in [(pre, *groups[0][1:]), *groups[1:]]:
+            add = set(adds)
+            parts.append(
+                (
+                    {a for a, positive in condition if positive},
+                    {a for a, positive in condition if not positive and a in self.reached},  # else false
+                    add,
+                    {a for a in deletes if a in self.reached} - add,  # add wins, as in PDDL
+                )
+            )
+        return (action.name, tuple(binding[p.name] for p in action.parameters), *parts)
 
     def _fold(self, instance, changing: set[Atom]):
         """`instance` with literals over unchanging fluents decided by the initial state: None
@@ -327,6 +377,83 @@ class _Grounder:
             else:  # always fires: one more unconditional effect
                 main = (main[0], main[1], main[2] | group[2], (main[3] | group[3]) - (main[2] | group[2]))
         return (name, args, main, *conditional)
+
+
+def mutex_groups(problem: GroundProblem) -> list[list[int]]:
+    """Fluent groups p(x.., _, ..x) (one argument free) of which at most one is ever true: at
+    most one initially, and every action that adds one adds only one and deletes one it needs
+    (and none adds one conditionally)."""
+    candidates = defaultdict(list)
+    for f, atom in enumerate(problem.fluents):
+        for position in range(1, len(atom)):
+            candidates[(atom[0], position, atom[1:position] + atom[position + 1 :])].append(f)
+    groups = []
+    for key in sorted(candidates):
+        group = set(candidates[key])
+        if len(group) < 2 or len(group & problem.init) > 1:
+            continue
+        balanced = all(
+            len(added) <= 1
+            and (not added - set(a.pre) or group & set(a.pre) & set(a.delete))
+            and not any(group & set(c.add) for c in a.conditional)
+            for a in problem.actions
+            if (added := group & set(a.add)) or a.conditional
+        )
+        if balanced:
+            groups.append(sorted(group))
+    return groups
+
+
+class _Schema:
+    """What grounding needs of one action, worked out once: the precondition's top-level atoms
+    (joined; a binding the join gives makes them true), the rest of it, and for effects that
+    are plain literals, functions from a binding to the ground atoms added and deleted."""
+
+    def __init__(self, action: ir.Action, fluents: set[str]):
+        conjuncts = _conjuncts(action.precondition)
+        self.joins = [c for c in conjuncts if isinstance(c, ir.Atom)]
+        self.fluent_joins = [_instantiator(a) for a in self.joins if a.predicate in fluents]
+        self.residual = [c for c in conjuncts if not isinstance(c, ir.Atom)]
+        self.needs = {f.predicate for f in ir.walk(action.precondition) if isinstance(f, ir.Atom)} & fluents
+        self.incremental = _joins_decide(action, fluents)
+        self.adds = self.deletes = None
+        if all(isinstance(e, ir.Literal) for e in action.effects):
+            self.adds = [_instantiator(e.atom) for e in action.effects if not e.negated]
+            self.deletes = [_instantiator(e.atom) for e in action.effects if e.negated]
+
+
+def _instantiator(atom: ir.Atom):
+    """A function from a binding to the ground atom of `atom`."""
+    terms = [(isinstance(t, ir.Variable), t.name) for t in atom.args]
+    predicate = atom.predicate
+    return lambda binding: (predicate, *[binding[name] if variable else name for variable, name in terms])
+
+
+def _unify(atom: ir.Atom, fact: Atom, binding: dict[str, str], allowed: dict[str, frozenset]) -> dict[str, str] | None:
+    """`binding` extended so that `atom` is `fact` (None: it cannot be)."""
+    new = dict(binding)
+    for term, value in zip(atom.args, fact[1:]):
+        if isinstance(term, ir.Variable):
+            if new.setdefault(term.name, value) != value or value not in allowed.get(term.name, ()):
+                return None
+        elif term.name != value:
+            return None
+    return new
+
+
+def _joins_decide(action: ir.Action, fluents: set[str]) -> bool:
+    """Whether the join atoms are all a relaxed precondition check depends on over time: every
+    fluent atom of the precondition is a join atom or a negated top-level conjunct, and no
+    effect is conditional. Else a binding that fails now may hold later, and is tried again."""
+    outside = [
+        f
+        for c in _conjuncts(action.precondition)
+        if not isinstance(c, ir.Atom) and not (isinstance(c, ir.Not) and isinstance(c.operand, ir.Atom))
+        for f in ir.walk(c)
+        if isinstance(f, ir.Atom) and f.predicate in fluents
+    ]
+    conditional = any(isinstance(e, ir.When) for e in ir.walk_effects(action.effects))
+    return not outside and not conditional
 
 
 def _conjuncts(f: ir.Formula) -> list[ir.Formula]:
