@@ -98,8 +98,6 @@ class _Simulator(Evaluator):
         return f
 
     def run(self, plan: list[Step]) -> Validation:
-        from tgc.backends.pddl import formula as pddl_formula
-
         state: set[GroundAtom] = {self.ground(a, {}) for a in self.problem.init}
         for index, step in enumerate(plan):
             action = self.domain.action(step.action)
@@ -122,7 +120,7 @@ class _Simulator(Evaluator):
                 part = self.failing_part(action.precondition, state, binding)
                 return Validation(
                     False,
-                    f"{where}: precondition {pddl_formula(part)} is false "
+                    f"{where}: precondition {_pddl(part)} is false "
                     f"(with {', '.join(f'?{k}={v}' for k, v in binding.items())})",
                     index,
                 )
@@ -132,8 +130,15 @@ class _Simulator(Evaluator):
             state = (state - deletes) | adds
         if not self.holds(self.problem.goal, {}, state):
             part = self.failing_part(self.problem.goal, state, {})
-            return Validation(False, f"the goal is not reached: {pddl_formula(part)} is false after the plan")
+            return Validation(False, f"the goal is not reached: {_pddl(part)} is false after the plan")
         return Validation(True, f"valid plan of {len(plan)} steps")
+
+
+def _pddl(f: ir.Formula) -> str:
+    """`f` as PDDL, for messages (the PDDL backend, and Jinja2 with it, loads only for a failure)."""
+    from tgc.backends.pddl import formula
+
+    return formula(f)
 
 
 def validate_plan(domain: ir.Domain, problem: ir.Problem, plan: list[Step]) -> Validation:

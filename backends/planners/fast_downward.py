@@ -113,11 +113,12 @@ class FastDownward(Planner):
         its limits. Where tgc cannot translate the problem, Fast Downward's translator runs."""
 
         def prepare():
-            from tgc.backends.pddl import write_pddl
             from tgc.backends.sas import translate
 
             task = translate(domain, problem)
             if task is None:
+                from tgc.backends.pddl import write_pddl
+
                 return translate_and_search(self.search_options(), *write_pddl(domain, problem, workdir)), None
             (workdir / "output.sas").write_text(task)
             return search(self.search_options()), workdir / "output.sas"
