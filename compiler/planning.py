@@ -50,7 +50,7 @@ def scrubbed_targets(domain: ir.Domain, problem: ir.Problem, mode: str | None) -
     from tgc.passes.scrub import scrub
 
     first = scrub(domain, problem, mode)
-    if mode != "instances":
+    if mode != "instances" or not domain.relations.instances:  # no instances: it is the paths mode
         return [(mode, first)]
     complete = scrub(domain, problem, "paths")
     return [(mode, first)] if first == complete else [(mode, first), ("paths", complete)]

@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
-from conftest import ROOT
+from conftest import OFFICIAL_PDDL, ROOT, needs_official
 from tgc import ir
 from tgc.backends.pddl import render_domain
-from tgc.errors import Source, TgcError
+from tgc.errors import Source, TgcError, read_source
 from tgc.loading import load_domain
 from tgc.passes.inline_derived import inline_derived
+from tgc.pddl import grammar
+from tgc.pddl.problems import read_problem
 from tgc.pddl.reader import parse_domain, parse_problem
 
 ADL = """; every construct, in mixed case as PDDL allows
@@ -99,3 +103,50 @@ def test_inlining_renames_bound_variables():
     body = inlined.action("wait").precondition
     assert isinstance(body, ir.Forall) and body.variables[0].name != "r"
     assert not inlined.derived
+
+
+def _with_spans(node):
+    """`node` as nested tuples, spans (line, column, length) included: IR equality leaves them out."""
+    if dataclasses.is_dataclass(node) and not isinstance(node, type):
+        return (type(node).__name__, *(_with_spans(getattr(node, f.name)) for f in dataclasses.fields(node)))
+    if isinstance(node, (tuple, list)):
+        return tuple(_with_spans(x) for x in node)
+    return node.name if isinstance(node, Source) else node
+
+
+@needs_official
+def test_fast_problem_reader_gives_the_grammars_ir():
+    """Every 10th shared problem: the fast reader's IR is the grammar's, spans included."""
+    paths = sorted(OFFICIAL_PDDL.glob("*/problem*.pddl"))[::10]
+    assert len(paths) > 100
+    for path in paths:
+        source = read_source(path)
+        fast = read_problem(source)
+        assert fast is not None, path
+        assert _with_spans(fast) == _with_spans(grammar.parse(source)), path
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "(define (problem p) (:domain d) (:objects a) (:init (at a)) (:goal (forall (?x) (at ?x))))",
+        "(define (problem p) (:domain d) (:init (= a a)) (:goal (at a)))",
+        "(define (problem p) (:domain d) (:objects a - (either t u)) (:goal (at a)))",
+        "(define (problem p) (:domain d) (:init (at a)) (:goal (and (at a) (or (at a) (at b)))))",
+        "(define (problem p) (:domain d) (:init (at a) (:goal (at a)))",
+        "(define (domain d) (:predicates (at ?x)))",
+    ],
+)
+def test_fast_problem_reader_declines_the_unusual(text):
+    """Quantifiers, equality, either types, disjunction, a syntax error, a domain: the grammar
+    reads these (and reports the error with its position)."""
+    assert read_problem(Source("p.pddl", text)) is None
+
+
+def test_syntax_errors_in_problems_keep_their_position():
+    domain = parse_domain(Source("doors.pddl", ADL))
+    with pytest.raises(TgcError) as error:
+        parse_problem(
+            Source("p.pddl", "(define (problem p) (:domain doors)\n  (:init (at hall) (:goal (at hall)))"), domain
+        )
+    assert str(error.value).startswith("p.pddl:2:21: error: PDDL syntax error: unexpected ':goal'")

@@ -126,26 +126,26 @@ class _Grounder:
         free = [p.name for p in action.parameters if p.name not in bound]
         return plan, free
 
-    def bindings(self, action: ir.Action, atoms: list[ir.Atom], seed: dict[str, str] | None = None, plan_key=None):
-        """Every parameter binding that extends `seed` and makes `atoms` hold (statics, or
-        facts reached so far), by a join in _join_plan's order (planned once per `plan_key`)."""
-        seed = seed or {}
+    def join(self, action: ir.Action, atoms: list[ir.Atom], bound: frozenset[str] = frozenset(), plan_key=None):
+        """A function from a seed binding (of the variables `bound`) to every binding extending
+        it that makes `atoms` hold in the facts reached so far: a join in _join_plan's order,
+        planned once per `plan_key`, over indexes taken now (facts grow between rounds only)."""
         key = (action.name, plan_key)
         if key not in self._plans:
-            self._plans[key] = self._join_plan(action, atoms, frozenset(seed))
+            self._plans[key] = self._join_plan(action, atoms, bound)
         plan, free = self._plans[key]
+        steps = [(self._index(predicate, positions), keys, binds) for predicate, positions, keys, binds in plan]
         types = {p.name: p.type for p in action.parameters}
         allowed = {name: self.of_type_set.get(t, frozenset()) for name, t in types.items()}
         free_values = [self.of_type.get(types[n], ()) for n in free]
 
         def extend(i: int, binding: dict[str, str]):
-            if i == len(plan):
+            if i == len(steps):
                 for values in itertools.product(*free_values):
                     yield {**binding, **dict(zip(free, values))}
                 return
-            predicate, positions, keys, binds = plan[i]
-            key = tuple(binding[name] if variable else name for variable, name in keys)
-            for fact in self._index(predicate, positions).get(key, ()):
+            index, keys, binds = steps[i]
+            for fact in index.get(tuple(binding[name] if variable else name for variable, name in keys), ()):
                 new = dict(binding)
                 for j, name in binds:
                     value = fact[1 + j]
@@ -154,7 +154,7 @@ class _Grounder:
                 else:
                     yield from extend(i + 1, new)
 
-        yield from extend(0, seed)
+        return lambda seed: extend(0, seed)
 
     def _new_bindings(self, action: ir.Action, atoms: list[ir.Atom], new: set[Atom]):
         """The bindings in which some fluent atom of `atoms` matches a fact of `new` (semi-naive
@@ -165,11 +165,15 @@ class _Grounder:
         for fact in new:
             by_predicate[fact[0]].append(fact)
         for number, atom in enumerate(atoms):
-            rest = [a for a in atoms if a is not atom]
-            for fact in by_predicate.get(atom.predicate, ()):  # a static atom's are never new
+            facts = by_predicate.get(atom.predicate, ())  # a static atom's are never new
+            if not facts:
+                continue
+            bound = frozenset(t.name for t in atom.args if isinstance(t, ir.Variable))
+            rest = self.join(action, [a for a in atoms if a is not atom], bound, plan_key=number)
+            for fact in facts:
                 seed = _unify(atom, fact, {}, allowed)
                 if seed is not None:
-                    yield from self.bindings(action, rest, seed, plan_key=number)
+                    yield from rest(seed)
 
     # ------------------------------------------------------------- formulas
 
@@ -259,7 +263,7 @@ class _Grounder:
                 if not first and not schema.needs & changed:
                     continue
                 if first or not schema.incremental:
-                    candidates = self.bindings(action, schema.joins)
+                    candidates = self.join(action, schema.joins)({})
                 else:
                     candidates = self._new_bindings(action, schema.joins, new)
                 found = self.found[action.name]
@@ -267,7 +271,7 @@ class _Grounder:
                     key = tuple(binding[p.name] for p in action.parameters)
                     if key in found and schema.incremental:
                         continue
-                    if any(self.literals(c, binding, relaxed=True) is None for c in schema.residual):
+                    if any(self.literals(c, binding, relaxed=True) is None for c in schema.rest):
                         continue
                     found[key] = binding
                     if schema.adds is not None:
@@ -329,7 +333,8 @@ class _Grounder:
             schema = self.schemas[action.name]
             for _, binding in sorted(self.found[action.name].items()):
                 pre = [(atom(binding), True) for atom in schema.fluent_joins]
-                for c in schema.residual:
+                pre += [(atom(binding), False) for atom in schema.negated]
+                for c in schema.rest:
                     got = self.literals(c, binding, relaxed=False)
                     if got is None:
                         break
@@ -387,17 +392,23 @@ def mutex_groups(problem: GroundProblem) -> list[list[int]]:
     for f, atom in enumerate(problem.fluents):
         for position in range(1, len(atom)):
             candidates[(atom[0], position, atom[1:position] + atom[position + 1 :])].append(f)
+    adders = defaultdict(list)  # fluent → the actions that add it
+    for a in problem.actions:
+        for f in a.add:
+            adders[f].append(a)
+    conditional = [a for a in problem.actions if a.conditional]
     groups = []
     for key in sorted(candidates):
         group = set(candidates[key])
         if len(group) < 2 or len(group & problem.init) > 1:
             continue
+        touching = {id(a): a for f in group for a in adders[f]} | {id(a): a for a in conditional}
         balanced = all(
             len(added) <= 1
             and (not added - set(a.pre) or group & set(a.pre) & set(a.delete))
             and not any(group & set(c.add) for c in a.conditional)
-            for a in problem.actions
-            if (added := group & set(a.add)) or a.conditional
+            for a in touching.values()
+            for added in [group & set(a.add)]
         )
         if balanced:
             groups.append(sorted(group))
@@ -406,20 +417,28 @@ def mutex_groups(problem: GroundProblem) -> list[list[int]]:
 
 class _Schema:
     """What grounding needs of one action, worked out once: the precondition's top-level atoms
-    (joined; a binding the join gives makes them true), the rest of it, and for effects that
-    are plain literals, functions from a binding to the ground atoms added and deleted."""
+    (joined; a binding the join gives makes them true), its negated fluent atoms (which the
+    delete relaxation ignores), the rest of it (checked per binding), and for effects that are
+    plain literals, functions from a binding to the ground atoms added and deleted."""
 
     def __init__(self, action: ir.Action, fluents: set[str]):
         conjuncts = _conjuncts(action.precondition)
         self.joins = [c for c in conjuncts if isinstance(c, ir.Atom)]
         self.fluent_joins = [_instantiator(a) for a in self.joins if a.predicate in fluents]
-        self.residual = [c for c in conjuncts if not isinstance(c, ir.Atom)]
+        residual = [c for c in conjuncts if not isinstance(c, ir.Atom)]
+        negated = [c.operand for c in residual if isinstance(c, ir.Not) and _is_fluent(c.operand, fluents)]
+        self.negated = [_instantiator(a) for a in negated]  # the delete relaxation ignores them
+        self.rest = [c for c in residual if not (isinstance(c, ir.Not) and c.operand in negated)]
         self.needs = {f.predicate for f in ir.walk(action.precondition) if isinstance(f, ir.Atom)} & fluents
         self.incremental = _joins_decide(action, fluents)
         self.adds = self.deletes = None
         if all(isinstance(e, ir.Literal) for e in action.effects):
             self.adds = [_instantiator(e.atom) for e in action.effects if not e.negated]
             self.deletes = [_instantiator(e.atom) for e in action.effects if e.negated]
+
+
+def _is_fluent(f: ir.Formula, fluents: set[str]) -> bool:
+    return isinstance(f, ir.Atom) and f.predicate in fluents
 
 
 def _instantiator(atom: ir.Atom):

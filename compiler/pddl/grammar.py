@@ -1,0 +1,256 @@
+"""The PDDL grammar (pddl.lark) and its transformer to the IR, for domains and for problems
+the fast reader (problems.py) declines.
+
+The grammar is parsed LALR with the transformer applied during parsing, so no parse tree is
+built. Names are lower-cased, since PDDL is case-insensitive.
+"""
+
+from __future__ import annotations
+
+import threading
+from functools import lru_cache
+from pathlib import Path
+
+from lark import Lark, Token, Transformer
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
+from tgc import ir
+from tgc.errors import Source, Span, TgcError
+
+
+class _ToIR(Transformer):
+    """Callbacks run by the LALR parser as it reduces each rule."""
+
+    def __init__(self, source: Source):
+        super().__init__(visit_tokens=False)
+        self.source = source
+
+    def _span(self, token: Token) -> Span:
+        return Span(self.source, token.line, token.column, len(token.value))
+
+    def _typed(self, items: list) -> list[ir.TypedName]:
+        """`a b - t c` → a: t, b: t, c: object."""
+        out: list[ir.TypedName] = []
+        pending: list[Token] = []
+        for item in items:
+            if isinstance(item, Token):
+                pending.append(item)
+            else:
+                type_name, type_span = item
+                out += [ir.TypedName(t.value.lower().lstrip("?"), type_name, self._span(t), type_span) for t in pending]
+                pending = []
+        return out + [ir.TypedName(t.value.lower().lstrip("?"), ir.OBJECT, self._span(t)) for t in pending]
+
+    # declarations
+    def type(self, children):
+        return children[0].value.lower(), self._span(children[0])
+
+    def either(self, children):
+        raise TgcError(
+            "(either ...) types are not supported",
+            self._span(children[0]),
+            "declare a common supertype and use it instead",
+        )
+
+    typed_list = typed_variables = _typed
+
+    def predicate_decl(self, children):
+        name, params = children
+        return ir.Predicate(name.value.lower(), tuple(params), self._span(name))
+
+    def requirements(self, children):
+        return ("requirements", [c.value.lower() for c in children])
+
+    def types(self, children):
+        return ("types", [ir.Type(t.name, t.type, t.type_span or t.span) for t in children[0]])
+
+    def constants(self, children):
+        return ("constants", children[0])
+
+    def predicates(self, children):
+        return ("predicates", children)
+
+    def parameters(self, children):
+        return ("parameters", tuple(children[0]))
+
+    def precondition(self, children):
+        return ("precondition", children[0])
+
+    def effect(self, children):
+        return ("effect", children[0])
+
+    def action(self, children):
+        name, *parts = children
+        found = dict(parts)
+        return (
+            "actions",
+            ir.Action(
+                name.value.lower(),
+                found.get("parameters", ()),
+                found.get("precondition", ir.TRUE),
+                found.get("effect", ()),
+                self._span(name),
+            ),
+        )
+
+    def derived(self, children):
+        name, params, body = children
+        return (
+            "derived",
+            ir.DerivedPredicate(
+                ir.Predicate(name.value.lower(), tuple(params), self._span(name)), body, self._span(name)
+            ),
+        )
+
+    def domain(self, children):
+        name, *parts = children
+        found: dict[str, list] = {"types": [], "constants": [], "predicates": [], "actions": [], "derived": []}
+        for key, value in parts:
+            if key == "requirements":
+                continue
+            found[key] += value if isinstance(value, list) else [value]
+        derived_names = {d.predicate.name for d in found["derived"]}
+        return ir.Domain(
+            name=name.value.lower(),
+            types=tuple(t for t in found["types"] if t.name != ir.OBJECT),
+            constants=tuple(found["constants"]),
+            predicates=tuple(p for p in found["predicates"] if p.name not in derived_names),
+            actions=tuple(found["actions"]),
+            derived=tuple(found["derived"]),
+            span=self._span(name),
+        )
+
+    # formulas
+    def constant(self, children):
+        t = children[0]
+        return ir.Constant(t.value.lower(), self._span(t))
+
+    def variable(self, children):
+        t = children[0]
+        return ir.Variable(t.value[1:].lower(), self._span(t))
+
+    def atomic_formula(self, children):
+        name, *args = children
+        return ir.Atom(name.value.lower(), tuple(args), self._span(name))
+
+    def empty_and(self, _):
+        return ir.TRUE
+
+    def and_(self, children):
+        return ir.combine(ir.And, children)
+
+    def or_(self, children):
+        return ir.combine(ir.Or, children)
+
+    def not_(self, children):
+        return ir.Not(children[0])
+
+    def imply(self, children):
+        return ir.Imply(children[0], children[1])
+
+    def exists(self, children):
+        return ir.Exists(tuple(children[0]), children[1])
+
+    def forall(self, children):
+        return ir.Forall(tuple(children[0]), children[1])
+
+    def equals(self, children):
+        return ir.Equals(children[0], children[1])
+
+    # effects (each callback gives a tuple of effects)
+    def empty_effect(self, _):
+        return ()
+
+    def and_effect(self, children):
+        return tuple(e for c in children for e in c)
+
+    def add(self, children):
+        return (ir.Literal(children[0], False, children[0].span),)
+
+    def delete(self, children):
+        return (ir.Literal(children[0], True, children[0].span),)
+
+    def forall_effect(self, children):
+        return (ir.ForallEffect(tuple(children[0]), children[1]),)
+
+    def when(self, children):
+        return (ir.When(children[0], children[1]),)
+
+    # problems
+    def problem_domain(self, children):
+        return ("domain", children[0].value.lower())
+
+    def objects(self, children):
+        return ("objects", tuple(children[0]))
+
+    def init(self, children):
+        return ("init", tuple(children))
+
+    def goal(self, children):
+        return ("goal", children[0])
+
+    def problem(self, children):
+        name, *parts = children
+        found = dict(p for p in parts if p[0] != "requirements")
+        return ir.Problem(
+            name.value.lower(),
+            found.get("domain", ""),
+            found.get("objects", ()),
+            found.get("init", ()),
+            found.get("goal", ir.TRUE),
+            self._span(name),
+        )
+
+    def start(self, children):
+        return children[0]
+
+
+@lru_cache(maxsize=1)
+def _parser() -> tuple[Lark, _ToIR]:
+    """One parser for the process; its transformer is pointed at each source in turn."""
+    transformer = _ToIR(Source("", ""))
+    grammar = Path(__file__).with_name("pddl.lark").read_text()
+    return Lark(grammar, parser="lalr", lexer="basic", transformer=transformer, cache=True), transformer
+
+
+_parse_lock = threading.Lock()
+
+
+def parse(source: Source):
+    parser, transformer = _parser()
+    with _parse_lock:
+        transformer.source = source
+        try:
+            return parser.parse(source.text)
+        except UnexpectedInput as exc:
+            raise _syntax_error(exc, source) from None
+
+
+def _syntax_error(exc: UnexpectedInput, source: Source) -> TgcError:
+    if isinstance(exc, UnexpectedToken) and exc.token.type != "$END":
+        span = Span(source, exc.token.line, exc.token.column, len(exc.token.value))
+        found = f"'{exc.token.value}'"
+    elif isinstance(exc, UnexpectedCharacters):
+        span = Span(source, exc.line, exc.column)
+        found = f"character '{source.text[exc.pos_in_stream]}'"
+    else:
+        lines = source.text.rstrip().splitlines() or [""]
+        span = Span(source, len(lines), max(1, len(lines[-1])))
+        found = "end of file"
+    expected = sorted(getattr(exc, "expected", None) or getattr(exc, "allowed", None) or [])
+    readable = [e.strip('"') for e in expected if not e.startswith("__")][:8]
+    message = f"PDDL syntax error: unexpected {found}"
+    if readable:
+        message += "; expected " + ", ".join(readable)
+    section = isinstance(exc, UnexpectedToken) and exc.token.value.startswith(":")
+    hint = (
+        "is a parenthesis missing or extra?"
+        if section or found in ("end of file", "')'", "'('")
+        else (
+            "tgc reads STRIPS/ADL PDDL with typing, quantifiers, conditional effects and derived "
+            "predicates; numeric fluents and durative actions are not supported"
+        )
+    )
+    if isinstance(exc, UnexpectedEOF):
+        hint = "a parenthesis is not closed"
+    return TgcError(message, span, hint)

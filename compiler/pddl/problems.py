@@ -1,0 +1,160 @@
+"""A fast reader for the usual shape of PDDL problem files: objects, init facts and a goal
+that is a conjunction of (negated) atoms, which is every Taskography problem.
+
+Reading a problem is most of `tgc plan`'s own work on a scrubbed problem, and thousands of init
+facts are thousands of tokens through Lark's lexer and parser. This reader tokenizes with one
+regular expression and builds the same IR, spans included. It declines (returns None) at
+anything else, a syntax error included, and the grammar (reader.py) then reads the file, so
+errors and less usual problems read exactly as before; tests check both give the same IR on
+the shared problems.
+"""
+
+from __future__ import annotations
+
+import re
+
+from tgc import ir
+from tgc.errors import Source, Span
+
+_TOKEN = re.compile(r";[^\n]*|[()]|[^\s();]+")
+_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*")
+
+
+class _Declined(Exception):
+    pass
+
+
+class _Tokens:
+    def __init__(self, source: Source):
+        self.source = source
+        self.items = [(m.group(), m.start()) for m in _TOKEN.finditer(source.text) if m.group()[0] != ";"]
+        self.at = 0
+
+    def next(self) -> str:
+        if self.at >= len(self.items):
+            raise _Declined
+        self.at += 1
+        return self.items[self.at - 1][0]
+
+    def peek(self) -> str:
+        if self.at >= len(self.items):
+            raise _Declined
+        return self.items[self.at][0]
+
+    def expect(self, text: str) -> None:
+        if self.next().lower() != text:
+            raise _Declined
+
+    def name(self) -> tuple[str, Span]:
+        """The next token as a NAME of the grammar, lower-cased, with its span."""
+        token, offset = self.items[self.at] if self.at < len(self.items) else ("", 0)
+        if not _NAME.fullmatch(token):
+            raise _Declined
+        self.at += 1
+        return token.lower(), self.span(offset, len(token))
+
+    def span(self, offset: int, length: int) -> Span:
+        return Span(self.source, *self.source.position(offset), length)
+
+
+def read_problem(source: Source) -> ir.Problem | None:
+    """The problem `source` defines, or None where this reader declines (see the docstring)."""
+    tokens = _Tokens(source)
+    try:
+        for word in ("(", "define", "(", "problem"):
+            tokens.expect(word)
+        name, span = tokens.name()
+        tokens.expect(")")
+        found: dict[str, object] = {}
+        while tokens.peek() == "(":
+            tokens.next()
+            section = tokens.next().lower()
+            if section in found or section not in _SECTIONS:
+                raise _Declined
+            found[section] = _SECTIONS[section](tokens)
+            tokens.expect(")")
+        tokens.expect(")")
+        if tokens.at != len(tokens.items):
+            raise _Declined
+    except _Declined:
+        return None
+    return ir.Problem(
+        name,
+        found.get(":domain", ""),
+        found.get(":objects", ()),
+        found.get(":init", ()),
+        found.get(":goal", ir.TRUE),
+        span,
+    )
+
+
+def _domain(tokens: _Tokens) -> str:
+    return tokens.name()[0]
+
+
+def _requirements(tokens: _Tokens) -> None:
+    while tokens.peek() != ")":
+        if not re.fullmatch(r":[A-Za-z][A-Za-z0-9_\-]*", tokens.next()):
+            raise _Declined
+
+
+def _objects(tokens: _Tokens) -> tuple[ir.TypedName, ...]:
+    """`a b - t c` → a: t, b: t, c: object."""
+    out: list[ir.TypedName] = []
+    pending: list[tuple[str, Span]] = []
+    while tokens.peek() != ")":
+        if tokens.peek() == "-":
+            tokens.next()
+            type_name, type_span = tokens.name()
+            out += [ir.TypedName(n, type_name, s, type_span) for n, s in pending]
+            pending = []
+        else:
+            pending.append(tokens.name())
+    return tuple(out + [ir.TypedName(n, ir.OBJECT, s) for n, s in pending])
+
+
+def _atom(tokens: _Tokens) -> ir.Atom:
+    """`(p a b)` after its "(" has been read."""
+    predicate, span = tokens.name()
+    if predicate in ("and", "not", "or", "imply", "exists", "forall", "either"):
+        raise _Declined  # a keyword where the grammar wants an atom: let it say so
+    args = []
+    while tokens.peek() != ")":
+        args.append(ir.Constant(*tokens.name()))
+    tokens.next()
+    return ir.Atom(predicate, tuple(args), span)
+
+
+def _init(tokens: _Tokens) -> tuple[ir.Atom, ...]:
+    facts = []
+    while tokens.peek() == "(":
+        tokens.next()
+        facts.append(_atom(tokens))
+    return tuple(facts)
+
+
+def _goal(tokens: _Tokens) -> ir.Formula:
+    tokens.expect("(")
+    if tokens.peek().lower() == "and":
+        tokens.next()
+        parts = []
+        while tokens.peek() == "(":
+            tokens.next()
+            parts.append(_literal(tokens))
+        tokens.expect(")")
+        return ir.combine(ir.And, parts)
+    return _literal(tokens)
+
+
+def _literal(tokens: _Tokens) -> ir.Formula:
+    """An atom or a negated atom, after its "(" has been read."""
+    if tokens.peek().lower() == "not":
+        tokens.next()
+        tokens.expect("(")
+        atom = _atom(tokens)
+        tokens.expect(")")
+        return ir.Not(atom)
+    return _atom(tokens)
+
+
+_SECTIONS = {":domain": _domain, ":requirements": _requirements, ":objects": _objects, ":init": _init, ":goal": _goal}
