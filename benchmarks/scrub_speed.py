@@ -4,7 +4,10 @@ authors' scrubbed problem, side by side on the same official tiny test problems.
 Each run is a whole `tgc plan ... --json` process (wall clock measured here, a timeout counts
 as its limit and as a failure). Prints per problem and per suite the medians, the success
 rates, the mean plan lengths and the ratios. Usage:
-  python benchmarks/scrub_speed.py [--suites taskographyv2tiny10,...] [--count N] [--timeout S]
+  python benchmarks/scrub_speed.py [--suites taskographyv2tiny10,...] [--count N] [--timeout S] [--repeat R]
+
+With --repeat R each arm runs R times per problem and its fastest run counts (this machine's
+single runs vary by a third).
 """
 
 from __future__ import annotations
@@ -51,6 +54,7 @@ def main() -> None:
     parser.add_argument("--suites", default=DEFAULT_SUITES)
     parser.add_argument("--count", type=int, default=10, help="problems per suite (the first N test problems)")
     parser.add_argument("--timeout", type=float, default=60.0)
+    parser.add_argument("--repeat", type=int, default=1, help="runs per arm and problem; the fastest counts")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         for suite in args.suites.split(","):
@@ -60,9 +64,11 @@ def main() -> None:
             results: dict[str, list] = {"full": [], "tgc": [], "authors": []}
             print(f"{suite}: {len(problems)} test problems, {domain}, timeout {args.timeout:.0f} s")
             for path in problems:
-                full = run([domain, str(path)], args.timeout, Path(tmp))
-                ours = run([domain, str(path), "--scrub"], args.timeout, Path(tmp))
-                theirs = run([domain, str(authors_folder / path.name)], args.timeout, Path(tmp))
+                arms = ([domain, str(path)], [domain, str(path), "--scrub"], [domain, str(authors_folder / path.name)])
+                full, ours, theirs = (
+                    min((run(arm, args.timeout, Path(tmp)) for _ in range(args.repeat)), key=lambda r: (not r[1], r[0]))
+                    for arm in arms
+                )
                 for key, row in zip(results, (full, ours, theirs)):
                     results[key].append(row)
                 cells = "  ".join(
