@@ -1,5 +1,6 @@
-"""`tgc plan` and `tgc validate`: compile, hand the planner tgc's PDDL, validate the plan on
-the full problem, and report status and the time of each stage."""
+"""`tgc plan` and `tgc validate`: compile, hand the planner tgc's PDDL (or the IR, to a planner
+that translates it itself within its limits), validate the plan on the full problem, and report
+status and the time of each stage."""
 
 from __future__ import annotations
 

@@ -1,10 +1,12 @@
 """Fast Downward (its aliases) and SymK (Fast Downward with symbolic search) from the
 up-fast-downward and up-symk wheels.
 
-tgc hands them the PDDL its own backend wrote: unified-planning's PDDL writer enumerates every
-ground atom (unified-planning #689), which costs minutes on full Taskography problems. Fast
-Downward's translator and search run straight from one shell, without the wheel's Python driver
-(its start-up alone is ~40 ms of a 0.2 s run); SymK, whose build differs, runs through its driver.
+Fast Downward's search gets tgc's own SAS+ translation of the IR (solve_ir, tgc.backends.sas),
+made in the planner's forked process under its limits; where tgc's grounder declines, and for
+PDDL handed to solve, Fast Downward's translator and search run from one shell, without the
+wheel's Python driver (its start-up alone is ~40 ms of a 0.2 s run). tgc never hands it
+unified-planning's PDDL, whose writer enumerates every ground atom (unified-planning #689). SymK,
+whose build differs, runs through its driver on tgc's PDDL.
 """
 
 from __future__ import annotations
