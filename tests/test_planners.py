@@ -79,6 +79,16 @@ def test_memory_limit():
 
 
 @needs_official
+def test_memory_cap_counts_beyond_what_the_planner_inherits():
+    """The planner is a fork of this process: its translation gets the cap on top of this
+    process's address space (300 MB more here), the search the cap itself."""
+    domain = load_domain("rearrangement")
+    ballast = bytearray(300 * 1024 * 1024)  # address space, not resident memory (calloc'd)
+    report = plan(domain, load_problem(SMALL[0], domain), "fd-lama-first", timeout=60, memory_mb=200)
+    assert report.status == "solved" and len(ballast)
+
+
+@needs_official
 def test_a_crashing_planner_reports_error(monkeypatch):
     monkeypatch.setitem(PLANNERS, "broken", FastDownward("broken", ["--search", "no_such_search()"], optimal=False))
     domain = load_domain("rearrangement")

@@ -6,7 +6,9 @@ hard cap. What happened is one of: finished, timeout, memout (the limit was hit)
 
 The process is a fork of ours, so work that must count against the planner's limits can run in
 it before it becomes the planner: `prepare` (tgc's own translation for Fast Downward) runs in
-the child, under the limits, and returns the command to exec.
+the child, under the time limit and with the memory cap on top of what the child inherited (a
+process that has loaded torch has a large address space), and returns the command to exec,
+which gets the cap itself.
 """
 
 from __future__ import annotations
@@ -79,9 +81,10 @@ def _become(command, cwd: Path, memory_mb: int | None, out_write: int, err_write
         os.dup2(out_write, 1)
         os.dup2(err_write, 2)
         os.chdir(cwd)
-        if memory_mb:
-            cap = memory_mb * 1024 * 1024
-            resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
+        cap = memory_mb * 1024 * 1024 if memory_mb else None
+        if cap and callable(command):  # `prepare` has the cap beyond the address space forked from us
+            inherited = int(Path("/proc/self/statm").read_text().split()[0]) * resource.getpagesize()
+            resource.setrlimit(resource.RLIMIT_AS, (inherited + cap, inherited + cap))
         stdin = None
         if callable(command):
             try:
@@ -92,12 +95,9 @@ def _become(command, cwd: Path, memory_mb: int | None, out_write: int, err_write
             except Exception:
                 os.write(2, traceback.format_exc().encode())
                 os._exit(PREPARE_FAILED)
-        if stdin is not None:
-            fd = os.open(stdin, os.O_RDONLY)
-            os.dup2(fd, 0)
-        else:
-            fd = os.open(os.devnull, os.O_RDONLY)
-            os.dup2(fd, 0)
+        os.dup2(os.open(stdin if stdin is not None else os.devnull, os.O_RDONLY), 0)
+        if cap:
+            resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
         os.execvp(command[0], command)
     except FileNotFoundError as missing:
         os.write(2, f"cannot run {command[0]}: {missing}\n".encode())
