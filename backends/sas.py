@@ -126,7 +126,13 @@ def _task(values: list[list[str]], groups: list, state: list[int], goal: list, o
     return "\n".join(lines) + "\n"
 
 
-UNSOLVABLE = _task([["Atom goal-reachable()", "NegatedAtom goal-reachable()"]], [], [1], [(0, 0)], [])
+def _trivial(solved: bool) -> str:
+    """A task of one variable whose goal holds initially or is never reached (the search wants
+    at least one variable)."""
+    return _task([["Atom goal-reached()", "NegatedAtom goal-reached()"]], [], [0 if solved else 1], [(0, 0)], [])
+
+
+UNSOLVABLE, SOLVED = _trivial(False), _trivial(True)
 
 
 def sas_task(problem: GroundProblem) -> str:
@@ -143,6 +149,8 @@ def sas_task(problem: GroundProblem) -> str:
     goal = {variables.fact[f] for f in problem.goal} | {variables.negated(f) for f in problem.goal_false}
     if len({var for var, _ in goal}) < len(goal):
         return UNSOLVABLE
+    if not variables.values:  # no fluent changes, and the goal holds (else it is not reachable)
+        return SOLVED
     state = [len(names) - 1 for names in variables.values]
     for f in problem.init:
         var, value = variables.fact[f]

@@ -3,6 +3,7 @@ the output of Fast Downward's own translator."""
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import pytest
@@ -12,7 +13,7 @@ from test_sat import BUILTIN, CARRY, SAMPLE
 from conftest import OFFICIAL_PDDL, needs_official, run_tgc
 from tgc.backends.pddl import write_pddl
 from tgc.backends.planners import planner
-from tgc.backends.sas import UNSOLVABLE, sas_task, translate
+from tgc.backends.sas import SOLVED, UNSOLVABLE, sas_task, translate
 from tgc.errors import Source
 from tgc.loading import load_domain, load_problem
 from tgc.passes.ground import ground
@@ -93,6 +94,16 @@ def test_unreachable_goal_is_unsolvable(goal, tmp_path):
     domain, problem = switches(tmp_path, DISJUNCTIVE.split("  (:action finish")[0] + ")", goal)
     assert (sas_task(ground(domain, problem)) == UNSOLVABLE) == (goal == "(done)")
     assert plan(domain, problem, "fd-lama-first", timeout=60).status == "unsolvable"
+
+
+def test_a_goal_that_holds_from_the_start(tmp_path):
+    """Nothing changes and the goal holds initially: an empty plan (the search needs a variable)."""
+    domain, problem = switches(tmp_path, DISJUNCTIVE.split("  (:action finish")[0] + ")", "(off a)")
+    problem = dataclasses.replace(problem, init=tuple(f for f in problem.init if f.args[0].name == "a"))
+    domain = dataclasses.replace(domain, actions=())
+    assert sas_task(ground(domain, problem)) == SOLVED
+    report = plan(domain, problem, "fd-lama-first", timeout=60)
+    assert report.status == "solved" and report.length == 0
 
 
 def test_what_tgc_cannot_translate_goes_to_fast_downwards_translator(tmp_path):
