@@ -73,7 +73,7 @@ def run_limited(
 
 
 def _become(command, cwd: Path, memory_mb: int | None, out_write: int, err_write: int, unused: tuple[int, int]):
-    """In the forked child: limits, output to the pipes, `prepare` if any, then exec."""
+    """In the forked child: its session, output to the pipes, limits, `prepare` if any, exec."""
     try:
         os.setsid()
         for fd in unused:
@@ -82,29 +82,26 @@ def _become(command, cwd: Path, memory_mb: int | None, out_write: int, err_write
         os.dup2(err_write, 2)
         os.chdir(cwd)
         cap = memory_mb * 1024 * 1024 if memory_mb else None
-        if cap and callable(command):  # `prepare` has the cap beyond the address space forked from us
-            inherited = int(Path("/proc/self/statm").read_text().split()[0]) * resource.getpagesize()
-            resource.setrlimit(resource.RLIMIT_AS, (inherited + cap, inherited + cap))
         stdin = None
         if callable(command):
-            try:
-                command, stdin = command()
-            except MemoryError:
-                os.write(2, b"MemoryError in tgc's translation\n")
-                os._exit(PREPARE_FAILED)
-            except Exception:
-                os.write(2, traceback.format_exc().encode())
-                os._exit(PREPARE_FAILED)
+            if cap:  # `prepare` has the cap beyond the address space forked from us
+                inherited = int(Path("/proc/self/statm").read_text().split()[0]) * resource.getpagesize()
+                resource.setrlimit(resource.RLIMIT_AS, (inherited + cap, inherited + cap))
+            command, stdin = command()
         os.dup2(os.open(stdin if stdin is not None else os.devnull, os.O_RDONLY), 0)
         if cap:
             resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
-        os.execvp(command[0], command)
-    except FileNotFoundError as missing:
-        os.write(2, f"cannot run {command[0]}: {missing}\n".encode())
-        os._exit(NOT_FOUND)
+    except MemoryError:
+        os.write(2, b"MemoryError in tgc's translation\n")
+        os._exit(PREPARE_FAILED)
     except BaseException:
         os.write(2, traceback.format_exc().encode())
-    os._exit(PREPARE_FAILED)
+        os._exit(PREPARE_FAILED)
+    try:
+        os.execvp(command[0], command)
+    except OSError as failed:
+        os.write(2, f"cannot run {command[0]}: {failed}\n".encode())
+    os._exit(NOT_FOUND)
 
 
 def _collect(pid: int, buffers: dict[int, bytearray], deadline: float | None) -> tuple[dict[int, bytearray], bool]:
