@@ -18,6 +18,7 @@ from tgc.errors import Source, Span
 
 _TOKEN = re.compile(r";[^\n]*|[()]|[^\s();]+")
 _NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*")
+_REQUIREMENT = re.compile(r":[A-Za-z][A-Za-z0-9_\-]*")
 
 
 class _Declined(Exception):
@@ -94,7 +95,7 @@ def _domain(tokens: _Tokens) -> str:
 
 def _requirements(tokens: _Tokens) -> None:
     while tokens.peek() != ")":
-        if not re.fullmatch(r":[A-Za-z][A-Za-z0-9_\-]*", tokens.next()):
+        if not _REQUIREMENT.fullmatch(tokens.next()):
             raise _Declined
 
 
