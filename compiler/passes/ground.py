@@ -104,9 +104,12 @@ class _Grounder:
         self._indexes[key] = (len(facts), index)
         return index
 
-    def _join_plan(self, action: ir.Action, atoms: list[ir.Atom], bound: frozenset[str]) -> list[tuple]:
+    def _join_plan(
+        self, action: ir.Action, atoms: list[ir.Atom], bound: frozenset[str]
+    ) -> tuple[list[tuple], list[str]]:
         """`atoms` in join order, each with the positions bound when it is reached and the
-        variables it binds: next, the atom with the smallest mean number of facts per key."""
+        variables it binds (next, the atom with the smallest mean number of facts per key), and
+        the parameters no atom binds."""
         plan, bound, atoms = [], set(bound), list(atoms)
 
         def positions(a: ir.Atom) -> tuple[int, ...]:
