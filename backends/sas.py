@@ -9,14 +9,24 @@ becomes one finite-domain variable whose values are its atoms, plus `<none of th
 exactly one of them always holds; every other fluent is a binary variable. Fluents that appear
 negated in a condition, or in a conditional effect, stay binary (a finite-domain variable cannot
 say "not this value" in one condition). All mutex groups are written as mutex facts too.
+
+Operators: those whose preconditions h² shows no reachable state holds are left out. Relaxed
+reachability keeps, say, picking an item up from every receptacle at every location it might be
+at; h² sees that an item in a receptacle is where that receptacle is (on a scrubbed
+rearrangement(10) problem 362 of 1,922 operators remain, and the search takes a third as long).
 """
 
 from __future__ import annotations
+
+from collections import defaultdict
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
 
 from tgc.errors import TgcError
 from tgc.passes.ground import GroundProblem, mutex_groups
 
 NONE_OF_THOSE = "<none of those>"
+H2_MAX_FACTS = 10_000  # a full tiny Taskography problem tracks ~4,000 (4 s), a medium one ~7,000 (14 s)
 
 
 class Variables:
@@ -48,6 +58,13 @@ class Variables:
             self.fact[f] = (len(self.values), value)
         self.values.append([f"Atom {_atom(problem.fluents[f])}" for f in fluents] + more)
 
+    def initial_state(self, problem: GroundProblem) -> list[int]:
+        state = [len(names) - 1 for names in self.values]
+        for f in problem.init:
+            var, value = self.fact[f]
+            state[var] = value
+        return state
+
     def negated(self, f: int) -> tuple[int, int]:
         """The fact that says fluent f is false (binary variables only)."""
         return self.fact[f][0], 1
@@ -74,8 +91,29 @@ def _atom(atom: tuple[str, ...]) -> str:
     return f"{atom[0]}({', '.join(atom[1:])})"
 
 
-def _operator(variables: Variables, action) -> list[str] | None:
-    """The operator's lines (None: its precondition is contradictory, or it changes nothing)."""
+@dataclass
+class Operator:
+    """One SAS+ operator: its precondition (variable → value) and its effects (condition,
+    variable, new value); an effect's variable keeps its precondition's value as `pre`."""
+
+    name: str
+    pre: dict[int, int]
+    effects: list[tuple[list[tuple[int, int]], int, int]]
+
+    def lines(self) -> list[str]:
+        affected = {var for _, var, _ in self.effects}
+        prevail = sorted((var, value) for var, value in self.pre.items() if var not in affected)
+        lines = ["begin_operator", self.name, str(len(prevail)), *(f"{var} {value}" for var, value in prevail)]
+        lines.append(str(len(self.effects)))
+        for condition, var, value in self.effects:
+            facts = " ".join(f"{v} {x}" for v, x in condition)
+            fields = (str(len(condition)), facts, str(var), str(self.pre.get(var, -1)), str(value))
+            lines.append(" ".join(filter(None, fields)))
+        return lines + ["1", "end_operator"]
+
+
+def sas_operator(variables: Variables, action) -> Operator | None:
+    """The action as an operator (None: its precondition is contradictory, or it changes nothing)."""
     pre: dict[int, int] = {}
     for var, value in [variables.fact[f] for f in action.pre] + [variables.negated(f) for f in action.pre_false]:
         if pre.setdefault(var, value) != value:
@@ -97,18 +135,104 @@ def _operator(variables: Variables, action) -> list[str] | None:
             if var in post:
                 raise _Conflict(f"{action} changes one fluent both always and conditionally")
             effects.append((condition, var, value))
-    if not effects:
+    return Operator(" ".join((action.name, *action.args)), pre, effects) if effects else None
+
+
+def h2_reachable(state: list[int], operators: list[Operator], goal) -> Callable[[Iterable], bool] | None:
+    """Which pairs of facts some reachable state may hold together, by forward h² (Haslum and
+    Geffner's fixpoint over fact pairs, as in Fast Downward's h² preprocessor): a test
+    `pairwise(facts)`, False only where no reachable state holds all `facts`, for facts of some
+    precondition or of the goal. Those are the only facts tracked: a pair of them is derived
+    from pairs of them alone, so the others need not be numbered. None where more than
+    H2_MAX_FACTS facts are tracked (the pairs grow with their square).
+
+    with_[f] is the bit set of the facts reached together with f (f itself once f is reached).
+    An effect's conditions are ignored, and a fact it sets pairs with every effect of its
+    operator, so conditional effects are over-approximated too."""
+    number: dict[tuple[int, int], int] = {}
+    for facts in [goal, *(op.pre.items() for op in operators)]:
+        for fact in facts:
+            number.setdefault(fact, len(number))
+    if len(number) > H2_MAX_FACTS:
         return None
-    affected = {var for _, var, _ in effects}
-    prevail = sorted((var, value) for var, value in pre.items() if var not in affected)
-    lines = ["begin_operator", " ".join((action.name, *action.args)), str(len(prevail))]
-    lines += [f"{var} {value}" for var, value in prevail]
-    lines.append(str(len(effects)))
-    for condition, var, value in effects:
-        facts = " ".join(f"{v} {x}" for v, x in condition)
-        lines.append(" ".join(filter(None, (str(len(condition)), facts, str(var), str(pre.get(var, -1)), str(value)))))
-    lines += ["1", "end_operator"]
-    return lines
+    var_mask: dict[int, int] = defaultdict(int)
+    for (var, _), f in number.items():
+        var_mask[var] |= 1 << f
+    reached = sum(1 << number[fact] for fact in enumerate(state) if fact in number)
+    with_ = [0] * len(number)
+    for fact in enumerate(state):
+        if fact in number:
+            with_[number[fact]] = reached
+    compiled = []
+    for op in operators:
+        pre = [number[fact] for fact in op.pre.items()]
+        added = [(number[(var, value)], var) for _, var, value in op.effects if (var, value) in number]
+        added_mask = sum(1 << f for f, _ in added)
+        unconditional = 0
+        for condition, var, _ in op.effects:
+            if not condition:
+                unconditional |= var_mask[var]
+        compiled.append(
+            (pre, sum(1 << f for f in pre), [(f, ~var_mask[var]) for f, var in added], added_mask, ~unconditional)
+        )
+    compiled = _relaxed_order(compiled, reached)
+    grown_before = (1 << len(number)) - 1  # facts whose partners grew since an operator's last evaluation
+    while grown_before:
+        grown = 0
+        for pre, pre_mask, added, added_mask, unchanged in compiled:
+            if pre_mask & ~reached or pre and not pre_mask & (grown_before | grown):
+                continue
+            together = reached
+            for f in pre:
+                together &= with_[f]
+            if pre_mask & ~together:  # two of its preconditions are never reached together
+                continue
+            together = (together & unchanged) | added_mask
+            for f, other_values in added:
+                new = ((together & other_values) | (1 << f)) & ~with_[f]
+                if not new:
+                    continue
+                with_[f] |= new
+                grown |= new | (1 << f)
+                bit = 1 << f
+                while new:
+                    low = new & -new
+                    with_[low.bit_length() - 1] |= bit
+                    new ^= low
+            reached |= added_mask
+        compiled.reverse()  # facts travel both ways along the order in two rounds
+        grown_before = grown
+
+    def pairwise(facts) -> bool:
+        mask = sum(1 << number[fact] for fact in facts)
+        return all(with_[number[fact]] & mask == mask for fact in facts)
+
+    return pairwise
+
+
+def _relaxed_order(compiled: list[tuple], reached: int) -> list[tuple]:
+    """The operators with tracked effects that the delete relaxation reaches, layer by layer
+    (so one round of h² carries facts as far as relaxed reachability does)."""
+    waiting = [len(pre) for pre, *_ in compiled]
+    users = defaultdict(list)
+    for i, (pre, *_) in enumerate(compiled):
+        for f in pre:
+            users[f].append(i)
+    order = [i for i, n in enumerate(waiting) if n == 0]
+    new, done = [f for f in range(reached.bit_length()) if reached >> f & 1], 0
+    while new or done < len(order):
+        for f in new:
+            for i in users[f]:
+                waiting[i] -= 1
+                if not waiting[i]:
+                    order.append(i)
+        new, start, done = [], done, len(order)
+        for i in order[start:done]:
+            for f, _ in compiled[i][2]:
+                if not reached >> f & 1:
+                    reached |= 1 << f
+                    new.append(f)
+    return [compiled[i] for i in order if compiled[i][2]]
 
 
 def _task(values: list[list[str]], groups: list, state: list[int], goal: list, operators: list[list[str]]) -> str:
@@ -136,14 +260,15 @@ UNSOLVABLE, SOLVED = _trivial(False), _trivial(True)
 
 
 def sas_task(problem: GroundProblem) -> str:
-    """The SAS+ task of `problem`, with unit costs. A goal the delete relaxation cannot reach, or
-    one asking two values of a variable, gives a task whose goal no operator reaches, which the
-    search reports unsolvable, as it would after its own translator."""
+    """The SAS+ task of `problem`, with unit costs, without the operators h² proves never
+    applicable. A goal the delete relaxation or h² cannot reach, or one asking two values of a
+    variable, gives a task whose goal no operator reaches, which the search reports unsolvable,
+    as it would after its own translator."""
     if not problem.goal_reachable:
         return UNSOLVABLE
     try:
         variables = Variables(problem)
-        operators = [lines for a in problem.actions if (lines := _operator(variables, a)) is not None]
+        operators = [op for a in problem.actions if (op := sas_operator(variables, a)) is not None]
     except _Conflict as conflict:
         raise TgcError(f"no SAS+ translation of this problem: {conflict}") from None
     goal = {variables.fact[f] for f in problem.goal} | {variables.negated(f) for f in problem.goal_false}
@@ -151,13 +276,15 @@ def sas_task(problem: GroundProblem) -> str:
         return UNSOLVABLE
     if not variables.values:  # no fluent changes, and the goal holds (else it is not reachable)
         return SOLVED
-    state = [len(names) - 1 for names in variables.values]
-    for f in problem.init:
-        var, value = variables.fact[f]
-        state[var] = value
+    state = variables.initial_state(problem)
+    pairwise = h2_reachable(state, operators, goal)
+    if pairwise is not None:  # operators whose preconditions no reachable state holds are dropped
+        if not pairwise(goal):
+            return UNSOLVABLE
+        operators = [op for op in operators if pairwise(op.pre.items())]
     groups = [[variables.fact[f] for f in g] for g in variables.groups]
     groups = [g for g in groups if len({var for var, _ in g}) > 1]  # else the variable says it already
-    return _task(variables.values, groups, state, sorted(goal), operators)
+    return _task(variables.values, groups, state, sorted(goal), [op.lines() for op in operators])
 
 
 def translate(domain, problem) -> str | None:

@@ -9,11 +9,12 @@ from pathlib import Path
 import pytest
 from test_golden import check_golden
 from test_sat import BUILTIN, CARRY, SAMPLE
+from test_scrub import generated_problem
 
 from conftest import OFFICIAL_PDDL, needs_official, run_tgc
 from tgc.backends.pddl import write_pddl
 from tgc.backends.planners import planner
-from tgc.backends.sas import SOLVED, UNSOLVABLE, sas_task, translate
+from tgc.backends.sas import SOLVED, UNSOLVABLE, Operator, Variables, h2_reachable, sas_operator, sas_task, translate
 from tgc.errors import Source
 from tgc.loading import load_domain, load_problem
 from tgc.passes.ground import ground
@@ -89,10 +90,10 @@ def switches(tmp_path: Path, domain_text: str, goal: str):
 
 @pytest.mark.parametrize("goal", ["(done)", "(and (on a) (off a))"])
 def test_unreachable_goal_is_unsolvable(goal, tmp_path):
-    """No action makes `done` (not even relaxed-reachable); `on a` and `off a` are values of one
-    variable: tgc's task says so and the search reports unsolvable."""
+    """No action makes `done` (not even relaxed-reachable); no state holds `on a` and `off a`
+    together (h² sees it): tgc's task says so and the search reports unsolvable."""
     domain, problem = switches(tmp_path, DISJUNCTIVE.split("  (:action finish")[0] + ")", goal)
-    assert (sas_task(ground(domain, problem)) == UNSOLVABLE) == (goal == "(done)")
+    assert sas_task(ground(domain, problem)) == UNSOLVABLE
     assert plan(domain, problem, "fd-lama-first", timeout=60).status == "unsolvable"
 
 
@@ -112,3 +113,76 @@ def test_what_tgc_cannot_translate_goes_to_fast_downwards_translator(tmp_path):
     assert translate(domain, problem) is None
     report = plan(domain, problem, "fd-lama-first", timeout=60)
     assert report.status == "solved" and report.length == 2
+
+
+def reachable_states(state: list[int], operators: list[Operator]) -> set[tuple[int, ...]]:
+    """Every state the operators reach from `state` (a breadth-first search)."""
+    seen, frontier = {tuple(state)}, [tuple(state)]
+    while frontier:
+        successors = []
+        for s in frontier:
+            for op in operators:
+                if all(s[var] == value for var, value in op.pre.items()):
+                    after = list(s)
+                    for condition, var, value in op.effects:
+                        if all(s[v] == x for v, x in condition):
+                            after[var] = value
+                    if (t := tuple(after)) not in seen:
+                        seen.add(t)
+                        successors.append(t)
+        frontier = successors
+    return seen
+
+
+def h2_cases():
+    yield "carry", carry()
+    for sampler, params, seed in [
+        ("rearrangement", {"k": "2"}, 1),
+        ("rearrangement", {"k": "2"}, 2),
+        ("courier", {"n": "2", "k": "2"}, 1),
+        ("lifted-rearrangement", {"k": "1"}, 1),
+    ]:
+        domain, full = generated_problem(sampler, params, seed)
+        yield f"{sampler} {params} {seed}", (domain, scrub(domain, full, "paths"))
+
+
+@pytest.mark.parametrize("name, case", list(h2_cases()), ids=lambda x: x if isinstance(x, str) else "")
+def test_h2_holds_in_every_reachable_state(name, case):
+    """Against the whole state space: every pair of facts some reachable state holds is a pair
+    h² reaches, so no operator it drops applies anywhere; and it drops some."""
+    domain, problem = case
+    ground_problem = ground(domain, problem)
+    variables = Variables(ground_problem)
+    operators = [op for a in ground_problem.actions if (op := sas_operator(variables, a)) is not None]
+    state = variables.initial_state(ground_problem)
+    goal = [variables.fact[f] for f in ground_problem.goal]
+    pairwise = h2_reachable(state, operators, goal)
+    states = reachable_states(state, operators)
+    assert len(states) > 10
+    facts = sorted({fact for op in operators for fact in op.pre.items()} | set(goal))
+    for s in states:
+        held = [fact for fact in facts if s[fact[0]] == fact[1]]
+        assert pairwise(held), name
+    dropped = [op for op in operators if not pairwise(op.pre.items())]
+    assert dropped, name
+    for op in dropped:
+        assert not any(all(s[var] == value for var, value in op.pre.items()) for s in states), op.name
+
+
+@needs_official
+def test_h2_puts_a_picked_item_where_its_receptacle_is():
+    """Relaxed reachability keeps picking an item from every receptacle at every location it
+    might be at; after h², only at the receptacle's own location, or where the item starts (the
+    official data puts some items at another location of their receptacle's place)."""
+    relative = "taskographyv2tiny10_test/problem40.pddl"
+    domain = load_domain("rearrangement")
+    problem = scrub(domain, load_problem(OFFICIAL_PDDL / relative, domain), "instances")
+    at = {(f.args[0].name, f.args[1].name) for f in problem.init if f.predicate == "receptacleatlocation"}
+    starts = {(f.args[0].name, f.args[1].name) for f in problem.init if f.predicate == "itematlocation"}
+    ground_problem = ground(domain, problem)
+    pickups = [a for a in ground_problem.actions if a.name == "pickupiteminreceptacle"]
+    kept = [
+        line.split()[1:] for line in sas_task(ground_problem).splitlines() if line.startswith("pickupiteminreceptacle ")
+    ]
+    assert len(kept) < len(pickups) / 5
+    assert kept and all((r, location) in at or (i, location) in starts for _, i, r, location in kept)

@@ -44,5 +44,6 @@ def test_oneshot_planner_by_name():
             assert validator.validate(up_problem, result.plan).status.name == "VALID"
         lengths[name] = len(result.plan.actions)
     assert lengths["tgc-symk"] <= lengths["tgc-fd-lama-first"]
-    with OneshotPlanner(name="tgc-fd-lama-first") as planner:
-        assert planner.solve(up_problem, timeout=0.05).status.name == "TIMEOUT"
+    full = to_up(domain, load_problem(OFFICIAL_PDDL / "taskographyv2tiny1_test" / "problem90.pddl", domain))
+    with OneshotPlanner(name="tgc-fd-lama-first") as planner:  # grounding alone takes a second
+        assert planner.solve(full, timeout=0.2).status.name == "TIMEOUT"

@@ -142,7 +142,7 @@ begin_goal
 1 0
 8 0
 end_goal
-33
+31
 begin_operator
 drop1 rover box base
 1
@@ -284,15 +284,6 @@ move rover lab hall
 1
 end_operator
 begin_operator
-open-door rover base hall
-1
-0 0
-2
-0 12 1 0
-0 13 -1 0
-1
-end_operator
-begin_operator
 open-door rover hall base
 1
 0 1
@@ -308,15 +299,6 @@ open-door rover hall lab
 2
 0 14 1 0
 0 15 -1 0
-1
-end_operator
-begin_operator
-open-door rover lab hall
-1
-0 2
-2
-0 14 -1 0
-0 15 1 0
 1
 end_operator
 begin_operator
