@@ -14,6 +14,8 @@ Operators: those whose preconditions h² shows no reachable state holds are left
 reachability keeps, say, picking an item up from every receptacle at every location it might be
 at; h² sees that an item in a receptacle is where that receptacle is (on a scrubbed
 rearrangement(10) problem 362 of 1,922 operators remain, and the search takes a third as long).
+Of operators with the same preconditions and effects only the first by name is kept: courier's
+bags fill their slots in any order, 5,040 `stowinbagthreeslot` operators for 840 distinct ones.
 """
 
 from __future__ import annotations
@@ -100,6 +102,11 @@ class Operator:
     pre: dict[int, int]
     effects: list[tuple[list[tuple[int, int]], int, int]]
 
+    def behaviour(self) -> tuple:
+        """What the operator does: operators alike in it (a bag's slots filled in another
+        order, say) are interchangeable in any plan, and the task keeps the first by name."""
+        return frozenset(self.pre.items()), frozenset((tuple(c), var, value) for c, var, value in self.effects)
+
     def lines(self) -> list[str]:
         affected = {var for _, var, _ in self.effects}
         prevail = sorted((var, value) for var, value in self.pre.items() if var not in affected)
@@ -163,19 +170,23 @@ def h2_reachable(state: list[int], operators: list[Operator], goal) -> Callable[
     for fact in enumerate(state):
         if fact in number:
             with_[number[fact]] = reached
-    compiled = []
+    compiled = {}  # operators alike to h² (the same slots in another order, say) count once
     for op in operators:
         pre = [number[fact] for fact in op.pre.items()]
         added = [(number[(var, value)], var) for _, var, value in op.effects if (var, value) in number]
-        added_mask = sum(1 << f for f, _ in added)
+        pre_mask, added_mask = sum(1 << f for f in pre), sum(1 << f for f, _ in added)
         unconditional = 0
         for condition, var, _ in op.effects:
             if not condition:
                 unconditional |= var_mask[var]
-        compiled.append(
-            (pre, sum(1 << f for f in pre), [(f, ~var_mask[var]) for f, var in added], added_mask, ~unconditional)
+        compiled[(pre_mask, added_mask, unconditional)] = (
+            pre,
+            pre_mask,
+            [(f, ~var_mask[var]) for f, var in added],
+            added_mask,
+            ~unconditional,
         )
-    compiled = _relaxed_order(compiled, reached)
+    compiled = _relaxed_order(list(compiled.values()), reached)
     grown_before = (1 << len(number)) - 1  # facts whose partners grew since an operator's last evaluation
     while grown_before:
         grown = 0
@@ -261,14 +272,18 @@ UNSOLVABLE, SOLVED = _trivial(False), _trivial(True)
 
 def sas_task(problem: GroundProblem) -> str:
     """The SAS+ task of `problem`, with unit costs, without the operators h² proves never
-    applicable. A goal the delete relaxation or h² cannot reach, or one asking two values of a
-    variable, gives a task whose goal no operator reaches, which the search reports unsolvable,
-    as it would after its own translator."""
+    applicable, and with one operator (the first by name) of those that do the same. A goal the
+    delete relaxation or h² cannot reach, or one asking two values of a variable, gives a task
+    whose goal no operator reaches, which the search reports unsolvable, as it would after its
+    own translator."""
     if not problem.goal_reachable:
         return UNSOLVABLE
     try:
         variables = Variables(problem)
-        operators = [op for a in problem.actions if (op := sas_operator(variables, a)) is not None]
+        alike: dict[tuple, Operator] = {}
+        for a in problem.actions:
+            if (op := sas_operator(variables, a)) is not None:
+                alike.setdefault(op.behaviour(), op)
     except _Conflict as conflict:
         raise TgcError(f"no SAS+ translation of this problem: {conflict}") from None
     goal = {variables.fact[f] for f in problem.goal} | {variables.negated(f) for f in problem.goal_false}
@@ -276,7 +291,7 @@ def sas_task(problem: GroundProblem) -> str:
         return UNSOLVABLE
     if not variables.values:  # no fluent changes, and the goal holds (else it is not reachable)
         return SOLVED
-    state = variables.initial_state(problem)
+    state, operators = variables.initial_state(problem), list(alike.values())
     pairwise = h2_reachable(state, operators, goal)
     if pairwise is not None:  # operators whose preconditions no reachable state holds are dropped
         if not pairwise(goal):

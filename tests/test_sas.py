@@ -186,3 +186,16 @@ def test_h2_puts_a_picked_item_where_its_receptacle_is():
     ]
     assert len(kept) < len(pickups) / 5
     assert kept and all((r, location) in at or (i, location) in starts for _, i, r, location in kept)
+
+
+@needs_official
+def test_operators_that_do_the_same_are_written_once():
+    """Courier's bags fill slots in any order: of the six orders of three slots, one operator
+    (the first by name, its slots in order) stays."""
+    domain = load_domain("courier")
+    problem = load_problem(OFFICIAL_PDDL / "taskographyv3tiny10bagslots3scrub_test/problem44.pddl", domain)
+    ground_problem = ground(domain, problem)
+    stows = [a for a in ground_problem.actions if a.name == "stowinbagthreeslot"]
+    written = [line.split() for line in sas_task(ground_problem).splitlines() if line.startswith("stowinbagthreeslot ")]
+    assert len(stows) == 6 * len(written) > 0
+    assert all([s1, s2, s3] == sorted([s1, s2, s3]) for *_, s1, s2, s3 in written)
