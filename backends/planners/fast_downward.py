@@ -12,6 +12,7 @@ whose build differs, runs through its driver on tgc's PDDL.
 from __future__ import annotations
 
 import functools
+import gc
 import importlib.util
 import re
 import shlex
@@ -116,6 +117,8 @@ class FastDownward(Planner):
 
         def prepare():
             from tgc.backends.sas import translate
+
+            gc.disable()  # the process execs the search next; collecting cycles slows grounding by a fifth
 
             task = translate(domain, problem)
             if task is None:
