@@ -179,13 +179,9 @@ def h2_reachable(state: list[int], operators: list[Operator], goal) -> Callable[
         for condition, var, _ in op.effects:
             if not condition:
                 unconditional |= var_mask[var]
-        compiled[(pre_mask, added_mask, unconditional)] = (
-            pre,
-            pre_mask,
-            [(f, ~var_mask[var]) for f, var in added],
-            added_mask,
-            ~unconditional,
-        )
+        unchanged = ~unconditional  # the key shares its ints: on a full problem, extra ones slow h² 2.5×
+        adds = [(f, ~var_mask[var]) for f, var in added]
+        compiled[(pre_mask, added_mask, unchanged)] = (pre, pre_mask, adds, added_mask, unchanged)
     compiled = _relaxed_order(list(compiled.values()), reached)
     grown_before = (1 << len(number)) - 1  # facts whose partners grew since an operator's last evaluation
     while grown_before:
