@@ -28,7 +28,7 @@ from tgc.errors import TgcError
 from tgc.passes.ground import GroundProblem, mutex_groups
 
 NONE_OF_THOSE = "<none of those>"
-H2_MAX_FACTS = 10_000  # a full tiny Taskography problem tracks ~4,000 (4 s), a medium one ~7,000 (14 s)
+H2_MAX_FACTS = 10_000  # full Taskography problems: tiny ~3,900 facts (3.7 s), medium ~6,800 (13 s)
 
 
 class Variables:
