@@ -61,6 +61,7 @@ class Variables:
         self.values.append([f"Atom {_atom(problem.fluents[f])}" for f in fluents] + more)
 
     def initial_state(self, problem: GroundProblem) -> list[int]:
+        """Each variable's value in the problem's initial state."""
         state = [len(names) - 1 for names in self.values]
         for f in problem.init:
             var, value = self.fact[f]
@@ -170,7 +171,7 @@ def h2_reachable(state: list[int], operators: list[Operator], goal) -> Callable[
     for fact in enumerate(state):
         if fact in number:
             with_[number[fact]] = reached
-    compiled = {}  # operators alike to h² (the same slots in another order, say) count once
+    compiled = {}  # operators alike on the tracked facts count once
     for op in operators:
         pre = [number[fact] for fact in op.pre.items()]
         added = [(number[(var, value)], var) for _, var, value in op.effects if (var, value) in number]
@@ -186,7 +187,7 @@ def h2_reachable(state: list[int], operators: list[Operator], goal) -> Callable[
     grown_before = (1 << len(number)) - 1  # facts whose partners grew since an operator's last evaluation
     while grown_before:
         grown = 0
-        for pre, pre_mask, added, added_mask, unchanged in compiled:
+        for pre, pre_mask, adds, added_mask, unchanged in compiled:
             if pre_mask & ~reached or pre and not pre_mask & (grown_before | grown):
                 continue
             together = reached
@@ -195,7 +196,7 @@ def h2_reachable(state: list[int], operators: list[Operator], goal) -> Callable[
             if pre_mask & ~together:  # two of its preconditions are never reached together
                 continue
             together = (together & unchanged) | added_mask
-            for f, other_values in added:
+            for f, other_values in adds:
                 new = ((together & other_values) | (1 << f)) & ~with_[f]
                 if not new:
                     continue

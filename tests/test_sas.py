@@ -12,6 +12,7 @@ from test_sat import BUILTIN, CARRY, SAMPLE
 from test_scrub import generated_problem
 
 from conftest import OFFICIAL_PDDL, needs_official, run_tgc
+from tgc.backends import sas
 from tgc.backends.pddl import write_pddl
 from tgc.backends.planners import planner
 from tgc.backends.sas import SOLVED, UNSOLVABLE, Operator, Variables, h2_reachable, sas_operator, sas_task, translate
@@ -199,3 +200,13 @@ def test_operators_that_do_the_same_are_written_once():
     written = [line.split() for line in sas_task(ground_problem).splitlines() if line.startswith("stowinbagthreeslot ")]
     assert len(stows) == 6 * len(written) > 0
     assert all([s1, s2, s3] == sorted([s1, s2, s3]) for *_, s1, s2, s3 in written)
+
+
+def test_tasks_too_large_for_h2_keep_every_operator(monkeypatch):
+    """Past H2_MAX_FACTS tracked facts h² is skipped: carry's two never-applicable `open-door`
+    operators are written again, and the plan is still found."""
+    domain, problem = carry()
+    pruned = sas_task(ground(domain, problem)).count("begin_operator")
+    monkeypatch.setattr(sas, "H2_MAX_FACTS", 0)
+    assert sas_task(ground(domain, problem)).count("begin_operator") == pruned + 2
+    assert plan(domain, problem, "fd-lama-first", timeout=60).status == "solved"
