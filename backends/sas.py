@@ -166,6 +166,7 @@ def h2_reachable(state: list[int], operators: list[Operator], goal) -> Callable[
     var_mask: dict[int, int] = defaultdict(int)
     for (var, _), f in number.items():
         var_mask[var] |= 1 << f
+    other_values = {var: ~mask for var, mask in var_mask.items()}  # shared: each big int costs memory
     reached = sum(1 << number[fact] for fact in enumerate(state) if fact in number)
     with_ = [0] * len(number)
     for fact in enumerate(state):
@@ -181,7 +182,7 @@ def h2_reachable(state: list[int], operators: list[Operator], goal) -> Callable[
             if not condition:
                 unconditional |= var_mask[var]
         unchanged = ~unconditional  # the key shares its ints: on a full problem, extra ones slow h² 2.5×
-        adds = [(f, ~var_mask[var]) for f, var in added]
+        adds = [(f, other_values[var]) for f, var in added]
         compiled[(pre_mask, added_mask, unchanged)] = (pre, pre_mask, adds, added_mask, unchanged)
     compiled = _relaxed_order(list(compiled.values()), reached)
     grown_before = (1 << len(number)) - 1  # facts whose partners grew since an operator's last evaluation
@@ -196,8 +197,8 @@ def h2_reachable(state: list[int], operators: list[Operator], goal) -> Callable[
             if pre_mask & ~together:  # two of its preconditions are never reached together
                 continue
             together = (together & unchanged) | added_mask
-            for f, other_values in adds:
-                new = ((together & other_values) | (1 << f)) & ~with_[f]
+            for f, others in adds:
+                new = ((together & others) | (1 << f)) & ~with_[f]
                 if not new:
                     continue
                 with_[f] |= new
