@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from tgc import __version__
-from tgc.backends.planners.runner import run_limited
+from tgc.backends.planners.runner import run_limited, stop_all
 from tgc.errors import TgcError
 
 SATISFICING_TIMEOUT, OPTIMAL_TIMEOUT = 30.0, 600.0  # the paper's limits
@@ -238,8 +238,13 @@ def _completed(jobs: list[Job], workers: int, cluster: str | None):
     if cluster is None:
         with ThreadPoolExecutor(max_workers=workers) as pool:  # each thread waits on its own process
             futures = {pool.submit(run_job, job): job for job in jobs}
-            for future in as_completed(futures):
-                yield futures[future], future.result()
+            try:
+                for future in as_completed(futures):
+                    yield futures[future], future.result()
+            except BaseException:  # interrupted: the jobs in flight stop, the others never start
+                pool.shutdown(wait=False, cancel_futures=True)
+                stop_all()
+                raise
         return
     try:
         from dask.distributed import Client, LocalCluster

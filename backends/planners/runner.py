@@ -1,10 +1,15 @@
-"""Running a planner process under hard limits.
+"""Running a planner process under hard limits, never outliving the tgc process that started it.
 
-The planner runs in a session of its own, so at the timeout its whole process tree is killed
-(os.killpg), and with an address-space limit that its children inherit, so `--memory` is a
-hard cap. What happened is one of: finished, timeout, memout (the limit was hit), crashed.
+Each run forks a *supervisor*: a session of its own whose one job is the planner, forked from
+it in a process group of its own. Linux's parent-death signal (prctl PR_SET_PDEATHSIG) ties the
+two to their parents: when tgc dies by any signal, SIGKILL included, the supervisor gets
+SIGTERM and kills the planner's whole group, and the planner gets SIGKILL should its
+supervisor go first. The supervisor also keeps the time limit itself (an alarm shortly past
+it), so a planner stops at its limit even where nothing above it is left to stop it. Inside,
+an address-space limit that the planner's children inherit makes `--memory` a hard cap.
+What happened is one of: finished, timeout, memout (the limit was hit), crashed.
 
-The process is a fork of ours, so work that must count against the planner's limits can run in
+The planner is a fork of ours, so work that must count against the planner's limits can run in
 it before it becomes the planner: `prepare` (tgc's own translation for Fast Downward) runs in
 the child, under the time limit and with the memory cap on top of what the child inherited (a
 process that has loaded torch has a large address space), and returns the command to exec,
@@ -13,10 +18,13 @@ which gets the cap itself.
 
 from __future__ import annotations
 
+import ctypes
+import math
 import os
 import resource
 import selectors
 import signal
+import sys
 import time
 import traceback
 from dataclasses import dataclass
@@ -25,6 +33,13 @@ from typing import Callable
 
 PREPARE_FAILED = 125  # the child's exit code when `prepare` raised (its message is on stderr)
 NOT_FOUND = 127
+SUPERVISOR_SLACK = 2.0  # seconds past the limit after which the supervisor stops the planner itself
+KILL_GRACE = 1.0  # seconds the supervisor has to stop its planner when asked, before SIGKILL
+_PR_SET_PDEATHSIG = 1
+# resolved once here, not after a fork in a threaded runner (tgc bench)
+_prctl = ctypes.CDLL(None, use_errno=True).prctl if sys.platform.startswith("linux") else None
+_ENDING_SIGNALS = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP, signal.SIGALRM)
+_running: set[int] = set()  # the supervisors of this process's runs, for stop_all
 
 
 @dataclass
@@ -46,23 +61,32 @@ def run_limited(
     timeout: float | None,
     memory_mb: int | None,
 ) -> Run:
-    """Run `command` (or the (command, stdin file) that `command()` returns in the child) in its
-    own session under the limits, collecting its output."""
+    """Run `command` (or the (command, stdin file) that `command()` returns in the child) under
+    the limits and a supervisor, collecting its output."""
     start = time.perf_counter()
     out_read, out_write = os.pipe()
     err_read, err_write = os.pipe()
+    parent = os.getpid()
     pid = os.fork()
-    if pid == 0:  # the child: never returns
-        _become(command, cwd, memory_mb, out_write, err_write, (out_read, err_read))
+    if pid == 0:  # the supervisor: never returns
+        _supervise(command, cwd, timeout, memory_mb, parent, out_write, err_write, (out_read, err_read))
     os.close(out_write)
     os.close(err_write)
-    deadline = None if timeout is None else start + timeout
-    output, timed_out = _collect(pid, {out_read: bytearray(), err_read: bytearray()}, deadline)
-    status = _wait(pid, deadline) if not timed_out else None
-    if status is None:
-        timed_out = True
-        _kill(pid)
-        status = os.waitpid(pid, 0)[1]
+    _running.add(pid)
+    status = None
+    try:
+        deadline = None if timeout is None else start + timeout
+        output, status = _collect(pid, {out_read: bytearray(), err_read: bytearray()}, deadline)
+        timed_out = status is not None
+        if not timed_out:
+            status = _wait(pid, deadline)
+        if status is None:  # the pipes closed, but the planner outlived the deadline
+            timed_out = True
+            status = _stop(pid)
+    finally:
+        if status is None:  # interrupted (KeyboardInterrupt): the planner goes with us
+            _stop(pid)
+        _running.discard(pid)
     return Run(
         os.waitstatus_to_exitcode(status),
         output[out_read].decode(errors="replace"),
@@ -72,10 +96,77 @@ def run_limited(
     )
 
 
-def _become(command, cwd: Path, memory_mb: int | None, out_write: int, err_write: int, unused: tuple[int, int]):
-    """In the forked child: its session, output to the pipes, limits, `prepare` if any, exec."""
+def stop_all() -> None:
+    """Stop every run in flight (other threads' too): their run_limited calls return, timed out."""
+    for supervisor in list(_running):
+        try:
+            os.kill(supervisor, signal.SIGTERM)
+        except ProcessLookupError:
+            pass
+
+
+def _die_with_parent(sig: int, parent: int) -> None:
+    """Have the kernel send `sig` when the parent goes; exit now if it has gone already."""
+    if _prctl is not None:
+        _prctl(_PR_SET_PDEATHSIG, sig, 0, 0, 0)
+    if os.getppid() != parent:
+        os._exit(128 + signal.SIGTERM)
+
+
+def _supervise(command, cwd: Path, timeout, memory_mb, parent: int, out_write: int, err_write: int, unused):
+    """In the forked supervisor: a session of its own, the planner forked in a group of its own,
+    its wait status passed on as ours. Its parent's death, a signal or the alarm past the limit
+    kill the planner's group."""
+    planner = None
+
+    def end(*_):
+        if planner:
+            _kill_group(planner)
+        os.kill(os.getpid(), signal.SIGKILL)  # the wait status of a killed run, as without a supervisor
+
     try:
         os.setsid()
+        for sig in _ENDING_SIGNALS:
+            signal.signal(sig, end)
+        _die_with_parent(signal.SIGTERM, parent)
+        if timeout is not None:
+            signal.alarm(math.ceil(timeout + SUPERVISOR_SLACK))
+        supervisor = os.getpid()
+        planner = os.fork()
+        if planner == 0:
+            _become(command, cwd, memory_mb, supervisor, out_write, err_write, unused)
+        try:  # from both sides, closing the race with the planner's own call
+            os.setpgid(planner, planner)
+        except OSError:  # it has exec'd (EACCES) or ended already
+            pass
+        for fd in (out_write, err_write, *unused):
+            os.close(fd)
+        while True:
+            try:
+                _, status = os.waitpid(planner, 0)
+                break
+            except ChildProcessError:
+                status = 0
+                break
+        _kill_group(planner)  # whatever the planner left running in its group
+        planner = None
+        if os.WIFSIGNALED(status):
+            sig = os.WTERMSIG(status)
+            signal.signal(sig, signal.SIG_DFL)
+            signal.alarm(0)
+            os.kill(os.getpid(), sig)
+        os._exit(os.waitstatus_to_exitcode(status) if os.WIFEXITED(status) else 128 + os.WTERMSIG(status))
+    except BaseException:
+        end()
+
+
+def _become(command, cwd: Path, memory_mb: int | None, supervisor: int, out_write: int, err_write: int, unused):
+    """In the forked planner: its group, output to the pipes, limits, `prepare` if any, exec."""
+    try:
+        os.setpgid(0, 0)
+        for sig in _ENDING_SIGNALS:
+            signal.signal(sig, signal.SIG_DFL)
+        _die_with_parent(signal.SIGKILL, supervisor)
         for fd in unused:
             os.close(fd)
         os.dup2(out_write, 1)
@@ -104,34 +195,38 @@ def _become(command, cwd: Path, memory_mb: int | None, out_write: int, err_write
     os._exit(NOT_FOUND)
 
 
-def _collect(pid: int, buffers: dict[int, bytearray], deadline: float | None) -> tuple[dict[int, bytearray], bool]:
-    """Read the child's pipes until both close (False) or the deadline passes (True)."""
+def _collect(pid: int, buffers: dict[int, bytearray], deadline: float | None) -> tuple[dict, int | None]:
+    """Read the child's pipes until both close (None) or the deadline passes (the wait status
+    of the supervisor, stopped then)."""
     selector = selectors.DefaultSelector()
     for fd in buffers:
         selector.register(fd, selectors.EVENT_READ)
     open_fds = set(buffers)
     timed_out = False
-    while open_fds:
-        left = None if deadline is None else deadline - time.perf_counter()
-        if left is not None and left <= 0:
-            timed_out = True
-            break
-        for key, _ in selector.select(left):
-            chunk = os.read(key.fd, 65536)
-            if chunk:
-                buffers[key.fd] += chunk
-            else:
-                selector.unregister(key.fd)
-                open_fds.discard(key.fd)
-    if timed_out:
-        _kill(pid)
-        for fd in open_fds:  # the killed tree's pipes close: read what it left
-            while chunk := os.read(fd, 65536):
-                buffers[fd] += chunk
-    selector.close()
-    for fd in buffers:
-        os.close(fd)
-    return buffers, timed_out
+    status = None
+    try:
+        while open_fds:
+            left = None if deadline is None else deadline - time.perf_counter()
+            if left is not None and left <= 0:
+                timed_out = True
+                break
+            for key, _ in selector.select(left):
+                chunk = os.read(key.fd, 65536)
+                if chunk:
+                    buffers[key.fd] += chunk
+                else:
+                    selector.unregister(key.fd)
+                    open_fds.discard(key.fd)
+        if timed_out:
+            status = _stop(pid)
+            for fd in open_fds:  # the killed tree's pipes close: read what it left
+                while chunk := os.read(fd, 65536):
+                    buffers[fd] += chunk
+    finally:
+        selector.close()
+        for fd in buffers:
+            os.close(fd)
+    return buffers, status
 
 
 def _wait(pid: int, deadline: float | None) -> int | None:
@@ -145,10 +240,27 @@ def _wait(pid: int, deadline: float | None) -> int | None:
         time.sleep(0.002)
 
 
-def _kill(pid: int) -> None:
-    """The child's session, and the child itself should it not have made its session yet."""
+def _stop(supervisor: int) -> int:
+    """Ask the supervisor to kill its planner's group (SIGTERM), SIGKILL it past KILL_GRACE
+    (the planner then dies by its parent-death signal), and reap it: its wait status."""
+    try:
+        os.kill(supervisor, signal.SIGTERM)
+    except ProcessLookupError:
+        pass
+    until = time.perf_counter() + KILL_GRACE
+    while time.perf_counter() < until:
+        done, status = os.waitpid(supervisor, os.WNOHANG)
+        if done:
+            return status
+        time.sleep(0.002)
+    _kill_group(supervisor)
+    return os.waitpid(supervisor, 0)[1]
+
+
+def _kill_group(pid: int) -> None:
+    """SIGKILL to the process group `pid` leads, and to `pid` should it not lead one yet."""
     for kill in (os.killpg, os.kill):
         try:
             kill(pid, signal.SIGKILL)
-        except ProcessLookupError:
+        except (ProcessLookupError, PermissionError):
             pass

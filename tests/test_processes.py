@@ -1,0 +1,133 @@
+"""No planner outlives the tgc process that started it, whichever signal ends that process, and
+a planner whose parent is gone still stops at its own limit."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import psutil
+import pytest
+
+from conftest import OFFICIAL_PDDL, needs_official
+from tgc.backends.planners.runner import run_limited
+
+FULL = OFFICIAL_PDDL / "taskographyv2tiny10_test" / "problem40.pddl"  # minutes for an optimal search
+SUITE = OFFICIAL_PDDL / "taskographyv2tiny10_test"
+SIGNALS = [signal.SIGTERM, signal.SIGINT, signal.SIGHUP, signal.SIGKILL]
+SURVIVAL = 2.0  # seconds a planner may outlive its tgc parent
+
+
+def start_tgc(*args) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, "-m", "tgc", *map(str, args)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,  # the signal goes to tgc alone, not to this test's group
+    )
+
+
+def planner_sessions(tgc: subprocess.Popen, planners: int, wait: float = 60) -> set[int]:
+    """The sessions of the planners below `tgc` once `planners` of them run (tgc's own
+    session excluded)."""
+    until = time.monotonic() + wait
+    while time.monotonic() < until:
+        assert tgc.poll() is None, "tgc ended before its planners started"
+        sessions = set()
+        for child in psutil.Process(tgc.pid).children(recursive=True):
+            try:
+                sessions.add(os.getsid(child.pid))
+            except ProcessLookupError:
+                pass
+        sessions.discard(os.getsid(tgc.pid))
+        if len(sessions) >= planners:
+            return sessions
+        time.sleep(0.1)
+    raise AssertionError(f"{planners} planner sessions did not start in {wait} s")
+
+
+def alive_in(sessions: set[int]) -> list[psutil.Process]:
+    alive = []
+    for process in psutil.process_iter(["status"]):
+        try:
+            if os.getsid(process.pid) in sessions and process.info["status"] != psutil.STATUS_ZOMBIE:
+                alive.append(process)
+        except (ProcessLookupError, psutil.Error):
+            pass
+    return alive
+
+
+def assert_ends_with(tgc: subprocess.Popen, sig: int, sessions: set[int]) -> None:
+    os.kill(tgc.pid, sig)
+    tgc.wait(timeout=30)
+    until = time.monotonic() + SURVIVAL
+    while alive_in(sessions) and time.monotonic() < until:
+        time.sleep(0.05)
+    left = alive_in(sessions)
+    for process in left:  # leave nothing behind for the next test, whatever the outcome
+        process.kill()
+    assert not left, f"after {signal.Signals(sig).name}: {[p.name() for p in left]} outlived tgc"
+
+
+@needs_official
+@pytest.mark.parametrize("sig", SIGNALS, ids=lambda s: signal.Signals(s).name)
+def test_plan_takes_its_planner_along(sig):
+    tgc = start_tgc("plan", "rearrangement", FULL, "--planner", "fd-opt-lmcut", "--timeout", "120")
+    assert_ends_with(tgc, sig, planner_sessions(tgc, 1))
+
+
+@needs_official
+@pytest.mark.parametrize("sig", SIGNALS, ids=lambda s: signal.Signals(s).name)
+def test_bench_takes_its_jobs_along(sig, tmp_path):
+    tgc = start_tgc(
+        "bench", "--suite", SUITE, "--planners", "fd-opt-lmcut", "--limit", "2", "--workers", "2",
+        "--timeout", "120", "--db", tmp_path / "r.sqlite", "--quiet",
+    )  # fmt: skip
+    # two jobs, each a `tgc plan` session with a planner session below it
+    assert_ends_with(tgc, sig, planner_sessions(tgc, 4))
+
+
+def test_an_orphaned_planner_still_stops_at_its_limit():
+    """The runner's parent is SIGKILLed: its supervisor ends the planner; and the supervisor's
+    own alarm ends a planner whose runner stopped watching (here: SIGSTOPped)."""
+    code = (
+        "import sys, pathlib; from tgc.backends.planners.runner import run_limited;"
+        "run_limited(['sleep', '600'], pathlib.Path('.'), float(sys.argv[1]), None)"
+    )
+    for stop in (signal.SIGKILL, signal.SIGSTOP):
+        runner = subprocess.Popen([sys.executable, "-c", code, "1"], start_new_session=True)
+        try:
+            sessions = planner_sessions(runner, 1, wait=20)
+            os.kill(runner.pid, stop)
+            until = time.monotonic() + 1 + 2 + 2 * SURVIVAL  # the limit, the supervisor's slack
+            while alive_in(sessions) and time.monotonic() < until:
+                time.sleep(0.05)
+            assert not alive_in(sessions), signal.Signals(stop).name
+        finally:
+            runner.kill()
+            runner.wait()
+
+
+def test_what_the_planner_leaves_running_is_killed(tmp_path):
+    """A planner that starts a child of its own and exits: the child goes too."""
+    marker = tmp_path / "pid"
+    run = run_limited(["sh", "-c", f"sleep 600 & echo $! > {marker}"], tmp_path, 10, None)
+    assert run.returncode == 0 and not run.timed_out
+    time.sleep(0.2)
+    pid = int(marker.read_text())
+    assert not psutil.pid_exists(pid) or psutil.Process(pid).status() == psutil.STATUS_ZOMBIE
+
+
+def test_timeouts_and_exit_codes_pass_through(tmp_path):
+    run = run_limited(["sh", "-c", "exit 7"], tmp_path, 10, None)
+    assert run.returncode == 7 and not run.timed_out
+    run = run_limited(["sh", "-c", "kill -SEGV $$"], tmp_path, 10, None)
+    assert run.returncode == -signal.SIGSEGV
+    start = time.perf_counter()
+    run = run_limited(["sh", "-c", "echo started; sleep 600"], tmp_path, 0.5, None)
+    assert run.timed_out and run.stdout == "started\n" and time.perf_counter() - start < 3
+    run = run_limited(["no-such-planner"], tmp_path, 10, None)
+    assert run.returncode == 127 and "cannot run no-such-planner" in run.stderr
