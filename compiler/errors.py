@@ -83,16 +83,26 @@ class TgcError(Exception):
         if self.span:
             text = self.span.source.line(self.span.line)
             if text:
-                expanded = text.expandtabs(1)
-                out.append(f"  {expanded}")
-                out.append(
-                    "  "
-                    + " " * (self.span.column - 1)
-                    + "^" * max(1, min(self.span.length, len(expanded) - self.span.column + 1))
-                )
+                shown, column = _clipped(text.expandtabs(1), self.span.column)
+                out.append(f"  {shown}")
+                out.append("  " + " " * (column - 1) + "^" * max(1, min(self.span.length, len(shown) - column + 1)))
         if self.hint:
             out.append(f"hint: {self.hint}")
         return "\n".join(out)
+
+
+SHOWN_LINE = 120  # characters of the offending line an error shows, around the caret
+
+
+def _clipped(line: str, column: int) -> tuple[str, int]:
+    """At most SHOWN_LINE characters of `line` around `column` ('...' where cut), and the
+    column within them."""
+    if len(line) <= SHOWN_LINE:
+        return line, column
+    start = max(0, min(column - 1 - SHOWN_LINE // 2, len(line) - SHOWN_LINE))
+    head = "..." if start else ""
+    tail = "..." if start + SHOWN_LINE < len(line) else ""
+    return head + line[start : start + SHOWN_LINE] + tail, column - start + len(head)
 
 
 def did_you_mean(name: str, known: Iterable[str]) -> str | None:

@@ -18,6 +18,7 @@ from lark.exceptions import UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from tgc import ir
 from tgc.errors import Source, Span, TgcError, did_you_mean
+from tgc.limits import check_nesting, checked_int
 
 KEYWORDS = ("and", "or", "not", "implies", "forall", "exists", "when", "all", "any", "for", "in", "true", "false")
 
@@ -123,10 +124,18 @@ def _grammar_hint(what: str) -> str:
 
 
 def parse(text: str, start: str, where: Locator) -> Tree:
+    """The parse tree of `text` from rule `start`, nested at most MAX_NESTING levels (the
+    builder below recurses over it)."""
     try:
-        return _parser().parse(text, start=start)
+        tree = _parser().parse(text, start=start)
     except UnexpectedInput as exc:
         raise _syntax_error(exc, text, where, start) from None
+    check_nesting(tree, _subtrees, lambda t: where.span(t.meta.start_pos) if not t.meta.empty else None)
+    return tree
+
+
+def _subtrees(tree: Tree) -> list[Tree]:
+    return [child for child in tree.children if isinstance(child, Tree)]
 
 
 # ---------------------------------------------------------------- compile-time values
@@ -200,7 +209,7 @@ class Builder:
             return TgcError(message, where.span(meta.start_pos, meta.end_pos - meta.start_pos), hint)
 
         if kind == "int_value":
-            return int(ch[0])
+            return checked_int(ch[0], where.span(ch[0].start_pos, len(ch[0])))
         if kind == "str_value":
             return ch[0][1:-1]
         if kind == "ref_value":

@@ -14,15 +14,38 @@ from typing import Any
 import yaml
 
 from tgc.errors import Source, Span, TgcError, did_you_mean
+from tgc.limits import MAX_NESTING, check_int_size, nesting_error
 
 _STANDARD_TAGS = {"tag:yaml.org,2002:" + t for t in ("str", "int", "float", "bool", "null", "seq", "map")}
 _NODE_BUDGET = 200_000  # anchors can make a small file expand without bound
+_INT_TAG = "tag:yaml.org,2002:int"
+
+
+class _Loader(yaml.SafeLoader):
+    """The safe loader, refusing collections nested deeper than MAX_NESTING before PyYAML's
+    recursive composer can run out of stack."""
+
+    def __init__(self, source: Source):
+        super().__init__(source.text)
+        self.source = source
+        self.depth = 0
+
+    def compose_node(self, parent, index):
+        self.depth += 1
+        try:
+            if self.depth > MAX_NESTING:
+                mark = self.peek_event().start_mark
+                raise nesting_error(Span(self.source, mark.line + 1, mark.column + 1))
+            return super().compose_node(parent, index)
+        finally:
+            self.depth -= 1
 
 
 def compose(source: Source) -> yaml.Node:
     """The node graph of `source`; YAML errors become `TgcError`s at their mark."""
+    loader = _Loader(source)
     try:
-        node = yaml.compose(source.text, Loader=yaml.SafeLoader)
+        node = loader.get_single_node()
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         span = Span(source, mark.line + 1, mark.column + 1) if mark else None
@@ -37,6 +60,8 @@ def compose(source: Source) -> yaml.Node:
         raise TgcError(f"YAML syntax error: {problem}", span, hint) from None
     except yaml.YAMLError as exc:
         raise TgcError(f"cannot read YAML: {exc}", Span(source, 1, 1)) from None
+    finally:
+        loader.dispose()
     if node is None:
         raise TgcError("the file is empty", Span(source, 1, 1))
     _check_tags(source, node)
@@ -44,6 +69,7 @@ def compose(source: Source) -> yaml.Node:
 
 
 def _check_tags(source: Source, root: yaml.Node) -> None:
+    """Standard tags only, integers within MAX_INT_DIGITS, and a bounded size."""
     stack, seen = [root], 0
     while stack:
         node = stack.pop()
@@ -56,6 +82,8 @@ def _check_tags(source: Source, root: yaml.Node) -> None:
                 span_of(source, node),
                 "specs hold plain mappings, lists and scalars only",
             )
+        if node.tag == _INT_TAG:
+            check_int_size(node.value.replace("_", ""), span_of(source, node))
         if isinstance(node, yaml.MappingNode):
             for key, value in node.value:
                 stack += [key, value]

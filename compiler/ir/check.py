@@ -7,10 +7,53 @@ the same way, at the span of the offending node, whatever the input language was
 
 from __future__ import annotations
 
+import re
 from typing import Iterable
 
 from tgc.errors import Span, TgcError, did_you_mean
 from tgc.ir import nodes as ir
+from tgc.limits import check_nesting
+
+NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*\Z")  # PDDL's, and so every backend's
+# the words of PDDL itself (pddl.lark's keywords): a name that is one cannot be read back
+PDDL_KEYWORDS = frozenset(
+    ("define", "domain", "problem", "either", "and", "or", "not", "imply", "exists", "forall", "when")
+)
+
+
+def check_name(name: str, span: Span | None, what: str, variable: bool = False) -> None:
+    """A `TgcError` unless `name` is legal in every target: a PDDL name that is no PDDL keyword
+    (a variable's may be one: it is written ?and)."""
+    if not isinstance(name, str) or not NAME.match(name):
+        raise TgcError(
+            f"{what} {name!r} is not a legal name",
+            span,
+            "a name is a letter, then letters, digits, '_' and '-' (names from file names and scene "
+            "labels are made legal by tgc; names written in a spec or PDDL file must already be)",
+        )
+    if not variable and name.lower() in PDDL_KEYWORDS:
+        raise TgcError(f"{what} '{name}' is a word of PDDL itself", span, "PDDL reads it as a keyword: rename it")
+
+
+def _check_names(names: Iterable[ir.TypedName], what: str) -> None:
+    for n in names:
+        check_name(n.name, n.span, what)
+
+
+def _parts(node) -> tuple:
+    """The formulas and effects directly inside a formula or effect."""
+    if isinstance(node, ir.When):
+        return (node.condition, *node.effects)
+    if isinstance(node, ir.ForallEffect):
+        return node.effects
+    if isinstance(node, ir.Literal):
+        return ()
+    return ir.subformulas(node)
+
+
+def _check_depth(*roots) -> None:
+    for root in roots:
+        check_nesting(root, _parts, lambda node: getattr(node, "span", None))
 
 
 class TypeHierarchy:
@@ -67,6 +110,7 @@ class _Scope:
         inner.variables = dict(self.variables)
         seen: set[str] = set()
         for p in params:
+            check_name(p.name, p.span, what, variable=True)
             self.types.require(p.type, p.type_span or p.span)
             if p.name in seen:
                 raise TgcError(f"{what} '{p.name}' is declared twice", p.span)
@@ -158,6 +202,17 @@ def _declare(names: Iterable[ir.TypedName], what: str, types: TypeHierarchy, int
 
 def check_domain(domain: ir.Domain) -> TypeHierarchy:
     """Raise a `TgcError` at the first ill-formed declaration of `domain`."""
+    check_name(domain.name, domain.span, "domain")
+    for t in domain.types:
+        check_name(t.name, t.span, "type")
+    _check_names(domain.constants, "constant")
+    for p in [*domain.predicates, *(d.predicate for d in domain.derived)]:
+        check_name(p.name, p.span, "predicate")
+    for axiom in domain.derived:
+        _check_depth(axiom.body)
+    for action in domain.actions:
+        check_name(action.name, action.span, "action")
+        _check_depth(action.precondition, *action.effects)
     types = TypeHierarchy(domain)
     constants = _declare(domain.constants, "constant", types, {})
     scope = _Scope(domain, types, constants)
@@ -187,6 +242,9 @@ def _check_action(action: ir.Action, scope: _Scope, seen: set[str]) -> None:
 
 def check_problem(problem: ir.Problem, domain: ir.Domain) -> None:
     """Raise a `TgcError` at the first object, fact or goal of `problem` that `domain` rejects."""
+    check_name(problem.name, problem.span, "problem")
+    _check_names(problem.objects, "object")
+    _check_depth(problem.goal)
     types = TypeHierarchy(domain)
     objects = _declare(domain.constants, "constant", types, {})
     _declare(problem.objects, "object", types, objects)

@@ -1,0 +1,92 @@
+"""The budgets every reader of untrusted input keeps, in one place.
+
+Each is sized far above any real input (the deepest formula of the Taskography domains nests 6
+levels, the largest Gibson 3DSG archive inflates to a few MB) and far below what would exhaust
+Python's stack or the machine's memory, so hostile input ends fast with exit 2 and a message
+naming the limit. The README lists them.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any, Callable, Iterable, TypeVar
+
+from tgc.errors import Source, Span, TgcError
+
+MAX_NESTING = 100  # formulas, expressions, YAML collections and JSON values inside one another
+MAX_INT_DIGITS = 30  # an integer literal: Spark-DSG node ids need 20 digits, Python refuses past 4,300
+MAX_INFLATED_BYTES = 256 * 1024 * 1024  # what one archive member (a Gibson .npz array) may inflate to
+MAX_BUILT_ELEMENTS = 50_000_000  # items one unpickling step may build (a Gibson dict holds ~10^4)
+
+Node = TypeVar("Node")
+
+
+def deepest(root: Node, children: Callable[[Node], Iterable[Node]]) -> tuple[int, Node]:
+    """The depth of a tree and its deepest node, without recursion (the tree may be hostile)."""
+    best, at = 1, root
+    stack = [(root, 1)]
+    while stack:
+        node, depth = stack.pop()
+        if depth > best:
+            best, at = depth, node
+            if depth > MAX_NESTING:  # no need to measure further
+                break
+        stack.extend((child, depth + 1) for child in children(node))
+    return best, at
+
+
+def check_nesting(
+    root: Node, children: Callable[[Node], Iterable[Node]], span_of: Callable[[Node], Span | None], where: str = ""
+) -> None:
+    """A `TgcError` at the first node nested deeper than MAX_NESTING."""
+    depth, node = deepest(root, children)
+    if depth > MAX_NESTING:
+        raise nesting_error(span_of(node), where or None)
+
+
+def nesting_error(span: Span | None, where: str | None = None) -> TgcError:
+    return TgcError(
+        f"nested deeper than {MAX_NESTING} levels",
+        span,
+        "tgc reads at most that many levels of formulas, expressions and lists inside one another",
+        where,
+    )
+
+
+def checked_int(digits: str, span: Span | None = None, where: str | None = None) -> int:
+    """A decimal integer literal within MAX_INT_DIGITS."""
+    check_int_size(digits, span, where)
+    return int(digits)
+
+
+def check_int_size(digits: str, span: Span | None = None, where: str | None = None) -> None:
+    """A `TgcError` for an integer literal (in any base) longer than MAX_INT_DIGITS."""
+    if len(digits.lstrip("+-").lstrip("0")) > MAX_INT_DIGITS:
+        raise TgcError(
+            f"an integer of {len(digits)} digits; tgc reads at most {MAX_INT_DIGITS}",
+            span,
+            "no count, id or bound in a domain, scene or task needs more",
+            where,
+        )
+
+
+def read_json(source: Source) -> Any:
+    """JSON, with the syntax error's line and column, integers and nesting within the budgets."""
+
+    def integer(digits: str) -> int:
+        return checked_int(digits, where=source.name)
+
+    try:
+        data = json.loads(source.text, parse_int=integer)
+    except json.JSONDecodeError as exc:
+        raise TgcError(f"not valid JSON: {exc.msg}", Span(source, exc.lineno, exc.colno)) from None
+    except RecursionError:
+        raise nesting_error(None, source.name) from None
+    check_nesting(data, _json_children, lambda _: None, source.name)
+    return data
+
+
+def _json_children(value: Any) -> Iterable[Any]:
+    if isinstance(value, dict):
+        return value.values()
+    return value if isinstance(value, list) else ()
