@@ -17,10 +17,12 @@ import os
 import platform
 import sqlite3
 import sys
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
 
 from tgc import __version__
 from tgc.backends.planners.runner import run_limited, stop_all
@@ -206,38 +208,114 @@ def run_job(job: Job) -> dict:
 
 
 def open_db(path: str | Path) -> sqlite3.Connection:
-    db = sqlite3.connect(path)
-    columns = ", ".join(f"{name} {kind}" for name, kind in COLUMNS.items())
-    db.execute(f"CREATE TABLE IF NOT EXISTS results ({columns}, PRIMARY KEY ({', '.join(KEY)}))")
-    present = {row[1] for row in db.execute("PRAGMA table_info(results)")}
-    for name, kind in COLUMNS.items():  # a database of an older tgc: add what it lacks
-        if name not in present:
-            db.execute(f"ALTER TABLE results ADD COLUMN {name} {kind.replace(' NOT NULL', '')}")
-    db.commit()
+    """The results database (made where there is none), in autocommit mode; a file that is no
+    tgc results database is a TgcError saying what is wrong with it."""
+    try:
+        # the pool's threads claim through this connection, one at a time (bench's lock)
+        db = sqlite3.connect(path, timeout=60, isolation_level=None, check_same_thread=False)
+        columns = ", ".join(f"{name} {kind}" for name, kind in COLUMNS.items())
+        db.execute(f"CREATE TABLE IF NOT EXISTS results ({columns}, PRIMARY KEY ({', '.join(KEY)}))")
+        db.execute(f"CREATE TABLE IF NOT EXISTS claims ({CLAIM_COLUMNS}, PRIMARY KEY ({', '.join(KEY)}))")
+        key = [row[1] for row in sorted(db.execute("PRAGMA table_info(results)"), key=lambda r: r[5]) if row[5]]
+        if key != list(KEY):
+            raise TgcError(
+                f"{path}: its 'results' table is keyed by {', '.join(key) or 'nothing'}, not {', '.join(KEY)}",
+                hint="this is not a tgc results database: give another --db",
+            )
+        present = {row[1] for row in db.execute("PRAGMA table_info(results)")}
+        for name, kind in COLUMNS.items():  # a database of an older tgc: add what it lacks
+            if name not in present:
+                db.execute(f"ALTER TABLE results ADD COLUMN {name} {kind.replace(' NOT NULL', '')}")
+    except sqlite3.DatabaseError as error:
+        raise database_error(path, error) from None
     return db
 
 
-def finished(db: sqlite3.Connection) -> set[tuple]:
-    return set(db.execute(f"SELECT {', '.join(KEY)} FROM results"))
+def database_error(path: str | Path, error: sqlite3.Error) -> TgcError:
+    return TgcError(
+        f"{path}: not a usable tgc results database ({error})",
+        hint="is the file corrupt or truncated? give another --db, or move this one away",
+    )
+
+
+def finished(db: sqlite3.Connection, retry: frozenset[str] = frozenset()) -> set[tuple]:
+    """The jobs with a row, but those whose status is to be retried."""
+    return {
+        tuple(row[:-1]) for row in db.execute(f"SELECT {', '.join(KEY)}, status FROM results") if row[-1] not in retry
+    }
 
 
 def store(db: sqlite3.Connection, row: dict) -> None:
+    """One committed row per job (replacing the failed row a retry ran again), its claim gone."""
     names = list(COLUMNS)
+    db.execute("BEGIN IMMEDIATE")
     db.execute(
-        f"INSERT OR IGNORE INTO results ({', '.join(names)}) VALUES ({', '.join('?' * len(names))})",
+        f"INSERT OR REPLACE INTO results ({', '.join(names)}) VALUES ({', '.join('?' * len(names))})",
         [row[n] for n in names],
     )
-    db.commit()  # one transaction per row: a kill loses no finished row
+    db.execute(f"DELETE FROM claims WHERE {_KEY_MATCH}", [row[k] for k in KEY])
+    db.execute("COMMIT")  # one transaction per row: a kill loses no finished row
+
+
+# ---------------------------------------------------------------- claims
+# A runner claims each job in the database before it starts it, so two runners on one database
+# split the jobs instead of each running all. A claim is live while its runner is (same
+# machine: the process is there; another machine: until the job's limit and grace have passed).
+
+CLAIM_COLUMNS = "suite TEXT, problem TEXT, planner TEXT, scrub INTEGER, machine TEXT, pid INTEGER, expires REAL"
+_KEY_MATCH = " AND ".join(f"{k} = ?" for k in KEY)
+
+
+def _runner_alive(machine: str, pid: int, expires: float) -> bool:
+    if time.time() > expires:
+        return False
+    if machine != platform.node():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        pass
+    return True
+
+
+def claim(db: sqlite3.Connection, job: Job, retry: frozenset[str]) -> bool:
+    """Claim `job` for this runner: False where it has a row meanwhile, or another live runner
+    claimed it."""
+    key = list(job.key)
+    db.execute("BEGIN IMMEDIATE")
+    try:
+        done = db.execute(f"SELECT status FROM results WHERE {_KEY_MATCH}", key).fetchone()
+        held = db.execute(f"SELECT machine, pid, expires FROM claims WHERE {_KEY_MATCH}", key).fetchone()
+        if (done and done[0] not in retry) or (held and held[1] != os.getpid() and _runner_alive(*held)):
+            return False
+        expires = time.time() + job.timeout + 2 * GRACE
+        db.execute(
+            "INSERT OR REPLACE INTO claims VALUES (?, ?, ?, ?, ?, ?, ?)", [*key, platform.node(), os.getpid(), expires]
+        )
+        return True
+    finally:
+        db.execute("COMMIT")
+
+
+def release_claims(db: sqlite3.Connection) -> None:
+    db.execute("DELETE FROM claims WHERE machine = ? AND pid = ?", [platform.node(), os.getpid()])
 
 
 # ---------------------------------------------------------------- runner
 
 
-def _completed(jobs: list[Job], workers: int, cluster: str | None):
-    """(job, row) as each job finishes, on a local pool or a Dask cluster."""
+def _completed(jobs: list[Job], workers: int, cluster: str | None, claimed: Callable[[Job], bool]):
+    """(job, row) as each job finishes, or (job, None) where another runner has it, on a
+    local pool (claiming each job as it starts) or a Dask cluster (claiming all first)."""
     if cluster is None:
+
+        def run_claimed(job: Job) -> dict | None:
+            return run_job(job) if claimed(job) else None
+
         with ThreadPoolExecutor(max_workers=workers) as pool:  # each thread waits on its own process
-            futures = {pool.submit(run_job, job): job for job in jobs}
+            futures = {pool.submit(run_claimed, job): job for job in jobs}
             try:
                 for future in as_completed(futures):
                     yield futures[future], future.result()
@@ -254,11 +332,15 @@ def _completed(jobs: list[Job], workers: int, cluster: str | None):
     local = cluster.startswith("local:")
     if local and not cluster[6:].isdigit():
         raise TgcError(f"--cluster {cluster}: local:N takes a number of workers, e.g. local:4")
+    mine = [job for job in jobs if claimed(job)]
+    for job in jobs:
+        if job not in mine:
+            yield job, None
     spawned = LocalCluster(n_workers=int(cluster[6:]), threads_per_worker=1, processes=True) if local else None
     try:
         with Client(spawned or cluster, timeout="10s") as client:
-            futures = client.map(run_job, jobs, pure=False)
-            by_key = {f.key: job for f, job in zip(futures, jobs)}
+            futures = client.map(run_job, mine, pure=False)
+            by_key = {f.key: job for f, job in zip(futures, mine)}
             for future in dask_completed(futures):
                 yield by_key[future.key], future.result()
     except OSError as error:
@@ -274,30 +356,56 @@ class Summary:
     skipped: int
     done: int = 0
     failed: int = 0
+    elsewhere: int = 0  # jobs another runner on the database was running
     statuses: dict[str, int] = field(default_factory=dict)
 
 
-def bench(jobs: list[Job], db_path: str | Path, workers: int, cluster: str | None, progress: bool) -> Summary:
+def bench(
+    jobs: list[Job],
+    db_path: str | Path,
+    workers: int,
+    cluster: str | None,
+    progress: bool,
+    retry: frozenset[str] = frozenset(),
+) -> Summary:
+    """Run the jobs the database has no row for (or a row of a status in `retry`)."""
     db = open_db(db_path)
-    done_before = finished(db)
-    todo = [job for job in jobs if job.key not in done_before]
-    summary = Summary(len(jobs), len(jobs) - len(todo))
-    bar = None
-    if progress:
-        from tqdm import tqdm
+    lock = threading.Lock()  # the claims of the pool's threads go through this one connection
 
-        bar = tqdm(total=len(jobs), initial=summary.skipped, unit="job", file=sys.stderr, dynamic_ncols=True)
+    def claimed(job: Job) -> bool:
+        with lock:
+            return claim(db, job, retry)
+
+    bar = None
     try:
-        for _, row in _completed(todo, workers, cluster):
-            store(db, row)
+        done_before = finished(db, retry)
+        todo = [job for job in jobs if job.key not in done_before]
+        summary = Summary(len(jobs), len(jobs) - len(todo))
+        if progress:
+            from tqdm import tqdm
+
+            bar = tqdm(total=len(jobs), initial=summary.skipped, unit="job", file=sys.stderr, dynamic_ncols=True)
+        for _, row in _completed(todo, workers, cluster, claimed):
+            if row is None:
+                summary.elsewhere += 1
+                continue
+            with lock:
+                store(db, row)
             summary.done += 1
             summary.statuses[row["status"]] = summary.statuses.get(row["status"], 0) + 1
             summary.failed += row["status"] != "solved"
             if bar is not None:
                 bar.set_postfix(failed=summary.failed)
                 bar.update()
+    except sqlite3.DatabaseError as error:
+        raise database_error(db_path, error) from None
     finally:
         if bar is not None:
             bar.close()
-        db.close()
+        with lock:
+            try:
+                release_claims(db)
+            except sqlite3.Error:
+                pass
+            db.close()
     return summary

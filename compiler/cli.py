@@ -194,6 +194,7 @@ def cmd_sat_decode(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
+    from tgc.backends.planners.base import STATUSES
     from tgc.bench import bench, jobs_for, resolve_suite
 
     suites = [resolve_suite(ref, args.split) for ref in args.suite.split(",")]
@@ -201,9 +202,17 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if args.workers < 1:
         raise TgcError(f"--workers must be 1 or more, not {args.workers}")
     progress = not args.quiet and sys.stderr.isatty()
-    summary = bench(jobs, args.db, args.workers, args.cluster, progress)
+    retry = frozenset(filter(None, args.retry.split(","))) if args.retry else frozenset()
+    unknown = sorted(retry - set(STATUSES) - {"solved"})
+    if unknown or "solved" in retry:
+        raise TgcError(
+            f"--retry {args.retry}: '{(unknown or ['solved'])[0]}' is not a failed status",
+            hint="retry any of " + ", ".join(s for s in STATUSES if s != "solved"),
+        )
+    summary = bench(jobs, args.db, args.workers, args.cluster, progress, retry)
     statuses = ", ".join(f"{n} {s}" for s, n in sorted(summary.statuses.items())) or "nothing new"
-    print(f"{summary.total} jobs: {summary.skipped} already in {args.db}, {summary.done} run ({statuses})")
+    elsewhere = f", {summary.elsewhere} running in another runner" if summary.elsewhere else ""
+    print(f"{summary.total} jobs: {summary.skipped} already in {args.db}, {summary.done} run ({statuses}){elsewhere}")
     return EXIT_OK
 
 
@@ -410,6 +419,11 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--limit", type=int, metavar="N", help="the first N problems of each suite")
     bench.add_argument("--model", metavar="MODEL.pt", help="the model the learned planners use (tgc train)")
     bench.add_argument("--quiet", action="store_true", help="no progress bar (also without a terminal)")
+    bench.add_argument(
+        "--retry",
+        metavar="STATUS[,...]",
+        help="run again the jobs whose rows have these statuses (e.g. error,timeout), keeping the others",
+    )
     bench.set_defaults(run=cmd_bench)
     train = commands.add_parser(
         "train",

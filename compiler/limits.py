@@ -16,9 +16,14 @@ from tgc.errors import Source, Span, TgcError
 MAX_NESTING = 100  # formulas, expressions, YAML collections and JSON values inside one another
 MAX_INT_DIGITS = 30  # an integer literal: Spark-DSG node ids need 20 digits, Python refuses past 4,300
 MAX_INFLATED_BYTES = 256 * 1024 * 1024  # what one archive member (a Gibson .npz array) may inflate to
-MAX_BUILT_ELEMENTS = 50_000_000  # items one unpickling step may build (a Gibson dict holds ~10^4)
+MAX_BUILT_ELEMENTS = 10_000_000  # items one unpickling step may build (a Gibson dict holds ~10^4)
+MAX_COORDINATE = 1e6  # metres from the origin a scene position may lie (a building spans ~10^2)
 
 Node = TypeVar("Node")
+
+
+class BudgetError(TgcError):
+    """Input past one of the budgets: never read another way instead."""
 
 
 def deepest(root: Node, children: Callable[[Node], Iterable[Node]]) -> tuple[int, Node]:
@@ -45,7 +50,7 @@ def check_nesting(
 
 
 def nesting_error(span: Span | None, where: str | None = None) -> TgcError:
-    return TgcError(
+    return BudgetError(
         f"nested deeper than {MAX_NESTING} levels",
         span,
         "tgc reads at most that many levels of formulas, expressions and lists inside one another",
@@ -62,7 +67,7 @@ def checked_int(digits: str, span: Span | None = None, where: str | None = None)
 def check_int_size(digits: str, span: Span | None = None, where: str | None = None) -> None:
     """A `TgcError` for an integer literal (in any base) longer than MAX_INT_DIGITS."""
     if len(digits.lstrip("+-").lstrip("0")) > MAX_INT_DIGITS:
-        raise TgcError(
+        raise BudgetError(
             f"an integer of {len(digits)} digits; tgc reads at most {MAX_INT_DIGITS}",
             span,
             "no count, id or bound in a domain, scene or task needs more",

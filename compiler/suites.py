@@ -20,6 +20,7 @@ from tgc.errors import TgcError, did_you_mean, read_source
 from tgc.files import write_files
 from tgc.resources import specs_dir
 from tgc.scenes.model import SceneGraph
+from tgc.scenes.vocabulary import pddl_name
 
 SPLITS = ("train", "test")
 
@@ -71,7 +72,7 @@ def resolve(ref: str, split: str | None, overrides: dict[str, str]) -> tuple[Sui
                 f"'{ref}' is neither a suite, a built-in sampler nor a file",
                 hint=did_you_mean(ref, [*known, *builtin_samplers()]) or "see `tgc suites`",
             )
-        suite = Suite(Path(ref).stem, ref, {}, split or "tiny")
+        suite = Suite(pddl_name(Path(ref).stem), ref, {}, split or "tiny")  # it names problems
         params = overrides
     return suite, load_sampler(suite.sampler, params)
 

@@ -119,3 +119,52 @@ def test_bad_input(tmp_path):
     assert junk.returncode == 2 and "not a tgc results database" in junk.stderr
     dead = bench(tmp_path / "r.sqlite", "--cluster", "tcp://127.0.0.1:9")
     assert dead.returncode == 2 and "cannot reach the Dask scheduler" in dead.stderr
+
+
+@needs_official
+def test_two_runners_on_one_database_split_the_jobs(tmp_path):
+    db = tmp_path / "r.sqlite"
+    command = [sys.executable, "-m", "tgc", "bench", "--suite", str(SUITE), "--planners", "fd-lama-first,sat"]
+    command += ["--limit", "3", "--db", str(db), "--quiet"]
+    runners = [subprocess.Popen(command, stdout=subprocess.PIPE, text=True) for _ in range(2)]
+    outputs = [runner.communicate(timeout=300)[0] for runner in runners]
+    assert all(runner.returncode == 0 for runner in runners), outputs
+    ran = [int(out.split(", ")[1].split(" run")[0]) for out in outputs]
+    assert sum(ran) == 6, outputs  # each job ran once, in one runner or the other
+    assert len(rows(db)) == 6
+    with sqlite3.connect(db) as connection:
+        assert connection.execute("SELECT COUNT(*) FROM claims").fetchone() == (0,)  # released
+
+
+@needs_official
+def test_retry_runs_failed_jobs_again_and_keeps_the_rest(tmp_path):
+    db = tmp_path / "r.sqlite"
+    assert bench(db, limit=1).returncode == 0
+    failed = run_tgc(
+        "bench", "--suite", SUITE, "--planners", "fd-lama-first", "--limit", "3", "--db", db, "--timeout", "0.001"
+    )
+    assert "1 already" in failed.stdout and "2 run (2 timeout)" in failed.stdout, failed.stdout
+    solved_first = [r for r in rows(db) if r[4] == "solved"]
+    assert "3 already" in bench(db, limit=3).stdout  # failed rows count as done without --retry
+    retried = bench(db, "--retry", "error,timeout", limit=3)
+    assert retried.returncode == 0 and "1 already" in retried.stdout and "2 run (2 solved)" in retried.stdout
+    assert all(r[4] == "solved" for r in rows(db)) and set(solved_first) <= set(rows(db))
+    bad = bench(db, "--retry", "solved")
+    assert bad.returncode == 2 and "not a failed status" in bad.stderr
+
+
+@needs_official
+@pytest.mark.parametrize("damage", ["garbage", "truncated", "wrong-schema"])
+def test_a_damaged_database_is_bad_input(tmp_path, damage):
+    db = tmp_path / "r.sqlite"
+    if damage == "garbage":
+        db.write_bytes(b"SQLite format 3\x00" + os.urandom(4000))
+    elif damage == "wrong-schema":
+        with sqlite3.connect(db) as connection:
+            connection.execute("CREATE TABLE results (x INTEGER PRIMARY KEY, y TEXT)")
+    else:
+        assert bench(db, limit=2).returncode == 0
+        db.write_bytes(db.read_bytes()[:3000])
+    for command in (bench(db, limit=2), run_tgc("report", "--db", db)):
+        assert command.returncode == 2 and "Traceback" not in command.stderr, command.stderr
+        assert str(db) in command.stderr and "error:" in command.stderr

@@ -12,12 +12,11 @@ import dataclasses
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from tgc import ir
 from tgc.dsl.expressions import Builder, TextSpan, parse
-from tgc.dsl.yaml_source import Located, compose, fields
+from tgc.dsl.yaml_source import Located, compose, fields, plain
 from tgc.errors import Source, TgcError, did_you_mean, read_source
+from tgc.limits import BudgetError
 from tgc.passes.bind import check_binding
 from tgc.passes.scrub import check_scrub_relations
 from tgc.resources import builtin_domains
@@ -124,8 +123,11 @@ def _resolve_parent(ref: Located, child: Source) -> Path:
     if name in builtins:
         return builtins[name]
     path = Path(child.name).parent / name
-    if path.is_file():
-        return path
+    try:
+        if path.is_file():
+            return path
+    except OSError:  # a name no file system takes (too long, say): not found either
+        pass
     raise ref.error(
         f"cannot find the spec '{name}' to extend",
         did_you_mean(name, builtins) or "give a built-in domain name or a path relative to this file",
@@ -148,6 +150,11 @@ def read_parameters(entries: Entries, overrides: dict[str, str]) -> dict[str, An
             }
         else:
             spec = {"default": value.value()}
+        for bound in ("min", "max"):
+            if spec.get(bound) is not None and not _is_int(spec[bound]):
+                raise TgcError(f"parameter '{name}': {bound} must be an integer, not {spec[bound]!r}", value.span)
+            if spec.get(bound) is not None and not _is_int(spec["default"]):
+                raise TgcError(f"parameter '{name}' has a {bound}, so its default must be an integer", value.span)
         spec["span"] = key.span
         declared[name] = spec
     env = {name: spec["default"] for name, spec in declared.items()}
@@ -159,17 +166,25 @@ def read_parameters(entries: Entries, overrides: dict[str, str]) -> dict[str, An
         env[name] = _override(name, text, declared[name], where)
     for name, spec in declared.items():
         value = env[name]
-        if isinstance(value, int) and not isinstance(value, bool):
+        if _is_int(value):
             low, high = spec.get("min"), spec.get("max")
             if (low is not None and value < low) or (high is not None and value > high):
                 raise TgcError(f"parameter '{name}' = {value} is outside {low}..{high}", spec["span"])
     return env
 
 
+def _is_int(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
 def _override(name: str, text: str, spec: dict[str, Any], where: Source) -> Any:
+    """The --param value: read as YAML (with the spec's own limits), or as a string where it
+    is no YAML value."""
     try:
-        value = yaml.safe_load(text)
-    except yaml.YAMLError:
+        value = plain(compose(Source(where.name, text)))
+    except BudgetError:
+        raise
+    except TgcError:
         value = text
     default = spec["default"]
     expected = type(default)
@@ -180,7 +195,7 @@ def _override(name: str, text: str, spec: dict[str, Any], where: Source) -> Any:
         ok, value = True, str(value)
     if not ok:
         raise TgcError(
-            f"parameter '{name}' takes a {expected.__name__} like {default!r}, not {text!r}",
+            f"parameter '{name}' takes a {expected.__name__} like {default!r}, not {text[:40]!r}",
             TextSpan(where).span(len(name) + 1, max(1, len(text))),
         )
     return value

@@ -15,15 +15,48 @@ from __future__ import annotations
 
 import itertools
 import math
+import numbers
 from dataclasses import dataclass
 
 import networkx as nx
 
 from tgc.errors import TgcError, did_you_mean
+from tgc.limits import MAX_COORDINATE, check_int_size
 from tgc.scenes.knowledge import Knowledge, knowledge
 from tgc.scenes.model import SceneGraph, cell_name, pddl_name
 
 Point = tuple[float, float, float]
+
+
+def point(value, what: str, where: str) -> Point:
+    """A position read from a scene file: three finite numbers within MAX_COORDINATE metres
+    (the first three of a longer list)."""
+    try:
+        coordinates = list(value)[:3] if not isinstance(value, (str, bytes, dict)) else []
+    except TypeError:
+        coordinates = []
+    if len(coordinates) < 3 or not all(_is_number(v) for v in coordinates):
+        raise TgcError.in_file(where, f"{what} has no 3D position (three numbers), but {str(value)[:80]!r}")
+    x, y, z = (float(v) for v in coordinates)
+    if not all(math.isfinite(v) and abs(v) <= MAX_COORDINATE for v in (x, y, z)):
+        raise TgcError.in_file(
+            where,
+            f"{what} lies at ({x}, {y}, {z})",
+            f"positions are finite numbers of metres, within {MAX_COORDINATE:g} of the origin",
+        )
+    return x, y, z
+
+
+def _is_number(value) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+
+
+def entity_id(value, what: str, where: str) -> int:
+    """An entity's id read from a scene file: an integer (or a float with an integer value)."""
+    if _is_number(value) and (isinstance(value, numbers.Integral) or float(value).is_integer()):
+        check_int_size(str(int(value)), where=where)
+        return int(value)
+    raise TgcError.in_file(where, f"{what} has the id {str(value)[:80]!r}, not an integer")
 
 
 @dataclass

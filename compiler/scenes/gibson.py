@@ -8,13 +8,16 @@ unpickler that admits only plain containers, numbers, strings and numpy arrays.
 from __future__ import annotations
 
 import io
+import math
 import pickle
 import zipfile
 from pathlib import Path
 from typing import Any
 
 from tgc.errors import TgcError
-from tgc.scenes.derive import RawObject, RawRoom, RawScene
+from tgc.limits import MAX_BUILT_ELEMENTS, MAX_INFLATED_BYTES
+from tgc.scenes.derive import RawObject, RawRoom, RawScene, entity_id, point
+from tgc.scenes.vocabulary import pddl_name
 
 _ALLOWED = {
     ("builtins", name)
@@ -31,8 +34,6 @@ _ALLOWED = {
         "float",
         "complex",
         "bool",
-        "slice",
-        "range",
     )
 } | {
     ("collections", "OrderedDict"),
@@ -49,10 +50,36 @@ _ALLOWED = {
 
 
 class _SafeUnpickler(pickle.Unpickler):
+    """Admits the classes in _ALLOWED only, and calls each with arguments of bounded size:
+    without `range`, what a constructor can build is bounded by what the pickle already holds,
+    but for sizes given as numbers (`bytes(10**10)`), which are refused past the budget."""
+
     def find_class(self, module: str, name: str):
         if (module, name) not in _ALLOWED:
             raise pickle.UnpicklingError(f"the file asks to run {module}.{name}, which a scene graph never needs")
-        return super().find_class(module, name)
+        return _budgeted(super().find_class(module, name), f"{module}.{name}")
+
+
+def _size(value) -> int:
+    """How many elements an argument asks for: an int a count, a tuple of ints a shape."""
+    if isinstance(value, int):
+        return value
+    if isinstance(value, tuple) and value and all(isinstance(v, int) for v in value):
+        return math.prod(max(0, v) for v in value)
+    return len(value) if hasattr(value, "__len__") else 0
+
+
+def _budgeted(build, name: str):
+    def call(*args, **kwargs):
+        for value in (*args, *kwargs.values()):
+            size = _size(value)
+            if size > MAX_BUILT_ELEMENTS:
+                raise pickle.UnpicklingError(
+                    f"{name} is asked to build {size:,} elements; tgc's budget is {MAX_BUILT_ELEMENTS:,}"
+                )
+        return build(*args, **kwargs)
+
+    return build if isinstance(build, type) and build.__module__ != "builtins" else call  # numpy's classes stay
 
 
 def safe_load_npz(path: Path, key: str = "output") -> Any:
@@ -69,7 +96,14 @@ def safe_load_npz(path: Path, key: str = "output") -> Any:
                     f"the archive has no '{key}' array (it holds {', '.join(archive.namelist())})",
                     hint="a Gibson 3D scene graph .npz stores its dict under 'output'",
                 )
-            data = io.BytesIO(archive.read(member))
+            size = archive.getinfo(member).file_size
+            if size > MAX_INFLATED_BYTES:
+                raise TgcError.in_file(path, _inflation_message(member, size))
+            with archive.open(member) as stream:
+                raw = stream.read(MAX_INFLATED_BYTES + 1)  # the recorded size may lie
+            if len(raw) > MAX_INFLATED_BYTES:
+                raise TgcError.in_file(path, _inflation_message(member, len(raw)))
+            data = io.BytesIO(raw)
     except (zipfile.BadZipFile, EOFError, OSError) as exc:
         raise TgcError.in_file(path, f"not a readable .npz archive ({exc})", hint="is the file truncated?") from None
     try:
@@ -91,55 +125,59 @@ def safe_load_npz(path: Path, key: str = "output") -> Any:
     return array
 
 
+def _inflation_message(member: str, size: int) -> str:
+    return f"'{member}' inflates to {size:,} bytes or more; tgc reads at most {MAX_INFLATED_BYTES:,}"
+
+
 def _field(entity: dict, key: str, what: str, path: Path):
     if key not in entity:
         raise TgcError.in_file(path, f"{what} has no '{key}'", hint=f"its keys: {', '.join(map(str, entity))}")
     return entity[key]
 
 
-def _point(value, what: str, path: Path) -> tuple[float, float, float]:
-    try:
-        x, y, z = (float(v) for v in list(value)[:3])
-    except (TypeError, ValueError):
-        raise TgcError.in_file(path, f"{what} has no 3D location ({value!r})") from None
-    return x, y, z
+def _floor(value, what: str, path: Path) -> str:
+    """Gibson numbers floors from 0 (floor 'a'); a label is taken as it is."""
+    if isinstance(value, str) and not value.isdecimal():
+        return pddl_name(value)
+    number = entity_id(int(value) if isinstance(value, str) else value, f"{what}'s floor", str(path))
+    return pddl_name(chr(ord("a") + number)) if 0 <= number < 26 else f"f{number}"
 
 
-def _floor(value) -> str:
-    if isinstance(value, (int, float)) or (isinstance(value, str) and value.isdigit()):
-        return chr(ord("a") + int(value))
-    return str(value).strip().lower() or "a"
+def _entities(data: dict, key: str, path: Path) -> list[tuple[str, dict]]:
+    """(key, attributes) of the dict of rooms or objects under `key`."""
+    entities = _field(data, key, "the scene graph", path)
+    if not isinstance(entities, dict) or not all(isinstance(e, dict) for e in entities.values()):
+        raise TgcError.in_file(path, f"the scene graph's '{key}' is not a dict of {key} dicts")
+    return [(str(k), e) for k, e in entities.items()]
 
 
 def read_gibson(path: Path) -> RawScene:
     data = safe_load_npz(path)
     if not isinstance(data, dict):
         raise TgcError.in_file(path, f"'output' holds a {type(data).__name__}, expected the scene graph dict")
-    for key in ("building", "room", "object"):
-        _field(data, key, "the scene graph", path)
-    building = data["building"] or {}
+    where = str(path)
+    building = _field(data, "building", "the scene graph", path) or {}
     name = str(building.get("name") or path.stem) if isinstance(building, dict) else path.stem
     rooms = []
-    for key, room in dict(data["room"]).items():
+    for key, room in _entities(data, "room", path):
         what = f"room {key}"
         rooms.append(
             RawRoom(
-                int(_field(room, "id", what, path)),
+                entity_id(_field(room, "id", what, path), what, where),
                 str(_field(room, "scene_category", what, path)),
-                _floor(_field(room, "floor_number", what, path)),
-                _point(_field(room, "location", what, path), what, path),
+                _floor(_field(room, "floor_number", what, path), what, path),
+                point(_field(room, "location", what, path), what, where),
             )
         )
     objects = []
-    for key, obj in dict(data["object"]).items():
+    for key, obj in _entities(data, "object", path):
         what = f"object {key}"
-        parent = _field(obj, "parent_room", what, path)
         objects.append(
             RawObject(
-                int(_field(obj, "id", what, path)),
+                entity_id(_field(obj, "id", what, path), what, where),
                 str(_field(obj, "class_", what, path)),
-                _point(_field(obj, "location", what, path), what, path),
-                int(parent),
+                point(_field(obj, "location", what, path), what, where),
+                entity_id(_field(obj, "parent_room", what, path), f"{what}'s parent room", where),
             )
         )
-    return RawScene(name, rooms, objects, None, str(path))
+    return RawScene(pddl_name(name), rooms, objects, None, where)

@@ -74,20 +74,37 @@ class SceneGraph:
     def add_item(self, name: str, location: str, cls: str, size: str, position=None) -> str:
         return self._add(name, "item", location, cls=cls, size=size, position=position)
 
+    def _require(self, name: str, kind: str, what: str) -> None:
+        """A relation between entities names only entities of the kinds it relates."""
+        if self.graph.nodes.get(name, {}).get("kind") != kind:
+            found = self.graph.nodes[name]["kind"] if name in self.graph else None
+            raise TgcError.in_file(
+                self.source,
+                f"{what} names '{name}', which is {f'a {found}' if found else 'not in the scene'}, not a {kind}",
+            )
+
     def set_door(self, room: str, place: str) -> None:
+        self._require(room, "room", "a door")
+        self._require(place, "place", f"the door of '{room}'")
         self._relations = None
         self.graph.nodes[room]["door"] = place
 
     def set_center(self, place: str, location: str) -> None:
+        self._require(place, "place", "a centre")
+        self._require(location, "location", f"the centre of '{place}'")
         self._relations = None
         self.graph.nodes[place]["center"] = location
 
     def connect(self, a: str, b: str) -> None:
+        for end in (a, b):
+            self._require(end, "room", "a connection")
         self._relations = None
         self.graph.add_edge(a, b, relation="connects")
         self.graph.add_edge(b, a, relation="connects")
 
     def support(self, receptacle: str, item: str) -> None:
+        self._require(receptacle, "receptacle", f"what holds '{item}'")
+        self._require(item, "item", f"what '{receptacle}' holds")
         self._relations = None
         self.graph.add_edge(receptacle, item, relation="supports")
 

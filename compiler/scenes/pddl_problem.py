@@ -17,12 +17,26 @@ from tgc.errors import Source, TgcError
 from tgc.pddl.reader import read_pddl
 from tgc.scenes.model import SceneGraph
 
-ROOM = re.compile(r"room(\d+)_(.+)")
-CELL = re.compile(r"location_x(pos|neg)(\d+)_y(pos|neg)(\d+)_.*_floor(\w+)$")
+ROOM = re.compile(r"room([0-9]{1,18})_(.+)")  # at most 18 digits: a name is no integer bomb
+CELL = re.compile(r"location_x(pos|neg)([0-9]{1,18})_y(pos|neg)([0-9]{1,18})_.*_floor(\w+)$")
 PLACE_ROLE = re.compile(r"place\d+_(door|receptacle|item)")
 RECEPTACLE = re.compile(r"receptacle\d+_(.+)")
 ITEM = re.compile(r"item\d+_(.+)_(small|medium|large)item")
 SIZES = {"smallitem": "small", "mediumitem": "medium", "largeitem": "large"}
+# the init facts the scene is read from, with their arities
+SCENE_FACTS = {
+    "placeinroom": 2,
+    "locationinplace": 2,
+    "receptacleopeningtype": 1,
+    "receptacleatlocation": 2,
+    "itematlocation": 2,
+    "roomplace": 2,
+    "placelocation": 2,
+    "inreceptacle": 2,
+    "roomsconnected": 2,
+    "inplace": 2,
+    **dict.fromkeys(SIZES, 1),
+}
 
 
 @dataclass
@@ -56,6 +70,13 @@ def scene_from_problem(source: Source) -> LoadedScene:
         raise TgcError(f"{source.name} is a PDDL domain, not a problem", hint="give a Taskography problem file")
     facts: dict[str, list[tuple[str, ...]]] = defaultdict(list)
     for atom in problem.init:
+        arity = SCENE_FACTS.get(atom.predicate, len(atom.args))
+        if len(atom.args) != arity:
+            raise TgcError(
+                f"'{atom.predicate}' takes {arity} argument{'s' * (arity != 1)}, here {len(atom.args)}",
+                atom.span,
+                "a Taskography problem's scene facts have the official domains' arities",
+            )
         facts[atom.predicate].append(tuple(a.name for a in atom.args))
     of_type: dict[str, list[str]] = defaultdict(list)
     for o in problem.objects:

@@ -21,7 +21,7 @@ import yaml
 from tgc.dsl.yaml_source import Located, compose
 from tgc.errors import Source, TgcError
 from tgc.resources import specs_dir
-from tgc.scenes.derive import RawObject, RawRoom, RawScene, build_scene
+from tgc.scenes.derive import RawObject, RawRoom, RawScene, build_scene, point
 from tgc.scenes.knowledge import knowledge
 from tgc.scenes.model import SceneGraph, natural_key
 
@@ -74,8 +74,16 @@ def read_scene_file(source: Source) -> SceneGraph | RawScene:
         return _full(data, source.name)
     return RawScene(
         name=data["name"],
-        rooms=[RawRoom(r["id"], r["category"], str(r.get("floor", "a")), tuple(r["centroid"])) for r in data["rooms"]],
-        objects=[RawObject(o["id"], o["class"], tuple(o["position"]), o["room"]) for o in data.get("objects", [])],
+        rooms=[
+            RawRoom(
+                r["id"], r["category"], str(r.get("floor", "a")), point(r["centroid"], f"room {r['id']}", source.name)
+            )
+            for r in data["rooms"]
+        ],
+        objects=[
+            RawObject(o["id"], o["class"], point(o["position"], f"object {o['id']}", source.name), o["room"])
+            for o in data.get("objects", [])
+        ],
         connections=[tuple(c) for c in data["connections"]] if "connections" in data else None,
         source=source.name,
         voxel=data.get("voxel"),
@@ -100,7 +108,7 @@ def _full(data: dict, where: str) -> SceneGraph:
                 floor_node,
                 room["id"],
                 room["category"],
-                tuple(room["centroid"]) if room.get("centroid") else None,
+                _position(room, "centroid", where),
             )
             for place in room.get("places", []):
                 place_name = scene.add_place(place["name"], name, place.get("role", "place"))
@@ -109,11 +117,15 @@ def _full(data: dict, where: str) -> SceneGraph:
                     for r in loc.get("receptacles", []):
                         _known(kb, r["class"], r["name"], where)
                         scene.add_receptacle(
-                            r["name"], loc_name, r["class"], r.get("openable", r["class"] in kb.openable), _position(r)
+                            r["name"],
+                            loc_name,
+                            r["class"],
+                            r.get("openable", r["class"] in kb.openable),
+                            _position(r, "position", where),
                         )
                     for i in loc.get("items", []):
                         _known(kb, i["class"], i["name"], where)
-                        scene.add_item(i["name"], loc_name, i["class"], i["size"], _position(i))
+                        scene.add_item(i["name"], loc_name, i["class"], i["size"], _position(i, "position", where))
                         if i.get("in"):
                             supports.append((i["in"], i["name"]))
                 scene.set_center(place_name, place["center"])
@@ -139,8 +151,8 @@ def _known(kb, cls: str, name: str, where: str) -> None:
         )
 
 
-def _position(entity: dict):
-    return tuple(entity["position"]) if entity.get("position") else None
+def _position(entity: dict, key: str, where: str):
+    return point(entity[key], f"'{entity['name']}'", where) if entity.get(key) else None
 
 
 # ---------------------------------------------------------------- writing

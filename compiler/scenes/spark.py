@@ -8,12 +8,13 @@ classified by their `name` (Hydra writes the label there, e.g. 'cup' or 'kitchen
 
 from __future__ import annotations
 
-import json
 import re
 from collections import defaultdict
+from pathlib import Path
 
 from tgc.errors import Source, TgcError
-from tgc.scenes.derive import RawObject, RawRoom, RawScene
+from tgc.limits import read_json
+from tgc.scenes.derive import RawObject, RawRoom, RawScene, entity_id, point
 from tgc.scenes.model import pddl_name
 
 OBJECTS, PLACES, ROOMS, BUILDINGS = 2, 3, 4, 5
@@ -29,29 +30,37 @@ def is_spark_json(data) -> bool:
     )
 
 
-def _label(name: str) -> str:
-    return re.sub(r"(_\d+)+$", "", pddl_name(name or ""))
+def _label(name) -> str:
+    return re.sub(r"(_\d+)+$", "", pddl_name(name)) if isinstance(name, str) and name else ""
+
+
+def _records(data: dict, key: str, source: Source) -> list[dict]:
+    records = data[key]
+    if not isinstance(records, list) or not all(isinstance(r, dict) for r in records):
+        raise TgcError.in_file(source.name, f"'{key}' must be a list of objects", hint="is this file from spark_dsg?")
+    return records
 
 
 def read_spark(source: Source) -> RawScene:
-    try:
-        data = json.loads(source.text)
-    except json.JSONDecodeError as exc:
-        raise TgcError.in_file(source.name, f"not valid JSON: {exc}") from None
+    data = read_json(source)
     if not is_spark_json(data):
         raise TgcError.in_file(source.name, "not a Spark-DSG scene graph (no nodes/edges/layers)")
-    nodes = {}
-    for node in data["nodes"]:
-        try:
-            nodes[node["id"]] = (int(node["layer"]), node.get("attributes") or {})
-        except (KeyError, TypeError, ValueError):
-            raise TgcError.in_file(source.name, f"a node without id or layer: {str(node)[:80]}") from None
+    nodes: dict[int, tuple[int, dict]] = {}
+    for node in _records(data, "nodes", source):
+        what = f"node {str(node.get('id'))[:40]}"
+        attributes = node.get("attributes") or {}
+        if not isinstance(attributes, dict):
+            raise TgcError.in_file(source.name, f"{what}'s attributes are not an object")
+        nodes[entity_id(node.get("id"), "a node", source.name)] = (
+            entity_id(node.get("layer"), f"{what}'s layer", source.name),
+            attributes,
+        )
     neighbours: dict[int, set[int]] = defaultdict(set)
-    for edge in data["edges"]:
-        a, b = edge.get("source"), edge.get("target")
+    for edge in _records(data, "edges", source):
+        a, b = (entity_id(edge.get(end), f"an edge's {end}", source.name) for end in ("source", "target"))
         if a not in nodes or b not in nodes:
             raise TgcError.in_file(
-                source.name, f"an edge names node {a if a not in nodes else b}, which is not in the graph"
+                source.name, f"an edge names node {str(a if a not in nodes else b)[:40]}, which is not in the graph"
             )
         neighbours[a].add(b)
         neighbours[b].add(a)
@@ -61,10 +70,7 @@ def read_spark(source: Source) -> RawScene:
     building_name = nodes[buildings[0]][1].get("name") if buildings else None
 
     def position(attrs, what):
-        p = attrs.get("position")
-        if not isinstance(p, list) or len(p) < 3:
-            raise TgcError.in_file(source.name, f"{what} has no position")
-        return tuple(float(v) for v in p[:3])
+        return point(attrs.get("position"), what, source.name)
 
     rooms = []
     for n, (layer, attrs) in sorted(nodes.items()):
@@ -100,5 +106,5 @@ def read_spark(source: Source) -> RawScene:
     doors = sorted(
         {tuple(sorted((a & INDEX_BITS, b & INDEX_BITS))) for a in room_ids for b in neighbours[a] if b in room_ids}
     )
-    name = building_name or source.name.rsplit("/", 1)[-1].split(".")[0]
+    name = building_name if isinstance(building_name, str) and building_name else Path(source.name).stem
     return RawScene(name, rooms, objects, doors or None, source.name)

@@ -48,5 +48,7 @@ def cell_name(value: int) -> str:
 
 
 def natural_key(name: str):
-    """room2 before room10: numbers inside names compare as numbers."""
-    return [int(part) if part.isdigit() else part for part in re.split(r"(\d+)", name)]
+    """room2 before room10: numbers inside names compare as numbers (by length, then digits:
+    no conversion, so a name of 5,000 digits sorts too)."""
+    parts = re.split(r"([0-9]+)", name)
+    return [(len(part.lstrip("0")), part.lstrip("0")) if i % 2 else part for i, part in enumerate(parts)]
