@@ -26,27 +26,22 @@ class BudgetError(TgcError):
     """Input past one of the budgets: never read another way instead."""
 
 
-def deepest(root: Node, children: Callable[[Node], Iterable[Node]]) -> tuple[int, Node]:
-    """The depth of a tree and its deepest node, without recursion (the tree may be hostile)."""
-    best, at = 1, root
-    stack = [(root, 1)]
-    while stack:
-        node, depth = stack.pop()
-        if depth > best:
-            best, at = depth, node
-            if depth > MAX_NESTING:  # no need to measure further
-                break
-        stack.extend((child, depth + 1) for child in children(node))
-    return best, at
-
-
 def check_nesting(
-    root: Node, children: Callable[[Node], Iterable[Node]], span_of: Callable[[Node], Span | None], where: str = ""
+    root: Node,
+    children: Callable[[Node], Iterable[Node]],
+    span_of: Callable[[Node], Span | None],
+    where: str = "",
+    around: Span | None = None,
 ) -> None:
-    """A `TgcError` at the first node nested deeper than MAX_NESTING."""
-    depth, node = deepest(root, children)
-    if depth > MAX_NESTING:
-        raise nesting_error(span_of(node), where or None)
+    """A `TgcError` at the first node nested deeper than MAX_NESTING (at the nearest of its
+    ancestors that has a span, or `around`), found without recursion: the tree may be hostile."""
+    stack = [(root, 1, span_of(root) or around)]
+    while stack:
+        node, depth, span = stack.pop()
+        if depth > MAX_NESTING:
+            raise nesting_error(span, where or None)
+        for child in children(node):
+            stack.append((child, depth + 1, span_of(child) or span))
 
 
 def nesting_error(span: Span | None, where: str | None = None) -> TgcError:

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
+import io
 import os
+import signal
 import subprocess
 import sys
 from collections import Counter
@@ -30,6 +33,34 @@ def run_tgc(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
     return subprocess.run(
         [sys.executable, "-m", "tgc", *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=300
     )
+
+
+def tgc_in_process(*args, deadline: float = 20) -> tuple[int, str, str]:
+    """Run the `tgc` CLI in this process (fast enough for fuzzing): exit code, stdout, stderr.
+    An alarm past `deadline` seconds fails the call as a hang."""
+    from tgc.cli import main
+
+    def hang(*_):
+        raise TimeoutError(f"tgc {' '.join(map(str, args))[:200]} did not finish in {deadline} s")
+
+    stdout, stderr = io.StringIO(), io.StringIO()
+    previous = signal.signal(signal.SIGALRM, hang)
+    signal.setitimer(signal.ITIMER_REAL, deadline)
+    try:
+        with contextlib.redirect_stderr(stderr), contextlib.redirect_stdout(stdout):
+            code = main([str(a) for a in args])
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+    return code, stdout.getvalue(), stderr.getvalue()
+
+
+def assert_bad_input(code: int, stderr: str, *expected: str) -> None:
+    """Exit 2 with one located message: no traceback, no internal error."""
+    assert code == 2, f"exit {code}: {stderr[-2000:]}"
+    assert "error:" in stderr and "Traceback" not in stderr and "internal error" not in stderr, stderr[-2000:]
+    for text in expected:
+        assert text in stderr, stderr[-2000:]
 
 
 def fast_downward_driver() -> Path:

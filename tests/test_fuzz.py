@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import contextlib
-import io
-import signal
 import tempfile
 from pathlib import Path
 
@@ -12,8 +9,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from conftest import OFFICIAL_PDDL, needs_official
-from tgc.cli import main
+from conftest import OFFICIAL_PDDL, assert_bad_input, needs_official, tgc_in_process
 from tgc.resources import builtin_domains
 
 INTERESTING = list("()[]{}:,;#?-=!\"' \n\t.") + [
@@ -71,23 +67,10 @@ def mutate(text: str, edits) -> str:
 
 def compile_and_check(args: list[str], out: Path) -> None:
     """Run `tgc compile` in-process: exit 0 with output, or exit 2 with a located message."""
-
-    def hang(*_):
-        raise TimeoutError(f"tgc compile did not finish in {HANG_SECONDS} s")
-
-    stderr = io.StringIO()
-    previous = signal.signal(signal.SIGALRM, hang)
-    signal.alarm(HANG_SECONDS)
-    try:
-        with contextlib.redirect_stderr(stderr), contextlib.redirect_stdout(io.StringIO()):
-            code = main([*args, "--out", str(out)])
-    finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, previous)
-    message = stderr.getvalue()
+    code, _, message = tgc_in_process(*args, "--out", out, deadline=HANG_SECONDS)
     assert code in (0, 2), message
     if code == 2:
-        assert message.count("error:") >= 1 and "Traceback" not in message
+        assert_bad_input(code, message)
         assert not (out / "domain.pddl").exists() or (out / "domain.pddl").stat().st_size > 0
     else:
         assert (out / "domain.pddl").is_file()

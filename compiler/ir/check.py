@@ -51,9 +51,9 @@ def _parts(node) -> tuple:
     return ir.subformulas(node)
 
 
-def _check_depth(*roots) -> None:
+def _check_depth(around: Span | None, *roots) -> None:
     for root in roots:
-        check_nesting(root, _parts, lambda node: getattr(node, "span", None))
+        check_nesting(root, _parts, lambda node: getattr(node, "span", None), around=around)
 
 
 class TypeHierarchy:
@@ -209,10 +209,10 @@ def check_domain(domain: ir.Domain) -> TypeHierarchy:
     for p in [*domain.predicates, *(d.predicate for d in domain.derived)]:
         check_name(p.name, p.span, "predicate")
     for axiom in domain.derived:
-        _check_depth(axiom.body)
+        _check_depth(axiom.span, axiom.body)
     for action in domain.actions:
         check_name(action.name, action.span, "action")
-        _check_depth(action.precondition, *action.effects)
+        _check_depth(action.span, action.precondition, *action.effects)
     types = TypeHierarchy(domain)
     constants = _declare(domain.constants, "constant", types, {})
     scope = _Scope(domain, types, constants)
@@ -244,7 +244,7 @@ def check_problem(problem: ir.Problem, domain: ir.Domain) -> None:
     """Raise a `TgcError` at the first object, fact or goal of `problem` that `domain` rejects."""
     check_name(problem.name, problem.span, "problem")
     _check_names(problem.objects, "object")
-    _check_depth(problem.goal)
+    _check_depth(problem.span, problem.goal)
     types = TypeHierarchy(domain)
     objects = _declare(domain.constants, "constant", types, {})
     _declare(problem.objects, "object", types, objects)

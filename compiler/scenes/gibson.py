@@ -66,7 +66,7 @@ def _size(value) -> int:
         return value
     if isinstance(value, tuple) and value and all(isinstance(v, int) for v in value):
         return math.prod(max(0, v) for v in value)
-    return len(value) if hasattr(value, "__len__") else 0
+    return len(value) if isinstance(value, (str, bytes, bytearray, list, tuple, dict, set, frozenset)) else 0
 
 
 def _budgeted(build, name: str):
