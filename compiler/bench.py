@@ -26,7 +26,8 @@ from typing import Callable
 
 from tgc import __version__
 from tgc.backends.planners.runner import run_limited, stop_all
-from tgc.errors import TgcError
+from tgc.errors import TgcError, read_source
+from tgc.limits import read_json
 
 SATISFICING_TIMEOUT, OPTIMAL_TIMEOUT = 30.0, 600.0  # the paper's limits
 GRACE = 60.0  # beyond the planner's limit, for compiling, SCRUB and validation
@@ -111,7 +112,7 @@ def resolve_suite(ref: str, split: str) -> Suite:
     if manifest.is_file():
         from tgc.dsl.sampler import load_sampler
 
-        info = json.loads(manifest.read_text())
+        info = _manifest(manifest)
         sampler = load_sampler(info["sampler"], {k: str(v) for k, v in info["params"].items()})
         files = [p["file"] for p in info["problems"] if p["split"] == split]
         return Suite(info["suite"], sampler.domain, sampler.domain_params, tuple((f, str(path / f)) for f in files))
@@ -123,6 +124,37 @@ def resolve_suite(ref: str, split: str) -> Suite:
     if folder_split != split:
         raise TgcError(f"{path} holds {folder_split} problems, not {split}", hint=f"pass --split {folder_split}")
     return Suite(path.name, OFFICIAL_DOMAINS[version], {}, tuple((p.name, str(p)) for p in problems))
+
+
+MANIFEST_SCHEMA = {  # the parts of a `tgc sample` manifest that bench reads
+    "type": "object",
+    "required": ["suite", "sampler", "params", "problems"],
+    "properties": {
+        "suite": {"type": "string"},
+        "sampler": {"type": "string"},
+        "params": {"type": "object"},
+        "problems": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "required": ["file", "split"],
+                "properties": {"file": {"type": "string"}, "split": {"type": "string"}},
+            },
+        },
+    },
+}
+
+
+def _manifest(path: Path) -> dict:
+    import jsonschema
+
+    info = read_json(read_source(path))
+    try:
+        jsonschema.validate(info, MANIFEST_SCHEMA)
+    except jsonschema.ValidationError as error:
+        where = "/".join(map(str, error.absolute_path)) or "the top level"
+        raise TgcError.in_file(path, f"not a `tgc sample` manifest: at {where}, {error.message}") from None
+    return info
 
 
 def _sampled(name: str) -> Path:
@@ -188,7 +220,12 @@ def run_job(job: Job) -> dict:
     out, err = run.stdout, run.stderr
     if run.timed_out:
         out = json.dumps({"status": "timeout", "message": f"killed past {job.timeout + GRACE:.0f} s"})
-    report = json.loads(out) if out.startswith("{") else {"status": "error", "message": (err or out).strip()[-2000:]}
+    try:
+        report = json.loads(out)
+    except ValueError:  # no report (a crash, a message): the job's row says what it printed
+        report = None
+    if not isinstance(report, dict):
+        report = {"status": "error", "message": (err or out).strip()[-2000:]}
     row = {column: report.get(column) for column in COLUMNS}
     row.update(
         suite=job.suite,

@@ -43,8 +43,9 @@ class _Loader(yaml.SafeLoader):
 
 def compose(source: Source) -> yaml.Node:
     """The node graph of `source`; YAML errors become `TgcError`s at their mark."""
-    loader = _Loader(source)
+    loader = None
     try:
+        loader = _Loader(source)  # its reader refuses unprintable characters here already
         node = loader.get_single_node()
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
@@ -61,7 +62,8 @@ def compose(source: Source) -> yaml.Node:
     except yaml.YAMLError as exc:
         raise TgcError(f"cannot read YAML: {exc}", Span(source, 1, 1)) from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
     if node is None:
         raise TgcError("the file is empty", Span(source, 1, 1))
     _check_tags(source, node)
@@ -86,6 +88,8 @@ def _check_tags(source: Source, root: yaml.Node) -> None:
             check_int_size(node.value.replace("_", ""), span_of(source, node))
         if isinstance(node, yaml.MappingNode):
             for key, value in node.value:
+                if not isinstance(key, yaml.ScalarNode):
+                    raise TgcError("a mapping key must be a plain value, not a list or mapping", span_of(source, key))
                 stack += [key, value]
         elif isinstance(node, yaml.SequenceNode):
             stack += node.value

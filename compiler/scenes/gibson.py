@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from tgc.errors import TgcError
-from tgc.limits import MAX_BUILT_ELEMENTS, MAX_INFLATED_BYTES
+from tgc.limits import MAX_BUILT_ELEMENTS, MAX_INFLATED_BYTES, checked_int
 from tgc.scenes.derive import RawObject, RawRoom, RawScene, entity_id, point
 from tgc.scenes.vocabulary import pddl_name
 
@@ -139,7 +139,11 @@ def _floor(value, what: str, path: Path) -> str:
     """Gibson numbers floors from 0 (floor 'a'); a label is taken as it is."""
     if isinstance(value, str) and not value.isdecimal():
         return pddl_name(value)
-    number = entity_id(int(value) if isinstance(value, str) else value, f"{what}'s floor", str(path))
+    number = (
+        checked_int(value, where=str(path))
+        if isinstance(value, str)
+        else entity_id(value, f"{what}'s floor", str(path))
+    )
     return pddl_name(chr(ord("a") + number)) if 0 <= number < 26 else f"f{number}"
 
 
