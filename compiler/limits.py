@@ -9,6 +9,7 @@ naming the limit. The README lists them.
 from __future__ import annotations
 
 import json
+import re
 from typing import Any, Callable, Iterable, TypeVar
 
 from tgc.errors import Source, Span, TgcError
@@ -42,6 +43,23 @@ def check_nesting(
             raise nesting_error(span, where or None)
         for child in children(node):
             stack.append((child, depth + 1, span_of(child) or span))
+
+
+_PARENTHESIS = re.compile(r";[^\n]*|[()]")
+
+
+def check_parentheses(source: Source) -> None:
+    """A `TgcError` at the first '(' of a PDDL text nested deeper than MAX_NESTING: found
+    before the parser builds the nesting (comments skipped)."""
+    depth = 0
+    for match in _PARENTHESIS.finditer(source.text):
+        token = match.group()
+        if token == "(":
+            depth += 1
+            if depth > MAX_NESTING:
+                raise nesting_error(Span(source, *source.position(match.start())))
+        elif token == ")":
+            depth -= 1
 
 
 def nesting_error(span: Span | None, where: str | None = None) -> TgcError:

@@ -64,11 +64,11 @@ def test_a_deep_precondition_in_a_pddl_domain(tmp_path):
 
 
 def test_nesting_at_the_limit_compiles(tmp_path):
-    depth = MAX_NESTING - 2  # the goal's own level and the atom's
-    goal = "(and " * depth + "(inroom robot room1_kitchen)" + ")" * depth
-    problem = write(tmp_path / "p.pddl", apartment_with_goal(goal))
-    code, _, stderr = tgc_in_process("compile", "rearrangement", "--problem", problem, "--out", tmp_path / "o")
-    assert code == 0, stderr
+    for depth, expected in ((MAX_NESTING - 3, 0), (MAX_NESTING - 2, 2)):  # (define, (:goal and the atom: 3 more
+        goal = "(and " * depth + "(inroom robot room1_kitchen)" + ")" * depth
+        problem = write(tmp_path / "p.pddl", apartment_with_goal(goal))
+        code, _, stderr = tgc_in_process("compile", "rearrangement", "--problem", problem, "--out", tmp_path / "o")
+        assert code == expected, stderr
 
 
 @pytest.mark.parametrize("depth", [1_000, 100_000])

@@ -16,6 +16,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 
 from tgc import ir
 from tgc.errors import Source, Span, TgcError
+from tgc.limits import check_parentheses
 
 
 class _ToIR(Transformer):
@@ -217,6 +218,7 @@ _parse_lock = threading.Lock()
 
 
 def parse(source: Source):
+    check_parentheses(source)
     parser, transformer = _parser()
     with _parse_lock:
         transformer.source = source
