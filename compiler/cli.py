@@ -13,9 +13,31 @@ from pathlib import Path
 from tgc import __version__
 from tgc.errors import TgcError
 from tgc.files import write_files
+from tgc.limits import MAX_HORIZON
 from tgc.passes.scrub import MODES as SCRUB_MODES
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+
+
+def bounded(kind: type, low, high):
+    """An argparse type: a finite number of `kind` from `low` to `high` (argparse says so, exit 2)."""
+
+    def convert(text: str):
+        try:
+            value = kind(text)
+        except (ValueError, OverflowError):
+            raise argparse.ArgumentTypeError(f"not a number: {text[:40]!r}") from None
+        if not low <= value <= high:  # NaN fails this too
+            raise argparse.ArgumentTypeError(f"must be from {low:g} to {high:g}, not {text[:40]}")
+        return value
+
+    convert.__name__ = kind.__name__
+    return convert
+
+
+SECONDS = bounded(float, 0.001, 1e7)
+MEGABYTES = bounded(int, 1, 10**7)
+COUNT = bounded(int, 1, 10**9)
 
 
 def _params(pairs: list[str], option: str = "--param") -> dict[str, str]:
@@ -133,8 +155,6 @@ def _compile_sat(args: argparse.Namespace, domain, problem) -> int:
 
     if problem is None or args.out is None or args.horizon is None:
         raise TgcError("--to sat needs a problem (--problem or --scene), --horizon T and --out DIR")
-    if args.horizon < 0:
-        raise TgcError(f"--horizon must be 0 or more, not {args.horizon}")
     grounded = ground(domain, problem)
     encoding = encode(grounded, args.horizon, args.encoding, args.mutexes)
     write_files(Path(args.out), {"problem.cnf": dimacs(encoding), "varmap.json": varmap(encoding)})
@@ -199,8 +219,6 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
     suites = [resolve_suite(ref, args.split) for ref in args.suite.split(",")]
     jobs = jobs_for(suites, args.planners.split(","), args.scrub, args.timeout, args.memory, args.limit, args.model)
-    if args.workers < 1:
-        raise TgcError(f"--workers must be 1 or more, not {args.workers}")
     progress = not args.quiet and sys.stderr.isatty()
     retry = frozenset(filter(None, args.retry.split(","))) if args.retry else frozenset()
     unknown = sorted(retry - set(STATUSES) - {"solved"})
@@ -303,7 +321,9 @@ def build_parser() -> argparse.ArgumentParser:
         "sat: ground the problem and write DIR/problem.cnf (DIMACS) and DIR/varmap.json for --horizon T; "
         "sas: ground it and write Fast Downward's SAS+ input, DIR/output.sas (default: pddl)",
     )
-    compile_.add_argument("--horizon", type=int, metavar="T", help="--to sat: the number of steps")
+    compile_.add_argument(
+        "--horizon", type=bounded(int, 0, MAX_HORIZON), metavar="T", help="--to sat: the number of steps"
+    )
     compile_.add_argument(
         "--encoding",
         choices=["sequential", "exists-step"],
@@ -350,8 +370,8 @@ def build_parser() -> argparse.ArgumentParser:
     plan_.add_argument(
         "--planner", default="fd-lama-first", help="a planner of `tgc planners` (default: fd-lama-first)"
     )
-    plan_.add_argument("--timeout", type=float, metavar="S", help="wall-clock limit in seconds for the planner")
-    plan_.add_argument("--memory", type=int, metavar="MB", help="memory limit in MB for the planner")
+    plan_.add_argument("--timeout", type=SECONDS, metavar="S", help="wall-clock limit in seconds for the planner")
+    plan_.add_argument("--memory", type=MEGABYTES, metavar="MB", help="memory limit in MB for the planner")
     _add_scrub(
         plan_,
         "instances",
@@ -408,15 +428,17 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--split", choices=["train", "test"], default="test", help="which problems (default: test)")
     bench.add_argument("--scrub", choices=["both", "on", "off"], default="off", help="plan with SCRUB (default: off)")
     bench.add_argument(
-        "--timeout", type=float, metavar="S", help="planner limit (default: 30 s satisficing, 600 s optimal)"
+        "--timeout", type=SECONDS, metavar="S", help="planner limit (default: 30 s satisficing, 600 s optimal)"
     )
-    bench.add_argument("--memory", type=int, metavar="MB", help="planner memory limit")
-    bench.add_argument("--workers", type=int, default=1, help="jobs at a time on the local pool (default: 1)")
+    bench.add_argument("--memory", type=MEGABYTES, metavar="MB", help="planner memory limit")
+    bench.add_argument(
+        "--workers", type=bounded(int, 1, 1024), default=1, help="jobs at a time on the local pool (default: 1)"
+    )
     bench.add_argument("--db", default="results.sqlite", help="the results database (default: results.sqlite)")
     bench.add_argument(
         "--cluster", metavar="ADDRESS", help="a Dask scheduler (tcp://HOST:PORT) or local:N for a Dask LocalCluster"
     )
-    bench.add_argument("--limit", type=int, metavar="N", help="the first N problems of each suite")
+    bench.add_argument("--limit", type=COUNT, metavar="N", help="the first N problems of each suite")
     bench.add_argument("--model", metavar="MODEL.pt", help="the model the learned planners use (tgc train)")
     bench.add_argument("--quiet", action="store_true", help="no progress bar (also without a terminal)")
     bench.add_argument(
@@ -433,11 +455,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     train.add_argument("suite", metavar="SUITE", help="a suite name, a `tgc sample` folder or an official folder")
     train.add_argument("--planner-teacher", default="fd-lama-first", help="the teacher (default: fd-lama-first)")
-    train.add_argument("--epochs", type=int, default=20, help="training epochs (default: 20)")
+    train.add_argument("--epochs", type=COUNT, default=20, help="training epochs (default: 20)")
     train.add_argument("--seed", type=int, default=0, help="seed of the split, the shuffles and the weights")
     train.add_argument("--out", metavar="MODEL.pt", required=True, help="the model file to write")
-    train.add_argument("--limit", type=int, metavar="N", help="the first N training problems")
-    train.add_argument("--timeout", type=float, default=30.0, help="the teacher's limit per problem (default: 30)")
+    train.add_argument("--limit", type=COUNT, metavar="N", help="the first N training problems")
+    train.add_argument("--timeout", type=SECONDS, default=30.0, help="the teacher's limit per problem (default: 30)")
     train.add_argument("--quiet", action="store_true", help="no progress bars (also without a terminal)")
     train.set_defaults(run=cmd_train)
     report = commands.add_parser("report", help="paper-style tables and plots from a results database")

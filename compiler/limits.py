@@ -18,6 +18,7 @@ MAX_NESTING = 100  # formulas, expressions, YAML collections and JSON values ins
 MAX_INT_DIGITS = 30  # an integer literal: Spark-DSG node ids need 20 digits, Python refuses past 4,300
 MAX_INFLATED_BYTES = 256 * 1024 * 1024  # what one archive member (a Gibson .npz array) may inflate to
 MAX_BUILT_ELEMENTS = 10_000_000  # items one unpickling step may build (a Gibson dict holds ~10^4)
+MAX_HORIZON = 10_000  # steps a SAT encoding may be asked for (the benchmark's plans take at most a few hundred)
 MAX_COORDINATE = 1e6  # metres from the origin a scene position may lie (a building spans ~10^2)
 
 Node = TypeVar("Node")

@@ -49,6 +49,8 @@ def tgc_in_process(*args, deadline: float = 20) -> tuple[int, str, str]:
     try:
         with contextlib.redirect_stderr(stderr), contextlib.redirect_stdout(stdout):
             code = main([str(a) for a in args])
+    except SystemExit as usage:  # argparse's own errors: exit 2 with its message
+        code = usage.code
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, previous)

@@ -313,3 +313,37 @@ def test_a_sampler_file_name_cannot_inject_pddl(tmp_path):
     for path in problems:
         assert path.read_text().count("(:init") == 1
         assert "evil" not in load_problem(path, domain).name.replace("x_init_evil", "")
+
+
+def test_the_keyword_list_is_the_grammars():
+    grammar = (ROOT / "compiler" / "pddl" / "pddl.lark").read_text()
+    assert PDDL_KEYWORDS == {word.lower() for word in re.findall(r'"([a-z]+)"i', grammar)}
+
+
+# ---------------------------------------------------------------- options
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["scene", "info", FLAT, "--voxel", "nan"],
+        ["compile", "rearrangement", "--scene", FLAT, "--voxel", "inf", "--out", "o"],
+        ["plan", "rearrangement", APARTMENT, "--timeout", "nan"],
+        ["plan", "rearrangement", APARTMENT, "--timeout", "1e400"],
+        ["plan", "rearrangement", APARTMENT, "--memory", "-5"],
+        ["compile", "rearrangement", "--problem", APARTMENT, "--to", "sat", "--horizon", "99999999999", "--out", "o"],
+        ["bench", "--suite", "x", "--planners", "fd-lama-first", "--workers", "0"],
+        ["bench", "--suite", "x", "--planners", "fd-lama-first", "--limit", "-1"],
+        ["sample", "rearrangement", "--generate", "tiny", "--seed", HUGE, "--out", "o"],
+    ],
+    ids=lambda args: " ".join(map(str, args[:1] + args[-2:])),
+)
+def test_numeric_options_are_checked(args):
+    code, _, stderr = tgc_in_process(*args)
+    assert_bad_input(code, stderr)
+    assert not (Path.cwd() / "o").exists()
+
+
+def test_a_raw_scene_voxel_must_be_a_length(tmp_path):
+    raw = FLAT.read_text() + "voxel: .nan\n"
+    bad("scene", "info", write(tmp_path / "s.yaml", raw), expected=("the voxel (grid cell side) must be from",))

@@ -47,6 +47,17 @@ def point(value, what: str, where: str) -> Point:
     return x, y, z
 
 
+VOXEL_RANGE = (1e-3, 1e3)  # metres: a millimetre grid to a kilometre one
+
+
+def _metres(value, what: str, where: str, bounds: tuple[float, float]) -> float:
+    """A length a derivation uses, within `bounds`."""
+    low, high = bounds
+    if not _is_number(value) or not (low <= value <= high):
+        raise TgcError.in_file(where, f"{what} must be from {low:g} to {high:g} metres, not {value!r}")
+    return float(value)
+
+
 def _is_number(value) -> bool:
     return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
@@ -118,9 +129,10 @@ def derive_connections(rooms: list[RawRoom]) -> list[tuple[int, int]]:
 def build_scene(raw: RawScene, kb: Knowledge | None = None) -> SceneGraph:
     """The checked SceneGraph of a raw scene; errors name the file and the entity."""
     kb = kb or knowledge()
-    voxel = raw.voxel or kb.voxel
-    radius = raw.support_radius if raw.support_radius is not None else kb.support_radius
     where = raw.source or raw.name
+    voxel = _metres(raw.voxel if raw.voxel is not None else kb.voxel, "the voxel (grid cell side)", where, VOXEL_RANGE)
+    radius = raw.support_radius if raw.support_radius is not None else kb.support_radius
+    radius = _metres(radius, "the support radius", where, (0.0, MAX_COORDINATE))
     rooms = {}
     for r in sorted(raw.rooms, key=lambda r: r.id):
         if r.id in rooms:

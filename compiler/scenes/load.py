@@ -64,7 +64,5 @@ def load_scene(path: str | Path, voxel: float | None = None) -> LoadedScene:
             raise TgcError.in_file(path, "--voxel applies to raw scenes; this full-form file's locations are fixed")
         return LoadedScene(read)
     if voxel is not None:
-        if voxel <= 0:
-            raise TgcError(f"--voxel must be positive, not {voxel}")
-        read.voxel = voxel
+        read.voxel = voxel  # checked where the derivation takes it
     return LoadedScene(build_scene(read))
