@@ -58,7 +58,7 @@ def _domain_and_problem(args: argparse.Namespace):
     """DOMAIN, PROBLEM and --param of plan, validate and scrub, loaded and checked."""
     from tgc.loading import load_domain, load_problem
 
-    domain = load_domain(args.domain, _params(args.param))
+    domain = load_domain(args.domain, _params(args.param), args.relations)
     return domain, load_problem(args.problem, domain)
 
 
@@ -79,10 +79,21 @@ def _add_scrub(parser: argparse.ArgumentParser, default: str, help_text: str) ->
     )
 
 
+RELATIONS_HELP = (
+    "a YAML file of 'scene:' and 'scrub:' sections (as in a spec) that bind scenes to DOMAIN and tell SCRUB "
+    "what to follow, in place of its own (a PDDL domain that is a built-in has the built-in's)"
+)
+
+
+def _add_relations(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--relations", metavar="FILE.yaml", help=RELATIONS_HELP)
+
+
 def _add_domain_and_problem(parser: argparse.ArgumentParser, domain_help: str) -> None:
     parser.add_argument("domain", metavar="DOMAIN", help=domain_help)
     parser.add_argument("problem", metavar="PROBLEM", help="a PDDL problem file")
     parser.add_argument("--param", metavar="NAME=VALUE", action="append", default=[], help="a spec parameter")
+    _add_relations(parser)
 
 
 def _scene_problem(args: argparse.Namespace, params: dict[str, str]):
@@ -93,7 +104,7 @@ def _scene_problem(args: argparse.Namespace, params: dict[str, str]):
     from tgc.scenes.load import load_scene
 
     loaded = load_scene(args.scene, args.voxel)
-    domain = load_domain(args.domain, {**loaded.params, **params})
+    domain = load_domain(args.domain, {**loaded.params, **params}, args.relations)
     declared = {i.name for i in domain.scene.inputs} if domain.scene else set()
     inputs = {"start": loaded.start} if loaded.start and "start" in declared else {}
     inputs.update(_params(args.input, "--input"))
@@ -113,7 +124,7 @@ def cmd_compile(args: argparse.Namespace) -> int:
     else:
         if args.goal or args.input:
             raise TgcError("--goal and --input apply to a problem made from --scene")
-        domain = load_domain(args.domain, params)
+        domain = load_domain(args.domain, params, args.relations)
         problem = load_problem(args.problem, domain) if args.problem else None
     if args.scrub:
         from tgc.passes.scrub import scrub
@@ -284,6 +295,7 @@ def build_parser() -> argparse.ArgumentParser:
         "lifted-courier), a YAML spec file or a PDDL domain file",
     )
     compile_.add_argument("--problem", metavar="PROBLEM.pddl", help="a PDDL problem of the domain")
+    _add_relations(compile_)
     compile_.add_argument(
         "--scene",
         metavar="FILE",
@@ -392,7 +404,9 @@ def build_parser() -> argparse.ArgumentParser:
     validate.add_argument("plan", metavar="PLAN", help="a plan: one (action arg ...) per line, ';' comments")
     validate.set_defaults(run=cmd_validate)
     scrub = commands.add_parser("scrub", help="sparsify a problem for its goal with SCRUB")
-    _add_domain_and_problem(scrub, "a built-in domain or a YAML spec that declares scrub relations")
+    _add_domain_and_problem(
+        scrub, "a built-in domain, a YAML spec or a PDDL domain file (SCRUB relations: see --relations)"
+    )
     scrub.add_argument("--out", metavar="FILE", required=True, help="the scrubbed problem to write")
     scrub.add_argument("--mode", choices=SCRUB_MODES, default="paths", help=SCRUB_MODES_HELP + " (default: paths)")
     scrub.add_argument(

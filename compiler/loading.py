@@ -7,6 +7,8 @@ PDDL file checked against that domain and renamed to point at it.
 from __future__ import annotations
 
 import dataclasses
+import sys
+from functools import lru_cache
 from pathlib import Path
 
 from tgc.cache import cached
@@ -24,8 +26,18 @@ def _looks_like_pddl(text: str) -> bool:
     return False
 
 
-def load_domain(ref: str, params: dict[str, str] | None = None) -> Domain:
-    params = params or {}
+def load_domain(ref: str, params: dict[str, str] | None = None, relations: str | Path | None = None) -> Domain:
+    """The checked domain `ref` names; with `relations`, the scene binding and SCRUB relations of
+    that file (a spec's `scene:` and `scrub:` sections alone) in place of its own."""
+    domain = _load_domain(ref, params or {})
+    if relations is not None:
+        from tgc.dsl.spec import read_relations
+
+        return read_relations(read_source(relations), domain)
+    return domain
+
+
+def _load_domain(ref: str, params: dict[str, str]) -> Domain:
     builtins = builtin_domains()
     if ref in builtins:
         key = repr((ref, sorted(params.items())))
@@ -45,8 +57,37 @@ def load_domain(ref: str, params: dict[str, str] | None = None) -> Domain:
                 "--param applies to YAML specs; a PDDL domain has no parameters",
                 hint=f"drop --param {next(iter(params))}=...",
             )
-        return parse_domain(source)
+        return with_builtin_sections(parse_domain(source))
     return _read_spec(source, params)
+
+
+_told: set[str] = set()  # the domains the note below was printed for, once a process
+
+
+def with_builtin_sections(domain: Domain) -> Domain:
+    """A PDDL domain that is one of the built-ins (the same types, predicates and actions: every
+    official Taskography file) with that built-in's scene binding and SCRUB relations."""
+    from tgc.ir.compare import signature
+
+    twin = next((name for name, twin in _builtin_signatures().items() if twin == signature(domain)), None)
+    if twin is None:
+        return domain
+    if domain.span and domain.span.source.name not in _told:
+        _told.add(domain.span.source.name)
+        print(
+            f"note: {domain.span.source.name} is the built-in domain '{twin}': "
+            "its scene binding and SCRUB relations apply",
+            file=sys.stderr,
+        )
+    builtin = load_domain(twin)
+    return dataclasses.replace(domain, scene=builtin.scene, relations=builtin.relations)
+
+
+@lru_cache(maxsize=1)
+def _builtin_signatures() -> dict[str, tuple]:
+    from tgc.ir.compare import signature
+
+    return {name: signature(load_domain(name)) for name in builtin_domains()}
 
 
 def _read_spec(source, params: dict[str, str]) -> Domain:

@@ -64,6 +64,11 @@ def read_domain_spec(source: Source, params: dict[str, str]) -> ir.Domain:
         span=root.span,
     )
     ir.check_domain(domain)
+    return _with_sections(domain, sections, reader)
+
+
+def _with_sections(domain: ir.Domain, sections: dict[str, Entries], reader: "_SpecReader") -> ir.Domain:
+    """`domain` with the scene binding and SCRUB relations its sections declare, checked."""
     if any(sections[f"scene.{key}"] for key in SCENE_KEYS):
         binding = ir.SceneBinding(
             inputs=tuple(reader.scene_inputs(sections["scene.inputs"])),
@@ -78,6 +83,26 @@ def read_domain_spec(source: Source, params: dict[str, str]) -> ir.Domain:
         domain = dataclasses.replace(domain, relations=relations)
         check_scrub_relations(domain, {key: sections[f"scrub.{key}"] for key in SCRUB_KEYS})
     return domain
+
+
+RELATIONS_KEYS = {"scene": False, "scrub": False}
+
+
+def read_relations(source: Source, domain: ir.Domain) -> ir.Domain:
+    """`domain` with the `scene:` and `scrub:` sections of a relations file (a spec's sections
+    for a domain that has none of its own, a PDDL file's say), in place of any it has."""
+    root = Located(source, compose(source))
+    top = fields(root, "a relations file (scene: and scrub: sections)", RELATIONS_KEYS)
+    if not top:
+        raise root.error("a relations file needs a 'scene:' or a 'scrub:' section", "see the README's 'Scene binding'")
+    sections = {section: _section_entries(top, section) for section in SECTIONS}
+    bare = dataclasses.replace(domain, scene=None, relations=None)
+    with_sections = _with_sections(bare, sections, _SpecReader({}))
+    return dataclasses.replace(
+        domain,
+        scene=with_sections.scene if "scene" in top else domain.scene,
+        relations=with_sections.relations if "scrub" in top else domain.relations,
+    )
 
 
 # ---------------------------------------------------------------- extends

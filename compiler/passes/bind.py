@@ -38,7 +38,8 @@ def _binding(domain: ir.Domain) -> ir.SceneBinding:
     if domain.scene is None:
         raise TgcError(
             f"domain '{domain.name}' does not say how to bind a scene",
-            hint="add a 'scene:' section (objects and facts) to its spec; PDDL domains have none",
+            hint="add a 'scene:' section (objects and facts) to its spec, or give one with --relations "
+            "FILE.yaml (a file of scene: and scrub: sections; for a PDDL domain too)",
         )
     return domain.scene
 

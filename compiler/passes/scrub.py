@@ -55,7 +55,8 @@ def _relations(domain: ir.Domain) -> ir.ScrubRelations:
     if domain.relations is None:
         raise TgcError(
             f"domain '{domain.name}' does not declare the relations SCRUB follows",
-            hint="add a 'scrub:' section (keep, follow, follow_back, connectivity) to its spec",
+            hint="add a 'scrub:' section (keep, follow, follow_back, connectivity) to its spec, or give one "
+            "with --relations FILE.yaml (a file of scene: and scrub: sections; for a PDDL domain too)",
         )
     return domain.relations
 
