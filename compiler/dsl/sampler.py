@@ -17,6 +17,7 @@ from tgc.dsl.expressions import Builder, parse
 from tgc.dsl.spec import read_parameters
 from tgc.dsl.yaml_source import Located, compose, fields
 from tgc.errors import Span, TgcError, did_you_mean, read_source
+from tgc.passes.bind import check_scene_formula
 from tgc.resources import specs_dir
 
 SAMPLER_KEYS = {
@@ -75,11 +76,15 @@ def load_sampler(ref: str, overrides: dict[str, str] | None = None) -> Sampler:
     top = fields(root, "a sampler spec", SAMPLER_KEYS)
     params = read_parameters(top["parameters"].mapping("parameters") if "parameters" in top else [], overrides or {})
 
-    def formula(node: Located | None, variables) -> ir.Formula:
+    def formula(node: Located | None, variables, over_scene: bool = True) -> ir.Formula:
+        """A formula of the sampler; over the scene's relations (checked now) but for the literal."""
         if node is None:
             return ir.TRUE
         builder = Builder(node.locator(), params, frozenset(variables))
-        return builder.formula(parse(node.text("a formula"), "formula", builder.where))
+        parsed = builder.formula(parse(node.text("a formula"), "formula", builder.where))
+        if over_scene:
+            check_scene_formula(parsed)
+        return parsed
 
     def value(node: Located) -> Any:
         builder = Builder(node.locator(), params)
@@ -99,7 +104,7 @@ def load_sampler(ref: str, overrides: dict[str, str] | None = None) -> Sampler:
         if what not in CHOOSABLE:
             raise kind.error(f"cannot choose among '{what}'", did_you_mean(what, CHOOSABLE) or ", ".join(CHOOSABLE))
         choose[name] = what
-    literal = formula(goal["literal"], choose)
+    literal = formula(goal["literal"], choose, over_scene=False)
     if not isinstance(literal, ir.Atom) or any(not isinstance(a, ir.Variable) for a in literal.args):
         raise goal["literal"].error("the goal literal is one atom over the chosen variables, like inreceptacle(i, r)")
     count = value(goal["count"])

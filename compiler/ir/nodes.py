@@ -7,8 +7,8 @@ out of equality so a PDDL → IR → PDDL → IR round trip compares equal. Name
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Iterable, Iterator, Union
+from dataclasses import dataclass, field, replace
+from typing import Callable, Iterable, Iterator, Union
 
 from tgc.errors import Span
 
@@ -310,6 +310,21 @@ def walk(f: Formula) -> Iterator[Formula]:
     yield f
     for sub in subformulas(f):
         yield from walk(sub)
+
+
+def map_leaves(f: Formula, change: Callable[[Formula], Formula]) -> Formula:
+    """`f` with every atom and equality replaced by what `change` makes of it."""
+    if isinstance(f, (Atom, Equals)):
+        return change(f)
+    if isinstance(f, Not):
+        return replace(f, operand=map_leaves(f.operand, change))
+    if isinstance(f, (And, Or)):
+        return replace(f, operands=tuple(map_leaves(o, change) for o in f.operands))
+    if isinstance(f, Imply):
+        return replace(f, condition=map_leaves(f.condition, change), consequence=map_leaves(f.consequence, change))
+    if isinstance(f, (Exists, Forall)):
+        return replace(f, body=map_leaves(f.body, change))
+    return f
 
 
 def walk_effects(effects: Iterable[Effect]) -> Iterator[Effect]:

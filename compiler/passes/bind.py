@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from functools import partial
 from typing import TYPE_CHECKING, Iterator
 
 from tgc import ir
@@ -85,24 +86,77 @@ def check_binding(domain: ir.Domain) -> None:
                     rule.span,
                     f"add '{param.type}: KIND' (or names) under scene.objects",
                 )
-        for node in ir.walk(rule.body):
-            if isinstance(node, ir.Atom):
-                arity = SCENE_RELATIONS.get(node.predicate, (None,))[0]
-                if arity is None:
-                    raise TgcError(
-                        f"unknown scene relation '{node.predicate}'",
-                        node.span,
-                        did_you_mean(node.predicate, SCENE_RELATIONS) or "known: " + ", ".join(SCENE_RELATIONS),
-                    )
-                if len(node.args) != arity:
-                    raise TgcError(
-                        f"scene relation '{node.predicate}' takes {arity} argument(s)",
-                        node.span,
-                        SCENE_RELATIONS[node.predicate][1],
-                    )
-            elif isinstance(node, (ir.Exists, ir.Forall)):
-                for v in node.variables:
-                    types.require(v.type, v.type_span or v.span)
+        check_scene_formula(rule.body, types)
+    for i in binding.inputs:
+        check_scene_formula(i.where)  # its quantifiers range over scene kinds, not types
+
+
+def check_scene_formula(f: ir.Formula, types: ir.TypeHierarchy | None = None) -> None:
+    """A formula over a scene's relations (a fact rule's body, an input's or a sampler's
+    `where`): known relations at their arities, quantifiers over known types.
+    The names it uses are checked on each scene (`resolve_values`)."""
+    for node in ir.walk(f):
+        if isinstance(node, (ir.Exists, ir.Forall)) and types is not None:
+            for v in node.variables:
+                types.require(v.type, v.type_span or v.span)
+        if not isinstance(node, ir.Atom):
+            continue
+        arity = SCENE_RELATIONS.get(node.predicate, (None,))[0]
+        if arity is None:
+            raise TgcError(
+                f"unknown scene relation '{node.predicate}'",
+                node.span,
+                did_you_mean(node.predicate, SCENE_RELATIONS) or "known: " + ", ".join(SCENE_RELATIONS),
+            )
+        if len(node.args) != arity:
+            raise TgcError(
+                f"scene relation '{node.predicate}' takes {arity} argument(s)",
+                node.span,
+                SCENE_RELATIONS[node.predicate][1],
+            )
+
+
+def resolve_values(f: ir.Formula, names: set[str], classes: set[str], inputs: set[str]) -> ir.Formula:
+    """`f` on one scene: a class written in `classof(x, CLASS)` spelt as the scene spells class
+    objects (`dining_table` and `diningtable` are both `diningtable`), and every other name an
+    input, a size (any name: families define their own) or one of the scene's `names` (entities
+    and objects). A class neither the
+    scene nor the knowledge base knows, or a name nothing binds, is an error at its position:
+    never a silent literal that matches nothing."""
+
+    def value(atom: ir.Formula, term: ir.Term, position: int | None) -> ir.Term:
+        if not isinstance(term, ir.Constant) or term.name in inputs:
+            return term
+        relation = (getattr(atom, "predicate", None), position)
+        if relation == ("classof", 1):
+            name = class_object(term.name)
+            if name not in classes:
+                raise TgcError(
+                    f"unknown class '{term.name}'",
+                    term.span or atom.span,
+                    did_you_mean(name, classes) or "classes are listed in specs/knowledge.yaml",
+                )
+            return dataclasses.replace(term, name=name)
+        if term.name in names or relation == ("sized", 1):
+            return term
+        raise TgcError(
+            f"'{term.name}' is bound by nothing: not a variable of the rule, an input, or an entity of the scene",
+            term.span or atom.span,
+            "name it in the rule's head, quantify it (exists(x: type): ...), or declare it under scene.inputs"
+            + (f"; inputs: {', '.join(sorted(inputs))}" if inputs else ""),
+        )
+
+    def resolve(node):
+        if isinstance(node, ir.Atom):
+            return dataclasses.replace(node, args=tuple(value(node, a, i) for i, a in enumerate(node.args)))
+        return dataclasses.replace(node, left=value(node, node.left, None), right=value(node, node.right, None))
+
+    return ir.map_leaves(f, resolve)
+
+
+def known_classes(scene: SceneGraph, kb: Knowledge) -> set[str]:
+    """The class objects a scene's formulas may name: the scene's own and the knowledge base's."""
+    return {c for _, c in scene.relations()["classof"]} | {class_object(c) for c in kb.vocabulary}
 
 
 class SceneQuery(Evaluator):
@@ -261,13 +315,17 @@ def bind(domain: ir.Domain, scene: SceneGraph, task: Task = Task(), kb: Knowledg
         for t in types.ancestors(o.type):
             domains.setdefault(t, []).append(o.name)
     relations = scene.relations()
-    query = SceneQuery(relations, domains, _inputs(binding, scene, task, domains, relations))
+    names = set(scene.graph) | {o.name for o in objects}
+    resolve = partial(
+        resolve_values, names=names, classes=known_classes(scene, kb), inputs={i.name for i in binding.inputs}
+    )
+    query = SceneQuery(relations, domains, _inputs(binding, scene, task, domains, relations, resolve))
     init: list[ir.Atom] = []
     for rule in binding.facts:
         predicate = domain.predicate(rule.head.predicate)
         head_types = {a.name: p.type for a, p in zip(rule.head.args, predicate.parameters)}
         found = set()
-        for solution in query.solutions(rule.body, head_types):
+        for solution in query.solutions(resolve(rule.body), head_types):
             found.add(tuple(solution[a.name] for a in rule.head.args))
         for args in sorted(found, key=lambda t: [natural_key(a) for a in t]):
             init.append(ir.Atom(rule.head.predicate, tuple(ir.Constant(a) for a in args)))
@@ -278,7 +336,7 @@ def bind(domain: ir.Domain, scene: SceneGraph, task: Task = Task(), kb: Knowledg
     return problem
 
 
-def _inputs(binding: ir.SceneBinding, scene: SceneGraph, task: Task, domains, relations) -> dict[str, str]:
+def _inputs(binding: ir.SceneBinding, scene: SceneGraph, task: Task, domains, relations, resolve) -> dict[str, str]:
     declared = {i.name: i for i in binding.inputs}
     for name in task.inputs:
         if name not in declared:
@@ -287,8 +345,9 @@ def _inputs(binding: ir.SceneBinding, scene: SceneGraph, task: Task, domains, re
     for i in binding.inputs:
         candidates = scene.of_kind(i.kind)
         query = SceneQuery(relations, domains, values)
+        where = resolve(i.where)
         fits = (
-            [c for c in candidates if query.holds(i.where, {i.name: c}, {i.name: ""})]
+            [c for c in candidates if query.holds(where, {i.name: c}, {i.name: ""})]
             if i.where != ir.TRUE
             else candidates
         )

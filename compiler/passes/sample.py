@@ -11,11 +11,13 @@ from __future__ import annotations
 
 import random
 from collections import Counter
+from functools import partial
 
 from tgc import ir
 from tgc.dsl.sampler import Sampler
 from tgc.errors import TgcError
-from tgc.passes.bind import SceneQuery, Task
+from tgc.passes.bind import SceneQuery, Task, known_classes, resolve_values
+from tgc.scenes.knowledge import knowledge
 from tgc.scenes.model import SceneGraph, class_object, natural_key
 
 CLASS_KINDS = {"iclass": "item", "rclass": "receptacle"}
@@ -36,21 +38,23 @@ class TaskSampler:
         relations = scene.relations()
         self.domains = _domains(scene)
         query = SceneQuery(relations, self.domains, {})
+        entities = set(scene.graph) | {c for kind in CLASS_KINDS for c in self.domains[kind]}
+        self.resolve = partial(resolve_values, names=entities, classes=known_classes(scene, knowledge()), inputs=set())
         names = list(sampler.choose)
-        found = {tuple(b[v] for v in names) for b in query.solutions(sampler.where, sampler.choose)}
+        found = {tuple(b[v] for v in names) for b in query.solutions(self.resolve(sampler.where), sampler.choose)}
         self.candidates = sorted(found, key=lambda t: [natural_key(x) for x in t])
         counted = [self._counts(query, dict(zip(names, c))) for c in self.candidates] if sampler.weight else []
         self.counts = dict(zip(self.candidates, counted))
         self.weights = [self._weight(env) for env in counted] if sampler.weight else None
         start = sampler.start_input
-        where = ir.combine(ir.And, [start_where, sampler.start_where])
+        where = self.resolve(ir.combine(ir.And, [start_where, sampler.start_where]))
         self.starts = [p for p in self.domains[start_kind] if query.holds(where, {start: p}, {start: start_kind})]
 
     def _counts(self, query: SceneQuery, binding: dict[str, str]) -> dict[str, int]:
         """The weight's counts for one candidate (how many items of its class, ...)."""
         counts = {}
         for name, (counted, f) in self.sampler.weight.counts.items():
-            solutions = query.solutions(f, {c.name: c.type for c in counted}, binding)
+            solutions = query.solutions(self.resolve(f), {c.name: c.type for c in counted}, binding)
             counts[name] = len({tuple(s[c.name] for c in counted) for s in solutions})
         return counts
 
