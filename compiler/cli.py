@@ -633,9 +633,15 @@ def cmd_sample(args: argparse.Namespace) -> int:
         _params(args.param),
     )
     counts = {part: sum(p["split"] == part for p in manifest["problems"]) for part in ("train", "test")}
+    skipped = manifest["skipped_scenes"]
     print(
         f"{args.out}: {manifest['suite']} ({manifest['sampler']} {manifest['params']}), "
         f"{counts['train']} train and {counts['test']} test problems, seed {args.seed}"
+        + (
+            f"; {len(skipped)} scene(s) skipped that could not give its tasks (manifest.json says why)"
+            if skipped
+            else ""
+        )
     )
     return EXIT_OK
 

@@ -14,7 +14,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from tgc.dsl.sampler import Sampler, builtin_samplers, load_sampler
+from tgc.dsl.sampler import Sampler, builtin_samplers, check_sampler, load_sampler
 from tgc.dsl.yaml_source import Located, compose
 from tgc.errors import TgcError, did_you_mean, read_source
 from tgc.files import write_files
@@ -77,8 +77,9 @@ def resolve(ref: str, split: str | None, overrides: dict[str, str]) -> tuple[Sui
     return suite, load_sampler(suite.sampler, params)
 
 
-def _assign(scenes: dict[str, SceneGraph], plan: dict, where: str) -> dict[str, list[str]]:
-    """Scene names per split: the official lists where the source has those scenes, else by count."""
+def _assign(scenes: dict[str, SceneGraph], plan: dict, where: str) -> tuple[dict[str, list[str]], list[str]]:
+    """Scene names per split: the official lists where the source has those scenes, else by
+    count; and the scenes left over, in reserve (none beside official lists)."""
     lists = plan["lists"]
     names = sorted(scenes)
     listed = {s: (lists[s]["scenes"] if isinstance(lists[s]["scenes"], list) else []) for s in SPLITS}
@@ -98,7 +99,7 @@ def _assign(scenes: dict[str, SceneGraph], plan: dict, where: str) -> dict[str, 
                 out[split] = list(listed[split])
             if not out[split]:
                 raise TgcError(f"{where} has no scenes left for the {split} split")
-        return out
+        return out, []
     need = plan["generated"]
     if len(names) < need["train"] + need["test"]:
         raise TgcError(
@@ -106,7 +107,8 @@ def _assign(scenes: dict[str, SceneGraph], plan: dict, where: str) -> dict[str, 
             f"{need['test']} for testing",
             hint="add scenes, or use --generate",
         )
-    return {"train": names[: need["train"]], "test": names[need["train"] : need["train"] + need["test"]]}
+    used = need["train"] + need["test"]
+    return {"train": names[: need["train"]], "test": names[need["train"] : used]}, names[used:]
 
 
 def collect_scenes(folder: Path) -> dict[str, tuple[SceneGraph, str]]:
@@ -139,6 +141,38 @@ def generated_scenes(preset: str, seed: int, plan: dict) -> dict[str, tuple[Scen
     return out
 
 
+RESERVE_FACTOR = 4  # generated scenes tried per scene a split needs, before giving up on a sampler
+
+
+class _SceneSupply:
+    """The scenes of each split, in order: the assigned ones, then reserves for those that
+    cannot give a sampler's tasks (the folder's unassigned scenes, or more generated ones;
+    none beyond an official split's own list)."""
+
+    def __init__(self, scenes_dir: Path | None, generate: str | None, seed: int, plan: dict):
+        self.generate, self.seed = generate, seed
+        self.pool = collect_scenes(scenes_dir) if scenes_dir else generated_scenes(generate, seed, plan)
+        self.where = str(scenes_dir) if scenes_dir else f"the {generate} generator"
+        self.assignment, self.reserves = _assign({n: s for n, (s, _) in self.pool.items()}, plan, self.where)
+        self.generated = len(self.pool)
+        self.cap = RESERVE_FACTOR * self.generated
+
+    def scenes(self, part: str):
+        """(name, scene, origin) for `part`, as long as the caller asks and there are any."""
+        for name in self.assignment[part]:
+            yield (name, *self.pool[name])
+        while self.reserves:
+            name = self.reserves.pop(0)
+            yield (name, *self.pool[name])
+        while self.generate and self.generated < self.cap:
+            from tgc.scenes.generator import generate
+
+            index = self.seed * 1000 + self.generated
+            self.generated += 1
+            scene = generate(self.generate, index)
+            yield scene.name, scene, f"generator preset {self.generate} seed {index}"
+
+
 def sample(
     ref: str,
     out: Path,
@@ -152,22 +186,17 @@ def sample(
     from tgc.backends.pddl import render_domain, render_problem
     from tgc.loading import load_domain
     from tgc.passes.bind import bind
-    from tgc.passes.sample import TaskSampler
+    from tgc.passes.sample import SceneCannotServe, TaskSampler
     from tgc.passes.scrub import scrub
 
     suite, sampler = resolve(ref, split or generate, overrides or {})
     plan = split_plan(suite.split, sampler.split)
     if (scenes_dir is None) == (generate is None):
         raise TgcError("give --scenes DIR or --generate tiny|medium (one of them)")
-    scenes = collect_scenes(scenes_dir) if scenes_dir else generated_scenes(generate, seed, plan)
-    where = str(scenes_dir) if scenes_dir else f"the {generate} generator"
-    assignment = _assign({n: s for n, (s, _) in scenes.items()}, plan, where)
     domain = load_domain(sampler.domain, sampler.domain_params)
-    binding_input = next(
-        (i for i in (domain.scene.inputs if domain.scene else ()) if i.name == sampler.start_input), None
-    )
-    if binding_input is None:
-        raise TgcError(f"sampler {sampler.name}: domain {domain.name} has no scene input '{sampler.start_input}'")
+    check_sampler(sampler, domain)  # before the scenes load: its errors come at once
+    binding_input = next(i for i in domain.scene.inputs if i.name == sampler.start_input)
+    supply = _SceneSupply(scenes_dir, generate, seed, plan)
     files = {"domain.pddl": render_domain(domain)}
     manifest: dict[str, Any] = {
         "suite": suite.name,
@@ -176,21 +205,26 @@ def sample(
         "split": suite.split,
         "seed": seed,
         "domain": domain.name,
-        "source": where,
+        "source": supply.where,
         "problems": [],
+        "skipped_scenes": [],
     }
     number = 0
     for part in SPLITS:
-        names = assignment[part]
         total = plan["lists"][part]["problems"]
-        per_scene = math.ceil(total / len(names))
-        for scene_name in names:
-            scene, origin = scenes[scene_name]
-            tasks = TaskSampler(sampler, scene, binding_input.where, binding_input.kind)
-            for index in range(per_scene):
-                if number - (0 if part == "train" else plan["lists"]["train"]["problems"]) >= total:
-                    break
-                task = tasks.task(seed, index)
+        per_scene = math.ceil(total / len(supply.assignment[part]))
+        first = number
+        for scene_name, scene, origin in supply.scenes(part):
+            if number - first >= total:
+                break
+            try:
+                tasks = TaskSampler(sampler, scene, binding_input.where, binding_input.kind)
+                drawn = [tasks.task(seed, index) for index in range(min(per_scene, total - (number - first)))]
+            except SceneCannotServe as why:
+                reason = why.message + (f" ({why.hint})" if why.hint else "")
+                manifest["skipped_scenes"].append({"scene": scene_name, "split": part, "reason": reason})
+                continue
+            for task in drawn:
                 problem = bind(domain, scene, replace(task, name=f"{scene_name}_{suite.name}_problem{number}"))
                 entry = {
                     "file": f"{part}/problem{number}.pddl",
@@ -214,6 +248,13 @@ def sample(
                 files[entry["file"]] = render_problem(problem)
                 manifest["problems"].append(entry)
                 number += 1
+        if number - first < total:
+            skipped = [s for s in manifest["skipped_scenes"] if s["split"] == part]
+            raise TgcError(
+                f"sampler {sampler.name}: {supply.where} gave {number - first} of the {total} {part} problems; "
+                f"{len(skipped)} scene(s) could not give its tasks",
+                hint=(f"the first: {skipped[0]['scene']}: {skipped[0]['reason']}" if skipped else "add scenes"),
+            )
     files["manifest.json"] = json.dumps(manifest, indent=1) + "\n"
     write_files(out, files)
     return manifest

@@ -3,6 +3,7 @@ learned planners, relations files for any domain, and no silent failure in betwe
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -75,3 +76,165 @@ def test_a_bad_relations_file(tmp_path, text, message):
     relations = write(tmp_path / "relations.yaml", text)
     code, _, stderr = tgc_in_process("plan", domain, problem, "--relations", relations)
     assert_bad_input(code, stderr, message)
+
+
+# ---------------------------------------------------------------- a domain of the tests' own
+
+FLAT = ROOT / "examples" / "scenes" / "flat.yaml"
+WIPE = """\
+# A robot wipes dirty tables with a sponge it must wet at a sink first.
+domain: wipe
+types:
+  room:
+  place:
+  receptacle:
+  robot:
+  sponge:
+predicates:
+  at: "r: robot, p: place"
+  inroom: "p: place, x: room"
+  door: "p: place, x: room"
+  connected: "x, y: room"
+  table: "t: receptacle"
+  sink: "s: receptacle"
+  near: "t: receptacle, p: place"
+  dirty: "t: receptacle"
+  clean: "t: receptacle"
+  wet: "s: sponge"
+actions:
+  move:
+    parameters: "r: robot, p, q: place, x: room"
+    precondition: at(r, p) and inroom(p, x) and inroom(q, x)
+    effect: at(r, q) and not at(r, p)
+  cross:
+    parameters: "r: robot, p, q: place, x, y: room"
+    precondition: at(r, p) and door(p, x) and door(q, y) and connected(x, y)
+    effect: at(r, q) and not at(r, p)
+  soak:
+    parameters: "r: robot, s: sponge, k: receptacle, p: place"
+    precondition: at(r, p) and near(k, p) and sink(k)
+    effect: wet(s)
+  wipe:
+    parameters: "r: robot, s: sponge, t: receptacle, p: place"
+    precondition: at(r, p) and near(t, p) and table(t) and wet(s) and dirty(t)
+    effect: clean(t) and not dirty(t) and not wet(s)
+scene:
+  inputs:
+    start: {kind: place, where: "exists(x: room): door(start, x)"}
+  objects:
+    room: room
+    place: place
+    receptacle: receptacle
+    robot: [robot]
+    sponge: [sponge1]
+  facts:
+    at(r, p): p == start
+    inroom(p, x): parent(p, x)
+    door(p, x): door(p, x)
+    connected(x, y): connected(x, y)
+    table(t): classof(t, TABLE)
+    sink(s): classof(s, sink)
+    near(t, p): within(t, p)
+    dirty(t): classof(t, TABLE)
+"""
+
+
+def wipe_spec(tmp_path, table: str = "dining_table", **replace: str) -> Path:
+    text = WIPE.replace("TABLE", table)
+    for old, new in replace.items():
+        text = text.replace(old, new)
+    return write(tmp_path / "wipe.yaml", text)
+
+
+@pytest.mark.parametrize("spelling", ["dining_table", "diningtable"])
+def test_classes_bind_in_either_spelling(tmp_path, spelling):
+    goal = "clean(receptacle12_dining_table)"
+    code, _, stderr = tgc_in_process(
+        "compile", wipe_spec(tmp_path, spelling), "--scene", FLAT, "--goal", goal, "--out", tmp_path / "o"
+    )
+    assert code == 0, stderr
+    problem = (tmp_path / "o" / "problem.pddl").read_text()
+    assert "(table receptacle12_dining_table)" in problem and "(dirty receptacle12_dining_table)" in problem
+    code, stdout, stderr = tgc_in_process(
+        "plan", wipe_spec(tmp_path, spelling), tmp_path / "o" / "problem.pddl", "--planner", "fd-opt-lmcut"
+    )
+    assert code == 0 and "(wipe robot sponge1 receptacle12_dining_table" in stdout, stderr
+
+
+def test_an_unknown_class_is_an_error_with_a_suggestion(tmp_path):
+    code, _, stderr = tgc_in_process(
+        "compile", wipe_spec(tmp_path, "dinning_table"), "--scene", FLAT, "--out", tmp_path
+    )
+    assert_bad_input(code, stderr, "wipe.yaml:51:26: error: unknown class 'dinning_table'", "did you mean diningtable")
+
+
+def test_a_name_nothing_binds_is_an_error_at_its_place(tmp_path):
+    spec = wipe_spec(tmp_path, **{"sink(s): classof(s, sink)": "sink(s): classof(d, sink)"})
+    code, _, stderr = tgc_in_process("compile", spec, "--scene", FLAT, "--out", tmp_path / "o")
+    assert_bad_input(code, stderr, "wipe.yaml:52:22: error: 'd' is bound by nothing", "scene.inputs; inputs: start")
+
+
+SAMPLER = """\
+sampler: wipe
+domain: wipe.yaml
+split: grounded
+parameters:
+  k: {default: 1, min: 1}
+start:
+  input: start
+goal:
+  literal: clean(t)
+  count: k
+  choose: {t: receptacle}
+  distinct: [t]
+  where: "classof(t, dining_table)"
+"""
+
+
+def test_a_sampler_typo_is_an_error_at_its_place_before_any_scene_loads(tmp_path):
+    wipe_spec(tmp_path)
+    sampler = write(tmp_path / "wipe-sampler.yaml", SAMPLER.replace("classof(t,", "clasof(t,"))
+    code, _, stderr = tgc_in_process("sample", sampler, "--generate", "tiny", "--out", tmp_path / "o", deadline=5)
+    assert_bad_input(code, stderr, "wipe-sampler.yaml:13:11: error: unknown scene relation 'clasof'", "classof")
+
+
+@pytest.mark.parametrize(
+    "edit,message",
+    [
+        (
+            ("literal: clean(t)", "literal: claen(t)"),
+            "wipe-sampler.yaml:9:12: error: domain 'wipe' has no predicate 'claen'",
+        ),
+        (("input: start", "input: begin"), "wipe-sampler.yaml:7:10: error: domain 'wipe' has no scene input 'begin'"),
+        (
+            ("domain: wipe.yaml", "domain: wipes.yaml"),
+            "wipe-sampler.yaml:2:9: error: cannot find the domain 'wipes.yaml'",
+        ),
+        (("{t: receptacle}", "{t: room}"), "'t' ranges over the scene's room entities"),
+    ],
+)
+def test_a_sampler_is_checked_against_its_domain_first(tmp_path, edit, message):
+    wipe_spec(tmp_path)
+    sampler = write(tmp_path / "wipe-sampler.yaml", SAMPLER.replace(*edit))
+    code, _, stderr = tgc_in_process("sample", sampler, "--generate", "tiny", "--out", tmp_path / "o", deadline=5)
+    assert_bad_input(code, stderr, message)
+
+
+def test_a_samplers_domain_is_found_beside_it_from_any_directory(tmp_path, monkeypatch):
+    (tmp_path / "specs").mkdir()
+    wipe_spec(tmp_path / "specs")
+    sampler = write(tmp_path / "specs" / "wipe-sampler.yaml", SAMPLER)
+    monkeypatch.chdir(tmp_path)
+    code, stdout, stderr = tgc_in_process(
+        "sample", sampler, "--generate", "tiny", "--out", tmp_path / "o", deadline=120
+    )
+    assert code == 0, stderr
+    problem = next((tmp_path / "o" / "test").glob("problem*.pddl")).read_text()
+    assert "(:domain wipe)" in problem and "(clean receptacle" in problem
+    # generated scenes without a dining table cannot give these tasks: others take their place
+    manifest = json.loads((tmp_path / "o" / "manifest.json").read_text())
+    skipped = manifest["skipped_scenes"]
+    assert skipped and all("gives only 0 distinct goal(s)" in s["reason"] for s in skipped)
+    assert f"{len(skipped)} scene(s) skipped" in stdout
+    assert [p["split"] for p in manifest["problems"]].count("test") == 55
+    assert not {s["scene"] for s in skipped} & {p["scene"] for p in manifest["problems"]}

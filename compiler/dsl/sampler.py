@@ -57,6 +57,8 @@ class Sampler:
     split: str  # 'grounded' or 'lifted': which scene lists of a suite's split apply
     where_text: str = "true"  # as written, for messages
     span: Span | None = None
+    domain_span: Span | None = None
+    start_span: Span | None = None
 
 
 def builtin_samplers() -> dict[str, Path]:
@@ -149,7 +151,7 @@ def load_sampler(ref: str, overrides: dict[str, str] | None = None) -> Sampler:
         raise top["split"].error("split is 'grounded' or 'lifted'")
     return Sampler(
         top["sampler"].text("a name"),
-        top["domain"].text("a domain"),
+        _domain_ref(top["domain"], path),
         params,
         domain_params,
         start_input,
@@ -163,4 +165,73 @@ def load_sampler(ref: str, overrides: dict[str, str] | None = None) -> Sampler:
         split,
         goal["where"].text("a formula") if "where" in goal else "true",
         root.span,
+        top["domain"].span,
+        start["input"].span,
     )
+
+
+def _domain_ref(node: Located, sampler: Path) -> str:
+    """A built-in domain's name, or the spec or PDDL file `domain:` names relative to the
+    sampler file (as `extends` is), made absolute so it resolves from any directory."""
+    from tgc.resources import builtin_domains
+
+    name = node.text("a domain")
+    if name in builtin_domains():
+        return name
+    path = sampler.parent / name
+    try:
+        if path.is_file():
+            return str(path.resolve())
+    except OSError:
+        pass
+    raise node.error(
+        f"cannot find the domain '{name}' beside the sampler",
+        did_you_mean(name, builtin_domains()) or "give a built-in domain name or a path relative to the sampler file",
+    )
+
+
+def check_sampler(sampler: Sampler, domain: ir.Domain) -> None:
+    """The sampler against its domain, before any scene loads: its literal is a predicate of
+    the domain whose arguments the chosen kinds can fill, and its start is a scene input."""
+    literal = sampler.literal
+    predicate = domain.predicate(literal.predicate)
+    if predicate is None:
+        raise TgcError(
+            f"domain '{domain.name}' has no predicate '{literal.predicate}'",
+            literal.span,
+            did_you_mean(literal.predicate, [p.name for p in domain.predicates]),
+        )
+    if len(literal.args) != predicate.arity:
+        raise TgcError(
+            f"'{predicate.name}' takes {predicate.arity} argument(s), here {len(literal.args)}", literal.span
+        )
+    if domain.scene is None:
+        raise TgcError(
+            f"domain '{domain.name}' does not say how to bind a scene",
+            sampler.domain_span,
+            "a sampler's domain needs a 'scene:' section",
+        )
+    inputs = {i.name for i in domain.scene.inputs}
+    if sampler.start_input not in inputs:
+        raise TgcError(
+            f"domain '{domain.name}' has no scene input '{sampler.start_input}'",
+            sampler.start_span,
+            did_you_mean(sampler.start_input, inputs) or "its scene.inputs declare none",
+        )
+    types = ir.TypeHierarchy(domain)
+    for arg, parameter in zip(literal.args, predicate.parameters):
+        kind = sampler.choose[arg.name]
+        given = [r.type for r in domain.scene.objects if _gives(r, kind)]
+        if not any(types.is_subtype(t, parameter.type) for t in given):
+            raise TgcError(
+                f"'{arg.name}' ranges over the scene's {kind} entities, which the domain makes objects of type "
+                f"{' or '.join(given) or 'none'}; '{predicate.name}' takes a {parameter.type} there",
+                arg.span or literal.span,
+                f"choose it among what binds as {parameter.type}",
+            )
+
+
+def _gives(rule: ir.ObjectRule, kind: str) -> bool:
+    """Whether an object rule makes objects of the chosen scene kind."""
+    vocabulary = {"iclass": "items", "rclass": "receptacles"}.get(kind)
+    return rule.kind == kind if vocabulary is None else rule.vocabulary == vocabulary

@@ -23,6 +23,10 @@ from tgc.scenes.model import SceneGraph, class_object, natural_key
 CLASS_KINDS = {"iclass": "item", "rclass": "receptacle"}
 
 
+class SceneCannotServe(TgcError):
+    """This scene cannot give the sampler's tasks (no start that fits, too few goals); another may."""
+
+
 def _domains(scene: SceneGraph) -> dict[str, list[str]]:
     domains = {kind: scene.of_kind(kind) for kind in ("room", "place", "location", "receptacle", "item")}
     for class_kind, entity in CLASS_KINDS.items():
@@ -75,7 +79,7 @@ class TaskSampler:
         count = s.count if count is None else count
         rng = random.Random(f"tgc:{seed}:{self.scene.name}:{index}")
         if not self.starts:
-            raise TgcError(
+            raise SceneCannotServe(
                 f"scene '{self.scene.name}': no {s.start_input} satisfies the sampler's start rule",
                 hint=f"sampler {s.name}: see its start rule and the domain's scene input",
             )
@@ -90,7 +94,7 @@ class TaskSampler:
                 if w > 0 and c not in goals and self._allowed(c, used, names)
             ]
             if not pool:
-                raise TgcError(
+                raise SceneCannotServe(
                     f"scene '{self.scene.name}' gives only {len(goals)} distinct goal(s) for sampler {s.name}, "
                     f"which asks for {count}",
                     hint=f"the candidates are {s.literal.predicate}({', '.join(names)}) where {s.where_text}; "
