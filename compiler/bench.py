@@ -28,6 +28,7 @@ from tgc import __version__
 from tgc.backends.planners.runner import run_limited, stop_all
 from tgc.errors import TgcError, read_source
 from tgc.limits import read_json
+from tgc.progress import progress_bar
 
 SATISFICING_TIMEOUT, OPTIMAL_TIMEOUT = 30.0, 600.0  # the paper's limits
 GRACE = 60.0  # beyond the planner's limit, for compiling, SCRUB and validation
@@ -402,7 +403,7 @@ def bench(
     db_path: str | Path,
     workers: int,
     cluster: str | None,
-    progress: bool,
+    quiet: bool = False,
     retry: frozenset[str] = frozenset(),
 ) -> Summary:
     """Run the jobs the database has no row for (or a row of a status in `retry`)."""
@@ -413,15 +414,12 @@ def bench(
         with lock:
             return claim(db, job, retry)
 
-    bar = None
+    bar = progress_bar(len(jobs), "job", quiet)
     try:
         done_before = finished(db, retry)
         todo = [job for job in jobs if job.key not in done_before]
         summary = Summary(len(jobs), len(jobs) - len(todo))
-        if progress:
-            from tqdm import tqdm
-
-            bar = tqdm(total=len(jobs), initial=summary.skipped, unit="job", file=sys.stderr, dynamic_ncols=True)
+        bar.update(summary.skipped)
         for _, row in _completed(todo, workers, cluster, claimed):
             if row is None:
                 summary.elsewhere += 1
@@ -431,14 +429,12 @@ def bench(
             summary.done += 1
             summary.statuses[row["status"]] = summary.statuses.get(row["status"], 0) + 1
             summary.failed += row["status"] != "solved"
-            if bar is not None:
-                bar.set_postfix(failed=summary.failed)
-                bar.update()
+            bar.set_postfix(failed=summary.failed)
+            bar.update()
     except sqlite3.DatabaseError as error:
         raise database_error(db_path, error) from None
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
         with lock:
             try:
                 release_claims(db)

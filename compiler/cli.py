@@ -230,7 +230,6 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
     suites = [resolve_suite(ref, args.split) for ref in args.suite.split(",")]
     jobs = jobs_for(suites, args.planners.split(","), args.scrub, args.timeout, args.memory, args.limit, args.model)
-    progress = not args.quiet and sys.stderr.isatty()
     retry = frozenset(filter(None, args.retry.split(","))) if args.retry else frozenset()
     unknown = sorted(retry - set(STATUSES) - {"solved"})
     if unknown or "solved" in retry:
@@ -238,7 +237,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
             f"--retry {args.retry}: '{(unknown or ['solved'])[0]}' is not a failed status",
             hint="retry any of " + ", ".join(s for s in STATUSES if s != "solved"),
         )
-    summary = bench(jobs, args.db, args.workers, args.cluster, progress, retry)
+    summary = bench(jobs, args.db, args.workers, args.cluster, args.quiet, retry)
     statuses = ", ".join(f"{n} {s}" for s, n in sorted(summary.statuses.items())) or "nothing new"
     elsewhere = f", {summary.elsewhere} running in another runner" if summary.elsewhere else ""
     print(f"{summary.total} jobs: {summary.skipped} already in {args.db}, {summary.done} run ({statuses}){elsewhere}")
@@ -371,6 +370,20 @@ def build_parser() -> argparse.ArgumentParser:
         default=[],
         help="override a sampler parameter, e.g. k=3 (repeatable)",
     )
+    for part in ("train", "test"):
+        sample.add_argument(
+            f"--{part}-problems",
+            type=COUNT,
+            metavar="N",
+            help=f"{part} problems (default: the split's, or the sampler's suite: key)",
+        )
+        sample.add_argument(
+            f"--{part}-scenes",
+            type=COUNT,
+            metavar="N",
+            help=f"{part} scenes; any number of scenes splits the source by count",
+        )
+    sample.add_argument("--quiet", action="store_true", help="no progress bar (also without a terminal)")
     sample.set_defaults(run=cmd_sample)
     plan_ = commands.add_parser(
         "plan",
@@ -631,6 +644,13 @@ def cmd_sample(args: argparse.Namespace) -> int:
         args.generate,
         args.split,
         _params(args.param),
+        args.quiet,
+        {
+            part: {
+                key: value for key in ("problems", "scenes") if (value := getattr(args, f"{part}_{key}")) is not None
+            }
+            for part in ("train", "test")
+        },
     )
     counts = {part: sum(p["split"] == part for p in manifest["problems"]) for part in ("train", "test")}
     skipped = manifest["skipped_scenes"]

@@ -18,6 +18,7 @@ from tgc.dsl.sampler import Sampler, builtin_samplers, check_sampler, load_sampl
 from tgc.dsl.yaml_source import Located, compose
 from tgc.errors import TgcError, did_you_mean, read_source
 from tgc.files import write_files
+from tgc.progress import progress_bar
 from tgc.resources import specs_dir
 from tgc.scenes.model import SceneGraph
 from tgc.scenes.vocabulary import pddl_name
@@ -51,11 +52,23 @@ def suites() -> dict[str, Suite]:
     return out
 
 
-def split_plan(split: str, kind: str) -> dict:
+def split_plan(split: str, kind: str, sizes: dict[str, dict[str, int]] | None = None) -> dict:
+    """How many problems each part (train, test) of a split has, and on which scenes. `sizes`
+    ({part: {problems: N, scenes: M}}) overrides the split's own; a number of scenes splits
+    any source by count (the official scene lists then do not apply)."""
     splits = _benchmark()["splits"]
     if split not in splits:
         raise TgcError(f"unknown split '{split}'", hint=did_you_mean(split, splits) or ", ".join(splits))
-    return {"lists": splits[split][kind], "generated": splits[split]["generated"][kind]}
+    lists = {part: dict(splits[split][kind][part]) for part in SPLITS}
+    generated = dict(splits[split]["generated"][kind])
+    by_count = any("scenes" in (sizes or {}).get(part, {}) for part in SPLITS)
+    for part in SPLITS:
+        given = (sizes or {}).get(part, {})
+        lists[part]["problems"] = given.get("problems", lists[part]["problems"])
+        if by_count:
+            lists[part]["scenes"] = None
+            generated[part] = given.get("scenes", generated[part])
+    return {"lists": lists, "generated": generated}
 
 
 def resolve(ref: str, split: str | None, overrides: dict[str, str]) -> tuple[Suite, Sampler]:
@@ -72,8 +85,9 @@ def resolve(ref: str, split: str | None, overrides: dict[str, str]) -> tuple[Sui
                 f"'{ref}' is neither a suite, a built-in sampler nor a file",
                 hint=did_you_mean(ref, [*known, *builtin_samplers()]) or "see `tgc suites`",
             )
-        suite = Suite(pddl_name(Path(ref).stem), ref, {}, split or "tiny")  # it names problems
-        params = overrides
+        sampler = load_sampler(ref, overrides)
+        # a sampler's suite is named by its `sampler:` key, made a legal name (it names problems)
+        return Suite(pddl_name(sampler.name), ref, {}, split or "tiny"), sampler
     return suite, load_sampler(suite.sampler, params)
 
 
@@ -173,6 +187,15 @@ class _SceneSupply:
             yield scene.name, scene, f"generator preset {self.generate} seed {index}"
 
 
+def _sizes(*layers: dict[str, dict[str, int]]) -> dict[str, dict[str, int]]:
+    """The suite sizes of the sampler's `suite:` key with the command line's on top."""
+    out: dict[str, dict[str, int]] = {part: {} for part in SPLITS}
+    for layer in layers:
+        for part, given in layer.items():
+            out[part].update(given)
+    return out
+
+
 def sample(
     ref: str,
     out: Path,
@@ -181,8 +204,10 @@ def sample(
     generate: str | None = None,
     split: str | None = None,
     overrides: dict[str, str] | None = None,
+    quiet: bool = False,
+    sizes: dict[str, dict[str, int]] | None = None,
 ) -> dict:
-    """Sample a suite into `out`; returns the manifest."""
+    """Sample a suite into `out` (a progress bar on a terminal, but `quiet`); returns the manifest."""
     from tgc.backends.pddl import render_domain, render_problem
     from tgc.loading import load_domain
     from tgc.passes.bind import bind
@@ -190,7 +215,7 @@ def sample(
     from tgc.passes.scrub import scrub
 
     suite, sampler = resolve(ref, split or generate, overrides or {})
-    plan = split_plan(suite.split, sampler.split)
+    plan = split_plan(suite.split, sampler.split, _sizes(sampler.sizes, sizes or {}))
     if (scenes_dir is None) == (generate is None):
         raise TgcError("give --scenes DIR or --generate tiny|medium (one of them)")
     domain = load_domain(sampler.domain, sampler.domain_params)
@@ -210,6 +235,7 @@ def sample(
         "skipped_scenes": [],
     }
     number = 0
+    bar = progress_bar(sum(plan["lists"][part]["problems"] for part in SPLITS), "problem", quiet, desc="sampling")
     for part in SPLITS:
         total = plan["lists"][part]["problems"]
         per_scene = math.ceil(total / len(supply.assignment[part]))
@@ -248,6 +274,7 @@ def sample(
                 files[entry["file"]] = render_problem(problem)
                 manifest["problems"].append(entry)
                 number += 1
+                bar.update()
         if number - first < total:
             skipped = [s for s in manifest["skipped_scenes"] if s["split"] == part]
             raise TgcError(
@@ -255,6 +282,7 @@ def sample(
                 f"{len(skipped)} scene(s) could not give its tasks",
                 hint=(f"the first: {skipped[0]['scene']}: {skipped[0]['reason']}" if skipped else "add scenes"),
             )
+    bar.close()
     files["manifest.json"] = json.dumps(manifest, indent=1) + "\n"
     write_files(out, files)
     return manifest

@@ -303,7 +303,8 @@ def test_scene_names_with_newlines(tmp_path):
 
 def test_a_sampler_file_name_cannot_inject_pddl(tmp_path):
     sampler = tmp_path / "x)(:init (evil)) ;.yaml"
-    sampler.write_text((ROOT / "specs" / "samplers" / "rearrangement.yaml").read_text())
+    text = (ROOT / "specs" / "samplers" / "rearrangement.yaml").read_text()
+    sampler.write_text(text.replace("sampler: rearrangement", "sampler: 'x)(:init (evil)) ;'"))
     out = tmp_path / "out"
     code, _, stderr = tgc_in_process("sample", sampler, "--generate", "tiny", "--out", out, deadline=120)
     assert code == 0, stderr
@@ -312,7 +313,8 @@ def test_a_sampler_file_name_cannot_inject_pddl(tmp_path):
     domain = load_domain("rearrangement")
     for path in problems:
         assert path.read_text().count("(:init") == 1
-        assert "evil" not in load_problem(path, domain).name.replace("x_init_evil", "")
+        name = load_problem(path, domain).name
+        assert "_x_init_evil_problem" in name and "(" not in name
 
 
 def test_the_keyword_list_is_the_grammars():

@@ -238,3 +238,20 @@ def test_a_samplers_domain_is_found_beside_it_from_any_directory(tmp_path, monke
     assert f"{len(skipped)} scene(s) skipped" in stdout
     assert [p["split"] for p in manifest["problems"]].count("test") == 55
     assert not {s["scene"] for s in skipped} & {p["scene"] for p in manifest["problems"]}
+
+
+def test_suite_sizes_from_the_sampler_and_the_command_line(tmp_path):
+    wipe_spec(tmp_path)
+    sizes = "suite:\n  train: {problems: 2, scenes: 1}\n  test: {problems: 3, scenes: 2}\n"
+    sampler = write(tmp_path / "wipe-sampler.yaml", SAMPLER + sizes)
+    out = tmp_path / "o"
+    code, _, stderr = tgc_in_process("sample", sampler, "--generate", "tiny", "--test-problems", "4", "--out", out)
+    assert code == 0, stderr
+    manifest = json.loads((out / "manifest.json").read_text())
+    parts = [p["split"] for p in manifest["problems"]]
+    assert parts.count("train") == 2 and parts.count("test") == 4
+    assert len({p["scene"] for p in manifest["problems"] if p["split"] == "test"}) == 2
+    assert manifest["suite"] == "wipe"  # a sampler's suite is named by its sampler: key
+    bad = write(tmp_path / "bad-sampler.yaml", SAMPLER + "suite:\n  train: {problems: 0}\n")
+    code, _, stderr = tgc_in_process("sample", bad, "--generate", "tiny", "--out", out)
+    assert_bad_input(code, stderr, "bad-sampler.yaml:15:21: error: suite.train.problems must be a positive number")

@@ -8,7 +8,7 @@ variable at most once, with an optional `weight`. See the README, "Task samplers
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -29,7 +29,9 @@ SAMPLER_KEYS = {
     "start": True,
     "goal": True,
     "split": True,
+    "suite": False,
 }
+SIZE_KEYS = {"problems": False, "scenes": False}
 CHOOSABLE = ("room", "place", "location", "receptacle", "item", "iclass", "rclass")
 
 
@@ -59,6 +61,7 @@ class Sampler:
     span: Span | None = None
     domain_span: Span | None = None
     start_span: Span | None = None
+    sizes: dict[str, dict[str, int]] = field(default_factory=dict)  # suite: {train: {problems, scenes}, test: ...}
 
 
 def builtin_samplers() -> dict[str, Path]:
@@ -167,7 +170,21 @@ def load_sampler(ref: str, overrides: dict[str, str] | None = None) -> Sampler:
         root.span,
         top["domain"].span,
         start["input"].span,
+        _sizes(top["suite"]) if "suite" in top else {},
     )
+
+
+def _sizes(node: Located) -> dict[str, dict[str, int]]:
+    """A sampler's `suite:` key: how many problems and scenes its suites' parts have."""
+    out = {}
+    for part, sizes in fields(node, "suite", {"train": False, "test": False}).items():
+        out[part] = {}
+        for key, value in fields(sizes, f"suite.{part}", SIZE_KEYS).items():
+            number = value.value()
+            if isinstance(number, bool) or not isinstance(number, int) or number < 1:
+                raise value.error(f"suite.{part}.{key} must be a positive number, not {number!r}")
+            out[part][key] = number
+    return out
 
 
 def _domain_ref(node: Located, sampler: Path) -> str:

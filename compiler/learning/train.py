@@ -4,10 +4,10 @@ room scorers, keep the best checkpoint of each (lowest validation loss)."""
 from __future__ import annotations
 
 import random
-import sys
 from dataclasses import dataclass
 
 from tgc.errors import TgcError
+from tgc.progress import progress_bar
 
 
 @dataclass
@@ -23,8 +23,6 @@ def plan_objects(report) -> set[str]:
 
 
 def train(suite_ref: str, teacher: str, epochs: int, seed: int, out, limit=None, timeout=30.0, quiet=False):
-    from tqdm import tqdm
-
     from tgc.bench import resolve_suite
     from tgc.learning.graphs import Vocabulary, goal_objects, problem_graph
     from tgc.learning.model import Example, Model, Scorer, fit
@@ -37,10 +35,9 @@ def train(suite_ref: str, teacher: str, epochs: int, seed: int, out, limit=None,
     room_type = None
     if domain.relations and domain.relations.connectivity:
         room_type = domain.predicate(domain.relations.connectivity[0]).parameters[0].type
-    show = not quiet and sys.stderr.isatty()
     examples: dict[str, list] = {"objects": [], "rooms": []}
     problems = suite.problems[:limit]
-    for _, path in tqdm(problems, desc=f"{teacher} plans", disable=not show, file=sys.stderr):
+    for _, path in progress_bar(len(problems), "problem", quiet, iterable=problems, desc=f"{teacher} plans"):
         problem = load_problem(path, domain)
         report = plan(domain, problem, teacher, timeout=timeout, scrub="instances")
         if report.status != "solved":
@@ -63,7 +60,7 @@ def train(suite_ref: str, teacher: str, epochs: int, seed: int, out, limit=None,
     scorers, losses = {}, {}
     for which, items in examples.items():
         scorer = Scorer(vocabulary.node_features, vocabulary.edge_features)
-        bar = tqdm(total=epochs, desc=f"{which} scorer", disable=not show, file=sys.stderr)
+        bar = progress_bar(epochs, "epoch", quiet, desc=f"{which} scorer")
 
         def step(train_loss, validation_loss, bar=bar):
             bar.set_postfix(train=f"{train_loss:.3f}", validation=f"{validation_loss:.3f}")
