@@ -29,6 +29,36 @@ items:
   large: [backpack, bicycle, handbag, keyboard, kite, potted_plant, sports_ball, suitcase,
           surfboard, tv, umbrella, motorcycle]
 
+# Labels other sources use (Hydra / Spark-DSG labelspaces, ADE20k- and Matterport-style names) for a
+# class of the vocabulary. A Spark-DSG label that is neither a class nor a synonym becomes a class
+# of its own (see the README's "Scenes").
+synonyms:
+  table: dining_table
+  desk: dining_table
+  kitchen_table: dining_table
+  coffee_table: dining_table
+  sofa: couch
+  armchair: chair
+  stool: chair
+  fridge: refrigerator
+  television: tv
+  tv_monitor: tv
+  monitor: tv
+  plant: potted_plant
+  flowerpot: potted_plant
+  mug: cup
+  glass: wine_glass
+  phone: cell_phone
+  cellphone: cell_phone
+  mobile_phone: cell_phone
+  basin: sink
+  washbasin: sink
+  bag: handbag
+  computer: laptop
+  notebook: book
+  stuffed_animal: teddy_bear
+  hairdryer: hair_drier
+
 # Derivations from raw scenes (Gibson .npz, Spark-DSG, tgc's raw scene files).
 derive:
   support_radius: 2.0     # m: an item lies in the nearest receptacle of its room this close

@@ -255,3 +255,73 @@ def test_suite_sizes_from_the_sampler_and_the_command_line(tmp_path):
     bad = write(tmp_path / "bad-sampler.yaml", SAMPLER + "suite:\n  train: {problems: 0}\n")
     code, _, stderr = tgc_in_process("sample", bad, "--generate", "tiny", "--out", out)
     assert_bad_input(code, stderr, "bad-sampler.yaml:15:21: error: suite.train.problems must be a positive number")
+
+
+# ---------------------------------------------------------------- Spark-DSG, the spark_dsg way
+
+
+def hydra_graph(path: Path) -> Path:
+    """A scene graph built with spark_dsg's API as Hydra builds one: labelspaces in the metadata,
+    integer semantic labels, node names like O(0), bounding boxes, a places layer; saved with save()."""
+    dsg = pytest.importorskip("spark_dsg")
+    import numpy as np
+
+    graph = dsg.DynamicSceneGraph()
+    objects = {0: "table", 1: "cup", 2: "sink", 3: "plate", 4: "cabinet"}
+    graph.set_labelspace(dsg.Labelspace(objects), dsg.DsgLayers.OBJECTS)
+    graph.set_labelspace(dsg.Labelspace({0: "kitchen", 1: "living room"}), dsg.DsgLayers.ROOMS)
+
+    def add(layer, symbol, attrs, index, position, label=None, size=None):
+        attrs.position = np.array(position, dtype=float)
+        attrs.name = f"{symbol}({index})"
+        if label is not None:
+            attrs.semantic_label = label
+        if size is not None:
+            attrs.bounding_box = dsg.BoundingBox(np.array(size, dtype=float), np.array(position, dtype=float))
+        graph.add_node(layer, dsg.NodeSymbol(symbol, index), attrs)
+
+    for index, (label, position) in enumerate([(0, [0, 0, 0]), (1, [6, 0, 0])]):
+        add(dsg.DsgLayers.ROOMS, "R", dsg.RoomNodeAttributes(), index, position, label)
+        add(dsg.DsgLayers.PLACES, "p", dsg.PlaceNodeAttributes(), index, position)
+        graph.insert_edge(dsg.NodeSymbol("p", index), dsg.NodeSymbol("R", index))
+    graph.insert_edge(dsg.NodeSymbol("R", 0), dsg.NodeSymbol("R", 1))
+    for index, (label, place, position, size) in enumerate(
+        [
+            (0, 0, [0.5, 0.0, 0.7], [1.2, 0.8, 0.7]),  # table: dining_table, by synonym
+            (1, 0, [0.5, 0.1, 0.8], [0.1, 0.1, 0.1]),  # cup
+            (2, 1, [6.2, 0.0, 0.9], [0.6, 0.5, 0.3]),  # sink
+            (3, 0, [0.6, 0.0, 0.8], [0.2, 0.2, 0.02]),  # plate: a small item of its own class
+            (4, 1, [6.5, 1.0, 1.0], [1.0, 0.5, 2.0]),  # cabinet: a receptacle of its own class
+        ]
+    ):
+        add(dsg.DsgLayers.OBJECTS, "O", dsg.ObjectNodeAttributes(), index, position, label, size)
+        graph.insert_edge(dsg.NodeSymbol("O", index), dsg.NodeSymbol("p", place))
+    graph.save(str(path), include_mesh=False)
+    return path
+
+
+def test_a_hydra_graph_reads_with_its_labelspaces(tmp_path):
+    path = hydra_graph(tmp_path / "hydra.json")
+    code, _, stderr = tgc_in_process("scene", "convert", path, "--out", tmp_path / "scene.yaml")
+    assert code == 0, stderr
+    scene = (tmp_path / "scene.yaml").read_text()
+    for name in ("room0_kitchen", "room1_living_room", "receptacle0_dining_table", "item1_cup_smallitem",
+                 "receptacle2_sink", "item3_plate_smallitem", "receptacle4_cabinet"):  # fmt: skip
+        assert name in scene, name
+    goal = "inreceptacle(item3_plate_smallitem, receptacle4_cabinet)"
+    code, stdout, stderr = tgc_in_process(
+        "compile", "rearrangement", "--scene", path, "--goal", goal, "--out", tmp_path
+    )
+    assert code == 0, stderr
+    code, stdout, stderr = tgc_in_process("plan", "rearrangement", tmp_path / "problem.pddl", "--scrub")
+    assert code == 0 and "status: solved" in stdout, stderr
+
+
+def test_a_hydra_graph_of_own_classes_binds_a_lifted_domain(tmp_path):
+    path = hydra_graph(tmp_path / "hydra.json")
+    goal = "classrelation(plate, cabinet)"
+    code, _, stderr = tgc_in_process(
+        "compile", "lifted-rearrangement", "--scene", path, "--goal", goal, "--out", tmp_path
+    )
+    assert code == 0, stderr
+    assert "(itemclass item3_plate_smallitem plate)" in (tmp_path / "problem.pddl").read_text()

@@ -84,6 +84,9 @@ class RawObject:
     cls: str
     position: Point
     room: int
+    # for a class outside the knowledge base (a Hydra label), what it is: 'receptacle' or an
+    # item size ('small', 'medium', 'large'); None: the class must be one the knowledge base has
+    own_kind: str | None = None
 
 
 @dataclass
@@ -147,7 +150,7 @@ def build_scene(raw: RawScene, kb: Knowledge | None = None) -> SceneGraph:
             raise TgcError.in_file(where, f"object id {o.id} appears twice")
         seen_objects.add(o.id)
         label = pddl_name(o.cls)
-        if label not in kb.vocabulary:
+        if label not in kb.vocabulary and o.own_kind is None:
             raise TgcError.in_file(
                 where,
                 f"object {o.id} has the unknown class '{o.cls}'",
@@ -159,11 +162,14 @@ def build_scene(raw: RawScene, kb: Knowledge | None = None) -> SceneGraph:
                 f"object {o.id} ({o.cls}) names room {o.room}, which the scene does not have",
                 hint=f"rooms: {', '.join(map(str, sorted(rooms)))}",
             )
-        kind = kb.classify(label)
+        kind = (
+            kb.classify(label) if label in kb.vocabulary else ("receptacle" if o.own_kind == "receptacle" else "item")
+        )
         if kind == "receptacle":
             receptacles.append((o, label))
         elif kind == "item":
             items.append((o, label))
+    own_size = {pddl_name(o.cls): o.own_kind for o in raw.objects if o.own_kind and o.own_kind != "receptacle"}
 
     scene = SceneGraph(pddl_name(raw.name), where)
     for floor in sorted({r.floor for r in rooms.values()}):
@@ -219,7 +225,7 @@ def build_scene(raw: RawScene, kb: Knowledge | None = None) -> SceneGraph:
         receptacle_places[rec.id] = (place, n)
         scene.add_receptacle(f"receptacle{rec.id}_{label}", center, label, label in kb.openable, rec.position)
     for item, label in items:
-        size = kb.item_size[label]
+        size = kb.item_size.get(label) or own_size[label]
         holder = supporter.get(item.id)
         place, n = receptacle_places[holder.id] if holder else item_places[item.id]
         at = location(place, n, rooms[item.room], item.position)
@@ -233,4 +239,10 @@ def build_scene(raw: RawScene, kb: Knowledge | None = None) -> SceneGraph:
             if end not in rooms:
                 raise TgcError.in_file(where, f"a connection names room {end}, which the scene does not have")
         scene.connect(room_name[a], room_name[b])
+    own = {label: o.own_kind for o in raw.objects if o.own_kind and (label := pddl_name(o.cls)) not in kb.vocabulary}
+    if own:  # lifted domains name a class object per class: the scene's own classes too
+        scene.graph.nodes[scene.name]["vocabulary"] = {
+            "items": sorted({*kb.item_classes, *(c for c, k in own.items() if k != "receptacle")}),
+            "receptacles": sorted({*kb.receptacle_classes, *(c for c, k in own.items() if k == "receptacle")}),
+        }
     return scene.check()

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
@@ -10,7 +10,15 @@ from tgc.dsl.yaml_source import Located, compose, fields
 from tgc.errors import TgcError, read_source
 from tgc.resources import specs_dir
 
-KEYS = {"vocabulary": True, "receptacles": True, "openable": True, "item_slots": True, "items": True, "derive": True}
+KEYS = {
+    "vocabulary": True,
+    "receptacles": True,
+    "openable": True,
+    "item_slots": True,
+    "items": True,
+    "synonyms": False,
+    "derive": True,
+}
 
 
 @dataclass(frozen=True)
@@ -22,10 +30,15 @@ class Knowledge:
     item_slots: dict[str, int]  # size class → bag slots
     support_radius: float
     voxel: float
+    synonyms: dict[str, str] = field(default_factory=dict)  # another source's label → a class
 
     @property
     def item_classes(self) -> tuple[str, ...]:
         return tuple(sorted(self.item_size))
+
+    def class_of(self, label: str) -> str | None:
+        """The vocabulary's class for a label (itself, or through a synonym), or None."""
+        return label if label in self.vocabulary else self.synonyms.get(label)
 
     def classify(self, label: str) -> str | None:
         """'receptacle', 'item', or None for a known class that is neither."""
@@ -45,6 +58,10 @@ def read_knowledge(path: Path) -> Knowledge:
     for name in (*value["receptacles"], *item_size):
         if name not in vocabulary:
             raise TgcError.in_file(path, f"class '{name}' is not in the vocabulary")
+    synonyms = dict(value.get("synonyms") or {})
+    for label, name in synonyms.items():
+        if name not in vocabulary:
+            raise TgcError.in_file(path, f"synonym '{label}' names '{name}', which is not in the vocabulary")
     for size in value["items"]:
         if size not in value["item_slots"]:
             raise TgcError.in_file(path, f"size class '{size}' has no entry in item_slots")
@@ -56,6 +73,7 @@ def read_knowledge(path: Path) -> Knowledge:
         dict(value["item_slots"]),
         float(derive.get("support_radius", 2.0)),
         float(derive.get("voxel", 0.1)),
+        synonyms,
     )
 
 

@@ -30,8 +30,57 @@ def is_spark_json(data) -> bool:
     )
 
 
-def _label(name) -> str:
-    return re.sub(r"(_\d+)+$", "", pddl_name(name)) if isinstance(name, str) and name else ""
+SYMBOL_NAME = re.compile(r"[A-Za-z]\(\d+\)")  # spark_dsg's default node name, O(0): no label
+NO_LABEL = 2**32 - 1  # spark_dsg's NO_SEMANTIC_LABEL (and anything negative)
+
+
+def _labelspaces(data: dict) -> dict[tuple[int, int], dict[int, str]]:
+    """(layer, partition) → semantic label → name, from the graph's metadata (spark_dsg's
+    set_labelspace), keyed by layer name ('OBJECTS') or by _l<layer>p<partition>."""
+    spaces = (data.get("metadata") or {}).get("labelspaces") if isinstance(data.get("metadata"), dict) else None
+    if not isinstance(spaces, dict):
+        return {}
+    keys = {}
+    for name, key in (data.get("layer_names") or {}).items() if isinstance(data.get("layer_names"), dict) else ():
+        if isinstance(key, dict) and isinstance(key.get("layer"), int):
+            keys[name] = (key["layer"], key.get("partition") or 0)
+    out = {}
+    for name, pairs in spaces.items():
+        match = re.fullmatch(r"_l(\d+)p(\d+)", str(name))
+        key = keys.get(name) or ((int(match.group(1)), int(match.group(2))) if match else None)
+        if key is None or not isinstance(pairs, list):
+            continue
+        out[key] = {p[0]: str(p[1]) for p in pairs if isinstance(p, list) and len(p) == 2 and isinstance(p[0], int)}
+    return out
+
+
+def _label(node: dict, attrs: dict, spaces: dict[tuple[int, int], dict[int, str]]) -> str:
+    """A node's label as spark_dsg stores it: its semantic label's name in its layer's
+    labelspace, else its name where that is a label (older Hydra graphs write 'cup' or
+    'kitchen_2' there) rather than a node symbol; '' where it has neither."""
+    semantic = attrs.get("semantic_label")
+    space = spaces.get((node.get("layer"), node.get("partition") or 0), {})
+    if isinstance(semantic, int) and not isinstance(semantic, bool) and semantic in space:
+        return pddl_name(space[semantic])
+    name = attrs.get("name")
+    if isinstance(name, str) and name and not SYMBOL_NAME.fullmatch(name):
+        return re.sub(r"(_\d+)+$", "", pddl_name(name))
+    return ""
+
+
+# the largest side of a Hydra object's bounding box (m) up to which a label of its own is an
+# item of that size; anything larger holds items (a receptacle)
+OWN_ITEM_SIZES = ((0.25, "small"), (0.5, "medium"), (0.8, "large"))
+
+
+def _own_kind(attrs: dict) -> str:
+    """What an object of a label the knowledge base lacks is, by the size of its bounding box."""
+    box = attrs.get("bounding_box")
+    sides = box.get("dimensions") if isinstance(box, dict) and box.get("type") != "INVALID" else None
+    if not isinstance(sides, list) or not all(isinstance(v, (int, float)) for v in sides) or not any(sides):
+        return "small"
+    largest = max(abs(float(v)) for v in sides)
+    return next((size for limit, size in OWN_ITEM_SIZES if largest <= limit), "receptacle")
 
 
 def _records(data: dict, key: str, source: Source) -> list[dict]:
@@ -42,19 +91,23 @@ def _records(data: dict, key: str, source: Source) -> list[dict]:
 
 
 def read_spark(source: Source) -> RawScene:
+    from tgc.scenes.knowledge import knowledge
+
+    kb = knowledge()
     data = read_json(source)
     if not is_spark_json(data):
         raise TgcError.in_file(source.name, "not a Spark-DSG scene graph (no nodes/edges/layers)")
     nodes: dict[int, tuple[int, dict]] = {}
+    labels: dict[int, str] = {}
+    spaces = _labelspaces(data)
     for node in _records(data, "nodes", source):
         what = f"node {str(node.get('id'))[:40]}"
         attributes = node.get("attributes") or {}
         if not isinstance(attributes, dict):
             raise TgcError.in_file(source.name, f"{what}'s attributes are not an object")
-        nodes[entity_id(node.get("id"), "a node", source.name)] = (
-            entity_id(node.get("layer"), f"{what}'s layer", source.name),
-            attributes,
-        )
+        key = entity_id(node.get("id"), "a node", source.name)
+        nodes[key] = (entity_id(node.get("layer"), f"{what}'s layer", source.name), attributes)
+        labels[key] = _label(node, attributes, spaces)
     neighbours: dict[int, set[int]] = defaultdict(set)
     for edge in _records(data, "edges", source):
         a, b = (entity_id(edge.get(end), f"an edge's {end}", source.name) for end in ("source", "target"))
@@ -75,11 +128,7 @@ def read_spark(source: Source) -> RawScene:
     rooms = []
     for n, (layer, attrs) in sorted(nodes.items()):
         if layer == ROOMS:
-            rooms.append(
-                RawRoom(
-                    n & INDEX_BITS, _label(attrs.get("name")) or "room", "a", position(attrs, f"room {n & INDEX_BITS}")
-                )
-            )
+            rooms.append(RawRoom(n & INDEX_BITS, labels[n] or "room", "a", position(attrs, f"room {n & INDEX_BITS}")))
     room_ids = {n for n, (layer, _) in nodes.items() if layer == ROOMS}
 
     def room_of(n: int) -> int | None:
@@ -101,8 +150,17 @@ def read_spark(source: Source) -> RawScene:
                 f"object {index} ({attrs.get('name')!r}) is linked to no room",
                 hint="link each object to its room, directly or through a place",
             )
-        cls = _label(attrs.get("name")) or f"label {attrs.get('semantic_label')}"
-        objects.append(RawObject(index, cls, position(attrs, f"object {index}"), room & INDEX_BITS))
+        label = labels[n]
+        if not label:
+            raise TgcError.in_file(
+                source.name,
+                f"object {index} ({attrs.get('name')!r}) has no label: semantic label "
+                f"{attrs.get('semantic_label')!r} is in no labelspace of its layer, and its name is none",
+                hint="set the graph's labelspace for the objects layer (spark_dsg: set_labelspace)",
+            )
+        cls = kb.class_of(label)
+        own = None if cls else _own_kind(attrs)  # a label of its own: kept as a class, never refused
+        objects.append(RawObject(index, cls or label, position(attrs, f"object {index}"), room & INDEX_BITS, own))
     doors = sorted(
         {tuple(sorted((a & INDEX_BITS, b & INDEX_BITS))) for a in room_ids for b in neighbours[a] if b in room_ids}
     )
