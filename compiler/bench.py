@@ -112,11 +112,17 @@ def resolve_suite(ref: str, split: str) -> Suite:
     manifest = path / "manifest.json"
     if manifest.is_file():
         from tgc.dsl.sampler import load_sampler
+        from tgc.resources import builtin_domains
 
         info = _manifest(manifest)
-        sampler = load_sampler(info["sampler"], {k: str(v) for k, v in info["params"].items()})
         files = [p["file"] for p in info["problems"] if p["split"] == split]
-        return Suite(info["suite"], sampler.domain, sampler.domain_params, tuple((f, str(path / f)) for f in files))
+        problems = tuple((f, str(path / f)) for f in files)
+        if "domain_ref" in info:  # the folder names its own domain: it stands alone
+            ref = info["domain_ref"]
+            domain = ref if ref in builtin_domains() else str((path / ref).resolve())
+            return Suite(info["suite"], domain, {k: str(v) for k, v in info["domain_params"].items()}, problems)
+        sampler = load_sampler(info["sampler"], {k: str(v) for k, v in info["params"].items()})  # an older folder
+        return Suite(info["suite"], sampler.domain, sampler.domain_params, problems)
     problems = sorted(path.glob("problem*.pddl"), key=lambda p: (len(p.stem), p.stem))
     version = path.name[len("taskographyv") : len("taskographyv") + 1] if path.name.startswith("taskographyv") else ""
     if not problems or version not in OFFICIAL_DOMAINS:
@@ -133,6 +139,8 @@ MANIFEST_SCHEMA = {  # the parts of a `tgc sample` manifest that bench reads
     "properties": {
         "suite": {"type": "string"},
         "sampler": {"type": "string"},
+        "domain_ref": {"type": "string"},
+        "domain_params": {"type": "object"},
         "params": {"type": "object"},
         "problems": {
             "type": "array",

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from dataclasses import dataclass, replace
 from functools import lru_cache
 from pathlib import Path
@@ -187,6 +188,23 @@ class _SceneSupply:
             yield scene.name, scene, f"generator preset {self.generate} seed {index}"
 
 
+def _domain_copy(ref: str, files: dict[str, str]) -> dict[str, str]:
+    """How the sampled folder names its domain so that it stands alone (`tgc bench` from any
+    directory, after a move): a built-in by name; a spec or PDDL file copied under spec/, with
+    the files it extends at the same relative places."""
+    from tgc.dsl.spec import spec_files
+    from tgc.resources import builtin_domains
+
+    if ref in builtin_domains():
+        return {"domain_ref": ref}
+    top = Path(ref).resolve()
+    chain = spec_files(top) if top.suffix.lower() in (".yaml", ".yml") else [top]
+    root = Path(os.path.commonpath([p.parent for p in chain]))
+    for path in chain:
+        files[f"spec/{path.relative_to(root).as_posix()}"] = read_source(path).text
+    return {"domain_ref": f"spec/{top.relative_to(root).as_posix()}"}
+
+
 def _sizes(*layers: dict[str, dict[str, int]]) -> dict[str, dict[str, int]]:
     """The suite sizes of the sampler's `suite:` key with the command line's on top."""
     out: dict[str, dict[str, int]] = {part: {} for part in SPLITS}
@@ -230,6 +248,8 @@ def sample(
         "split": suite.split,
         "seed": seed,
         "domain": domain.name,
+        **_domain_copy(sampler.domain, files),
+        "domain_params": sampler.domain_params,
         "source": supply.where,
         "problems": [],
         "skipped_scenes": [],

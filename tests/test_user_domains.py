@@ -325,3 +325,37 @@ def test_a_hydra_graph_of_own_classes_binds_a_lifted_domain(tmp_path):
     )
     assert code == 0, stderr
     assert "(itemclass item3_plate_smallitem plate)" in (tmp_path / "problem.pddl").read_text()
+
+
+def test_a_sampled_folder_stands_alone_for_bench(tmp_path, monkeypatch):
+    """The domain extends a file of its own; the folder is benched from elsewhere after a move."""
+    specs = tmp_path / "specs"
+    (specs / "common").mkdir(parents=True)
+    head, _, tail = WIPE.replace("TABLE", "dining_table").partition("actions:")
+    write(specs / "common" / "wipe-base.yaml", head)
+    write(specs / "wipe.yaml", "domain: wipe\nextends: common/wipe-base.yaml\nactions:" + tail.split("scene:")[0])
+    # the scene section stays in the base: inherited through extends
+    base = (
+        (specs / "common" / "wipe-base.yaml").read_text()
+        + "scene:"
+        + WIPE.split("scene:")[1].replace("TABLE", "dining_table")
+    )
+    write(specs / "common" / "wipe-base.yaml", base)
+    sampler = write(
+        specs / "wipe-sampler.yaml",
+        SAMPLER + "suite:\n  train: {problems: 1, scenes: 1}\n  test: {problems: 2, scenes: 2}\n",
+    )
+    monkeypatch.chdir(specs)
+    code, _, stderr = tgc_in_process("sample", sampler, "--generate", "tiny", "--out", tmp_path / "suite")
+    assert code == 0, stderr
+    moved = tmp_path / "elsewhere" / "suite"
+    moved.parent.mkdir()
+    (tmp_path / "suite").rename(moved)
+    (specs / "wipe.yaml").unlink()  # nothing outside the folder is needed any more
+    other = tmp_path / "other"
+    other.mkdir()
+    monkeypatch.chdir(other)
+    code, stdout, stderr = tgc_in_process(
+        "bench", "--suite", moved, "--planners", "fd-lama-first", "--db", "r.sqlite", "--quiet", deadline=120
+    )
+    assert code == 0 and "2 run (2 solved)" in stdout, stdout + stderr

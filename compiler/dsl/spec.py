@@ -142,6 +142,24 @@ def _merged_sections(root: Located, top: dict[str, Located], chain: tuple[str, .
     return {section: list(entries.values()) for section, entries in merged.items()}
 
 
+def spec_files(path: Path) -> list[Path]:
+    """A spec file and every file it extends, transitively (built-ins named by name excluded):
+    what a copy of the spec needs beside it."""
+    out, todo = [], [path.resolve()]
+    while todo:
+        current = todo.pop()
+        if current in out:
+            continue
+        out.append(current)
+        source = read_source(current)
+        top = fields(Located(source, compose(source)), "a domain spec", SPEC_KEYS)
+        parents = top.get("extends")
+        for ref in parents.items("extends") if parents and parents.kind == "list" else [parents] if parents else []:
+            if ref.text("extends") not in builtin_domains():
+                todo.append(_resolve_parent(ref, source).resolve())
+    return out
+
+
 def _resolve_parent(ref: Located, child: Source) -> Path:
     name = ref.text("extends")
     builtins = builtin_domains()
