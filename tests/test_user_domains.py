@@ -359,3 +359,32 @@ def test_a_sampled_folder_stands_alone_for_bench(tmp_path, monkeypatch):
         "bench", "--suite", moved, "--planners", "fd-lama-first", "--db", "r.sqlite", "--quiet", deadline=120
     )
     assert code == 0 and "2 run (2 solved)" in stdout, stdout + stderr
+
+
+SCRUB = (
+    "scrub:\n  keep: [robot, sponge{more}]\n  follow: [at, near, inroom]\n  follow_back: [door]\n"
+    "  connectivity: [connected]\n"
+)
+
+
+def test_scrub_check_finds_what_a_scrub_section_misses(tmp_path):
+    """Wetting the sponge needs a sink, which no relation of the goal's table leads to."""
+    spec = write(tmp_path / "wipe.yaml", WIPE.replace("TABLE", "dining_table") + SCRUB.format(more=""))
+    sampler = write(tmp_path / "wipe-sampler.yaml", SAMPLER)
+    code, stdout, stderr = tgc_in_process("scrub", "--check", spec, "--sampler", sampler, "--problems", "2")
+    assert code == 1, stderr
+    assert stdout.count("plan lost") == 2 and "would keep them: keep: receptacle" in stdout
+    assert "0 of 2 problems keep their optimal plans" in stdout
+    spec.write_text(WIPE.replace("TABLE", "dining_table") + SCRUB.format(more=", receptacle"))
+    code, stdout, stderr = tgc_in_process("scrub", "--check", spec, "--sampler", sampler, "--problems", "2")
+    assert code == 0 and "2 of 2 problems keep their optimal plans" in stdout, stdout + stderr
+
+
+def test_scrub_check_needs_an_optimal_planner_and_a_sampler(tmp_path):
+    spec = write(tmp_path / "wipe.yaml", WIPE.replace("TABLE", "dining_table") + SCRUB.format(more=""))
+    code, _, stderr = tgc_in_process("scrub", "--check", spec)
+    assert_bad_input(code, stderr, "--sampler SAMPLER")
+    code, _, stderr = tgc_in_process(
+        "scrub", "--check", spec, "--sampler", "rearrangement", "--planner", "fd-lama-first"
+    )
+    assert_bad_input(code, stderr, "is not optimal")
