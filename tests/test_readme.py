@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import re
+import shutil
+import subprocess
+import sys
 
 from conftest import ROOT, solve_lama_first, up_validates
 from tgc.backends.pddl import render_domain, render_problem
@@ -19,6 +22,21 @@ def test_readme_shows_the_example_spec():
     block = re.search(r"<!-- carry\.yaml:.*?-->\n```yaml\n(.*?)```", readme, re.S)
     assert block, "the README lost its DSL example"
     assert block.group(1) == CARRY.read_text()
+
+
+def test_readme_walkthrough_runs(tmp_path):
+    """The README's own-domain walkthrough, line by line in one shell, from a copy of examples/."""
+    readme = (ROOT / "README.md").read_text()
+    block = re.search(r"<!-- walkthrough:.*?-->\n```sh\n(.*?)```", readme, re.S)
+    assert block, "the README lost its walkthrough"
+    shutil.copytree(ROOT / "examples", tmp_path / "examples")
+    script = f'set -e\ntgc() {{ "{sys.executable}" -m tgc "$@"; }}\n' + block.group(1)
+    result = subprocess.run(["bash", "-c", script], cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    assert "(wipe robot sponge1 receptacle12_dining_table" in result.stdout
+    assert "2 of 2 problems keep their optimal plans" in result.stdout
+    assert "16 jobs: 0 already in wipe.sqlite, 16 run (16 solved)" in result.stdout
+    assert "| fd-lama-first +scrub |" in result.stdout
 
 
 def test_readme_commands_are_what_ci_runs():

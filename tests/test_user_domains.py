@@ -81,62 +81,10 @@ def test_a_bad_relations_file(tmp_path, text, message):
 # ---------------------------------------------------------------- a domain of the tests' own
 
 FLAT = ROOT / "examples" / "scenes" / "flat.yaml"
-WIPE = """\
-# A robot wipes dirty tables with a sponge it must wet at a sink first.
-domain: wipe
-types:
-  room:
-  place:
-  receptacle:
-  robot:
-  sponge:
-predicates:
-  at: "r: robot, p: place"
-  inroom: "p: place, x: room"
-  door: "p: place, x: room"
-  connected: "x, y: room"
-  table: "t: receptacle"
-  sink: "s: receptacle"
-  near: "t: receptacle, p: place"
-  dirty: "t: receptacle"
-  clean: "t: receptacle"
-  wet: "s: sponge"
-actions:
-  move:
-    parameters: "r: robot, p, q: place, x: room"
-    precondition: at(r, p) and inroom(p, x) and inroom(q, x)
-    effect: at(r, q) and not at(r, p)
-  cross:
-    parameters: "r: robot, p, q: place, x, y: room"
-    precondition: at(r, p) and door(p, x) and door(q, y) and connected(x, y)
-    effect: at(r, q) and not at(r, p)
-  soak:
-    parameters: "r: robot, s: sponge, k: receptacle, p: place"
-    precondition: at(r, p) and near(k, p) and sink(k)
-    effect: wet(s)
-  wipe:
-    parameters: "r: robot, s: sponge, t: receptacle, p: place"
-    precondition: at(r, p) and near(t, p) and table(t) and wet(s) and dirty(t)
-    effect: clean(t) and not dirty(t) and not wet(s)
-scene:
-  inputs:
-    start: {kind: place, where: "exists(x: room): door(start, x)"}
-  objects:
-    room: room
-    place: place
-    receptacle: receptacle
-    robot: [robot]
-    sponge: [sponge1]
-  facts:
-    at(r, p): p == start
-    inroom(p, x): parent(p, x)
-    door(p, x): door(p, x)
-    connected(x, y): connected(x, y)
-    table(t): classof(t, TABLE)
-    sink(s): classof(s, sink)
-    near(t, p): within(t, p)
-    dirty(t): classof(t, TABLE)
-"""
+EXAMPLE = ROOT / "examples" / "wipe"
+# the shipped example domain, without its scrub: section (tests add their own), the table class a
+# parameter of the tests
+WIPE = (EXAMPLE / "wipe.yaml").read_text().split("\nscrub:")[0].replace("classof(t, dining_table)", "classof(t, TABLE)")
 
 
 def wipe_spec(tmp_path, table: str = "dining_table", **replace: str) -> Path:
@@ -165,37 +113,23 @@ def test_an_unknown_class_is_an_error_with_a_suggestion(tmp_path):
     code, _, stderr = tgc_in_process(
         "compile", wipe_spec(tmp_path, "dinning_table"), "--scene", FLAT, "--out", tmp_path
     )
-    assert_bad_input(code, stderr, "wipe.yaml:51:26: error: unknown class 'dinning_table'", "did you mean diningtable")
+    assert_bad_input(code, stderr, "wipe.yaml:52:26: error: unknown class 'dinning_table'", "did you mean diningtable")
 
 
 def test_a_name_nothing_binds_is_an_error_at_its_place(tmp_path):
     spec = wipe_spec(tmp_path, **{"sink(s): classof(s, sink)": "sink(s): classof(d, sink)"})
     code, _, stderr = tgc_in_process("compile", spec, "--scene", FLAT, "--out", tmp_path / "o")
-    assert_bad_input(code, stderr, "wipe.yaml:52:22: error: 'd' is bound by nothing", "scene.inputs; inputs: start")
+    assert_bad_input(code, stderr, "wipe.yaml:53:22: error: 'd' is bound by nothing", "scene.inputs; inputs: start")
 
 
-SAMPLER = """\
-sampler: wipe
-domain: wipe.yaml
-split: grounded
-parameters:
-  k: {default: 1, min: 1}
-start:
-  input: start
-goal:
-  literal: clean(t)
-  count: k
-  choose: {t: receptacle}
-  distinct: [t]
-  where: "classof(t, dining_table)"
-"""
+SAMPLER = (EXAMPLE / "wipe-sampler.yaml").read_text().split("suite:")[0]  # tests set their own sizes
 
 
 def test_a_sampler_typo_is_an_error_at_its_place_before_any_scene_loads(tmp_path):
     wipe_spec(tmp_path)
     sampler = write(tmp_path / "wipe-sampler.yaml", SAMPLER.replace("classof(t,", "clasof(t,"))
     code, _, stderr = tgc_in_process("sample", sampler, "--generate", "tiny", "--out", tmp_path / "o", deadline=5)
-    assert_bad_input(code, stderr, "wipe-sampler.yaml:13:11: error: unknown scene relation 'clasof'", "classof")
+    assert_bad_input(code, stderr, "wipe-sampler.yaml:14:11: error: unknown scene relation 'clasof'", "classof")
 
 
 @pytest.mark.parametrize(
@@ -203,12 +137,12 @@ def test_a_sampler_typo_is_an_error_at_its_place_before_any_scene_loads(tmp_path
     [
         (
             ("literal: clean(t)", "literal: claen(t)"),
-            "wipe-sampler.yaml:9:12: error: domain 'wipe' has no predicate 'claen'",
+            "wipe-sampler.yaml:10:12: error: domain 'wipe' has no predicate 'claen'",
         ),
-        (("input: start", "input: begin"), "wipe-sampler.yaml:7:10: error: domain 'wipe' has no scene input 'begin'"),
+        (("input: start", "input: begin"), "wipe-sampler.yaml:8:10: error: domain 'wipe' has no scene input 'begin'"),
         (
             ("domain: wipe.yaml", "domain: wipes.yaml"),
-            "wipe-sampler.yaml:2:9: error: cannot find the domain 'wipes.yaml'",
+            "wipe-sampler.yaml:3:9: error: cannot find the domain 'wipes.yaml'",
         ),
         (("{t: receptacle}", "{t: room}"), "'t' ranges over the scene's room entities"),
     ],
@@ -254,7 +188,7 @@ def test_suite_sizes_from_the_sampler_and_the_command_line(tmp_path):
     assert manifest["suite"] == "wipe"  # a sampler's suite is named by its sampler: key
     bad = write(tmp_path / "bad-sampler.yaml", SAMPLER + "suite:\n  train: {problems: 0}\n")
     code, _, stderr = tgc_in_process("sample", bad, "--generate", "tiny", "--out", out)
-    assert_bad_input(code, stderr, "bad-sampler.yaml:15:21: error: suite.train.problems must be a positive number")
+    assert_bad_input(code, stderr, "bad-sampler.yaml:16:21: error: suite.train.problems must be a positive number")
 
 
 # ---------------------------------------------------------------- Spark-DSG, the spark_dsg way
@@ -361,27 +295,26 @@ def test_a_sampled_folder_stands_alone_for_bench(tmp_path, monkeypatch):
     assert code == 0 and "2 run (2 solved)" in stdout, stdout + stderr
 
 
-SCRUB = (
-    "scrub:\n  keep: [robot, sponge{more}]\n  follow: [at, near, inroom]\n  follow_back: [door]\n"
-    "  connectivity: [connected]\n"
-)
+# the example's scrub: section, and one that misses the sink (no relation of the goal's table leads to it)
+SCRUB = "\nscrub:" + (EXAMPLE / "wipe.yaml").read_text().split("\nscrub:")[1]
+SCRUB_MISSING_THE_SINK = SCRUB.replace("keep: [robot, sponge, receptacle]", "keep: [robot, sponge]")
 
 
 def test_scrub_check_finds_what_a_scrub_section_misses(tmp_path):
     """Wetting the sponge needs a sink, which no relation of the goal's table leads to."""
-    spec = write(tmp_path / "wipe.yaml", WIPE.replace("TABLE", "dining_table") + SCRUB.format(more=""))
+    spec = write(tmp_path / "wipe.yaml", WIPE.replace("TABLE", "dining_table") + SCRUB_MISSING_THE_SINK)
     sampler = write(tmp_path / "wipe-sampler.yaml", SAMPLER)
     code, stdout, stderr = tgc_in_process("scrub", "--check", spec, "--sampler", sampler, "--problems", "2")
     assert code == 1, stderr
     assert stdout.count("plan lost") == 2 and "would keep them: keep: receptacle" in stdout
     assert "0 of 2 problems keep their optimal plans" in stdout
-    spec.write_text(WIPE.replace("TABLE", "dining_table") + SCRUB.format(more=", receptacle"))
+    spec.write_text(WIPE.replace("TABLE", "dining_table") + SCRUB)
     code, stdout, stderr = tgc_in_process("scrub", "--check", spec, "--sampler", sampler, "--problems", "2")
     assert code == 0 and "2 of 2 problems keep their optimal plans" in stdout, stdout + stderr
 
 
 def test_scrub_check_needs_an_optimal_planner_and_a_sampler(tmp_path):
-    spec = write(tmp_path / "wipe.yaml", WIPE.replace("TABLE", "dining_table") + SCRUB.format(more=""))
+    spec = write(tmp_path / "wipe.yaml", WIPE.replace("TABLE", "dining_table") + SCRUB_MISSING_THE_SINK)
     code, _, stderr = tgc_in_process("scrub", "--check", spec)
     assert_bad_input(code, stderr, "--sampler SAMPLER")
     code, _, stderr = tgc_in_process(
