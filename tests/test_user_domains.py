@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 import pytest
+import yaml
 
 from conftest import OFFICIAL_PDDL, ROOT, assert_bad_input, needs_official, tgc_in_process
 
@@ -219,12 +220,14 @@ def hydra_graph(path: Path) -> Path:
         add(dsg.DsgLayers.PLACES, "p", dsg.PlaceNodeAttributes(), index, position)
         graph.insert_edge(dsg.NodeSymbol("p", index), dsg.NodeSymbol("R", index))
     graph.insert_edge(dsg.NodeSymbol("R", 0), dsg.NodeSymbol("R", 1))
+    add(dsg.DsgLayers.PLACES, "p", dsg.PlaceNodeAttributes(), 2, [3.0, 2.0, 0.0])  # a second kitchen place
+    graph.insert_edge(dsg.NodeSymbol("p", 2), dsg.NodeSymbol("R", 0))
     for index, (label, place, position, size) in enumerate(
         [
             (0, 0, [0.5, 0.0, 0.7], [1.2, 0.8, 0.7]),  # table: dining_table, by synonym
             (1, 0, [0.5, 0.1, 0.8], [0.1, 0.1, 0.1]),  # cup
             (2, 1, [6.2, 0.0, 0.9], [0.6, 0.5, 0.3]),  # sink
-            (3, 0, [0.6, 0.0, 0.8], [0.2, 0.2, 0.02]),  # plate: a small item of its own class
+            (3, 2, [3.1, 2.0, 0.1], [0.2, 0.2, 0.02]),  # plate, on the floor: a small item of its own class
             (4, 1, [6.5, 1.0, 1.0], [1.0, 0.5, 2.0]),  # cabinet: a receptacle of its own class
         ]
     ):
@@ -239,6 +242,16 @@ def test_a_hydra_graph_reads_with_its_labelspaces(tmp_path):
     code, _, stderr = tgc_in_process("scene", "convert", path, "--out", tmp_path / "scene.yaml")
     assert code == 0, stderr
     scene = (tmp_path / "scene.yaml").read_text()
+    # the graph's own places are kept (the one nearest a room's centre its door), not derived
+    code, stdout, _ = tgc_in_process("scene", "info", path)
+    assert code == 0 and "places       3" in stdout
+    full = yaml.safe_load(scene)
+    kitchen = full["floors"][0]["rooms"][0]
+    assert [p["role"] for p in kitchen["places"]] == ["door", "place"]
+    plate_place = next(
+        p for p in kitchen["places"] for loc in p["locations"] for i in loc.get("items", []) if "plate" in i["name"]
+    )
+    assert plate_place["role"] == "place"
     for name in ("room0_kitchen", "room1_living_room", "receptacle0_dining_table", "item1_cup_smallitem",
                  "receptacle2_sink", "item3_plate_smallitem", "receptacle4_cabinet"):  # fmt: skip
         assert name in scene, name

@@ -87,6 +87,16 @@ class RawObject:
     # for a class outside the knowledge base (a Hydra label), what it is: 'receptacle' or an
     # item size ('small', 'medium', 'large'); None: the class must be one the knowledge base has
     own_kind: str | None = None
+    place: int | None = None  # the source's own place it lies in (Spark-DSG places), if any
+
+
+@dataclass
+class RawPlace:
+    """A place the source has (a Spark-DSG places node in a room): kept instead of derived."""
+
+    id: int
+    room: int
+    position: Point
 
 
 @dataclass
@@ -98,6 +108,7 @@ class RawScene:
     source: str = ""
     voxel: float | None = None
     support_radius: float | None = None
+    places: list[RawPlace] | None = None  # the source's own places; None: derive them
 
 
 def _distance(a: Point, b: Point) -> float:
@@ -106,6 +117,16 @@ def _distance(a: Point, b: Point) -> float:
 
 def _cell(p: Point, voxel: float) -> tuple[int, int]:
     return round(p[0] / voxel), round(p[1] / voxel)
+
+
+def _own_places(raw: RawScene, rooms: dict[int, RawRoom], where: str) -> dict[int, list[RawPlace]]:
+    """The source's places by room (none where it has none: they are derived)."""
+    out: dict[int, list[RawPlace]] = {}
+    for p in sorted(raw.places or [], key=lambda p: p.id):
+        if p.room not in rooms:
+            raise TgcError.in_file(where, f"place {p.id} names room {p.room}, which the scene does not have")
+        out.setdefault(p.room, []).append(p)
+    return out
 
 
 def derive_connections(rooms: list[RawRoom]) -> list[tuple[int, int]]:
@@ -204,24 +225,45 @@ def build_scene(raw: RawScene, kb: Knowledge | None = None) -> SceneGraph:
             locations[key] = scene.add_location(name, place, cell)
         return locations[key]
 
+    own_places = _own_places(raw, rooms, where)
+    kept: dict[int, tuple[str, int]] = {}  # the source's place id → (place name, number)
     for r in rooms.values():
-        n = next(counter)
-        door = scene.add_place(f"place{n}_door_{room_name[r.id]}", room_name[r.id], "door")
-        scene.set_door(room_name[r.id], door)
-        scene.set_center(door, location(door, n, r, r.centroid))
+        ours = own_places.get(r.id, [])
+        door = min(ours, key=lambda p: (math.dist(p.position, r.centroid), p.id)) if ours else None
+        for p in ours:  # the source's places, the one nearest the centroid the door
+            n = next(counter)
+            role = "door" if p is door else "place"
+            name = scene.add_place(
+                f"place{n}_{role}{'' if p is door else p.id}_{room_name[r.id]}", room_name[r.id], role
+            )
+            scene.set_center(name, location(name, n, r, p.position))
+            kept[p.id] = (name, n)
+            if p is door:
+                scene.set_door(room_name[r.id], name)
+        if not ours:
+            n = next(counter)
+            door_name = scene.add_place(f"place{n}_door_{room_name[r.id]}", room_name[r.id], "door")
+            scene.set_door(room_name[r.id], door_name)
+            scene.set_center(door_name, location(door_name, n, r, r.centroid))
     item_places = {}
     for item, label in items:
-        if item.id not in supporter:
+        if item.id not in supporter and item.place in kept:
+            item_places[item.id] = kept[item.place]
+        elif item.id not in supporter:
             n = next(counter)
             place = scene.add_place(f"place{n}_item{item.id}_{label}", room_name[item.room], "item")
             scene.set_center(place, location(place, n, rooms[item.room], item.position))
             item_places[item.id] = (place, n)
     receptacle_places = {}
     for rec, label in receptacles:
-        n = next(counter)
-        place = scene.add_place(f"place{n}_receptacle{rec.id}_{label}", room_name[rec.room], "receptacle")
-        center = location(place, n, rooms[rec.room], rec.position)
-        scene.set_center(place, center)
+        if rec.place in kept:  # in the source's own place, at its own cell there
+            place, n = kept[rec.place]
+            center = location(place, n, rooms[rec.room], rec.position)
+        else:
+            n = next(counter)
+            place = scene.add_place(f"place{n}_receptacle{rec.id}_{label}", room_name[rec.room], "receptacle")
+            center = location(place, n, rooms[rec.room], rec.position)
+            scene.set_center(place, center)
         receptacle_places[rec.id] = (place, n)
         scene.add_receptacle(f"receptacle{rec.id}_{label}", center, label, label in kb.openable, rec.position)
     for item, label in items:

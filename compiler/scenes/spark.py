@@ -2,8 +2,9 @@
 
 Read as plain JSON, so the `spark_dsg` package (an optional extra) is needed only to make such
 files. Layers: objects (2), places (3), rooms (4), buildings (5). An object belongs to the room
-it is linked to, directly or through a place; room-room edges are doors. Objects and rooms are
-classified by their `name` (Hydra writes the label there, e.g. 'cup' or 'kitchen_2').
+it is linked to, directly or through a place; room-room edges are doors; the graph's places in
+rooms are kept as places (the one nearest a room's centre its door). Objects and rooms are
+classified by their labels as spark_dsg stores them (_label).
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from pathlib import Path
 
 from tgc.errors import Source, TgcError
 from tgc.limits import read_json
-from tgc.scenes.derive import RawObject, RawRoom, RawScene, entity_id, point
+from tgc.scenes.derive import RawObject, RawPlace, RawRoom, RawScene, entity_id, point
 from tgc.scenes.model import pddl_name
 
 OBJECTS, PLACES, ROOMS, BUILDINGS = 2, 3, 4, 5
@@ -138,6 +139,17 @@ def read_spark(source: Source) -> RawScene:
         via = sorted(r for p in neighbours[n] if nodes[p][0] == PLACES for r in neighbours[p] if r in room_ids)
         return via[0] if via else None
 
+    places = []  # the graph's own places layer: kept, each in the room it links to
+    for n, (layer, attrs) in sorted(nodes.items()):
+        room = min((m for m in neighbours[n] if m in room_ids), default=None)
+        if layer == PLACES and room is not None:
+            places.append(RawPlace(n & INDEX_BITS, room & INDEX_BITS, position(attrs, f"place {n & INDEX_BITS}")))
+    kept_places = {p.id for p in places}
+
+    def place_of(n: int) -> int | None:
+        linked = sorted(m & INDEX_BITS for m in neighbours[n] if nodes[m][0] == PLACES)
+        return next((p for p in linked if p in kept_places), None)
+
     objects = []
     for n, (layer, attrs) in sorted(nodes.items()):
         if layer != OBJECTS or attrs.get("type") == "AgentNodeAttributes":
@@ -160,9 +172,11 @@ def read_spark(source: Source) -> RawScene:
             )
         cls = kb.class_of(label)
         own = None if cls else _own_kind(attrs)  # a label of its own: kept as a class, never refused
-        objects.append(RawObject(index, cls or label, position(attrs, f"object {index}"), room & INDEX_BITS, own))
+        objects.append(
+            RawObject(index, cls or label, position(attrs, f"object {index}"), room & INDEX_BITS, own, place_of(n))
+        )
     doors = sorted(
         {tuple(sorted((a & INDEX_BITS, b & INDEX_BITS))) for a in room_ids for b in neighbours[a] if b in room_ids}
     )
     name = building_name if isinstance(building_name, str) and building_name else Path(source.name).stem
-    return RawScene(name, rooms, objects, doors or None, source.name)
+    return RawScene(name, rooms, objects, doors or None, source.name, places=places or None)
