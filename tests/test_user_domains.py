@@ -334,3 +334,17 @@ def test_scrub_check_needs_an_optimal_planner_and_a_sampler(tmp_path):
         "scrub", "--check", spec, "--sampler", "rearrangement", "--planner", "fd-lama-first"
     )
     assert_bad_input(code, stderr, "is not optimal")
+
+
+def test_unknown_classes_in_a_samplers_where_and_in_a_goal(tmp_path):
+    wipe_spec(tmp_path)
+    sampler = write(
+        tmp_path / "wipe-sampler.yaml", SAMPLER.replace("classof(t, dining_table)", "classof(t, dinning_table)")
+    )
+    code, _, stderr = tgc_in_process("sample", sampler, "--generate", "tiny", "--out", tmp_path / "o", deadline=60)
+    assert_bad_input(code, stderr, "wipe-sampler.yaml:14:22: error: unknown class 'dinning_table'", "diningtable")
+    goal = "classrelation(apple, dining_table)"
+    code, _, stderr = tgc_in_process(
+        "compile", "lifted-rearrangement", "--scene", FLAT, "--goal", goal, "--out", tmp_path
+    )
+    assert_bad_input(code, stderr, "--goal:1:22: error: unknown object or constant 'dining_table'", "diningtable")
