@@ -348,3 +348,32 @@ def test_unknown_classes_in_a_samplers_where_and_in_a_goal(tmp_path):
         "compile", "lifted-rearrangement", "--scene", FLAT, "--goal", goal, "--out", tmp_path
     )
     assert_bad_input(code, stderr, "--goal:1:22: error: unknown object or constant 'dining_table'", "diningtable")
+
+
+def test_sample_shows_progress_on_a_terminal_only(tmp_path):
+    import fcntl
+    import os
+    import pty
+    import struct
+    import subprocess
+    import sys
+    import termios
+
+    command = [sys.executable, "-m", "tgc", "sample", EXAMPLE / "wipe-sampler.yaml", "--generate", "tiny"]
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))  # a terminal of 100 columns
+    result = subprocess.run([*command, "--out", tmp_path / "a"], stdout=subprocess.PIPE, stderr=slave, timeout=120)
+    os.close(slave)
+    shown = b""
+    while True:
+        try:
+            chunk = os.read(master, 65536)
+        except OSError:  # the terminal's other side is closed: all is read
+            break
+        if not chunk:
+            break
+        shown += chunk
+    os.close(master)
+    assert result.returncode == 0 and b"sampling" in shown and b"6/6" in shown
+    piped = subprocess.run([*command, "--out", tmp_path / "b"], capture_output=True, timeout=120)
+    assert piped.returncode == 0 and piped.stderr == b""
