@@ -342,7 +342,7 @@ def main() -> int:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--reader", action="append", help="only these readers (repeatable)")
     args = parser.parse_args()
-    print(f"{'reader':14s} {'inputs':>7s} {'bad input':>9s} {'ok':>6s} {'other':>6s} {'seconds':>8s}")
+    print(f"{'reader':16s} {'inputs':>7s} {'bad input':>9s} {'ok':>6s} {'other':>6s} {'seconds':>8s}")
     total_other = 0
     for reader in readers():
         if args.reader and reader.name not in args.reader:
@@ -351,7 +351,7 @@ def main() -> int:
         outcomes, failures = fuzz(reader, args.inputs, args.seed)
         seconds = time.perf_counter() - start
         print(
-            f"{reader.name:14s} {args.inputs:7d} {outcomes['bad input']:9d} {outcomes['ok']:6d} "
+            f"{reader.name:16s} {args.inputs:7d} {outcomes['bad input']:9d} {outcomes['ok']:6d} "
             f"{outcomes['other']:6d} {seconds:8.0f}",
             flush=True,
         )

@@ -141,13 +141,7 @@ def _supervise(command, cwd: Path, timeout, memory_mb, parent: int, out_write: i
             pass
         for fd in (out_write, err_write, *unused):
             os.close(fd)
-        while True:
-            try:
-                _, status = os.waitpid(planner, 0)
-                break
-            except ChildProcessError:
-                status = 0
-                break
+        status = os.waitpid(planner, 0)[1]  # a signal here ends us through `end`
         _kill_group(planner)  # whatever the planner left running in its group
         planner = None
         if os.WIFSIGNALED(status):
