@@ -180,3 +180,43 @@ def test_unavailable_planners_say_why():
         reason = p.unavailable()
         if reason is not None:
             assert f"no: {reason}" in listing.stdout
+
+
+TRAP_DOMAIN = """(define (domain trap)
+  (:predicates (start) (trap) (l1) (l2) (l3) (a) (b) (c) (done))
+  (:action go-trap :parameters () :precondition (start) :effect (and (trap) (not (start))))
+  (:action go-l1 :parameters () :precondition (start) :effect (and (l1) (not (start))))
+  (:action go-l2 :parameters () :precondition (l1) :effect (and (l2) (not (l1))))
+  (:action go-l3 :parameters () :precondition (l2) :effect (and (l3) (not (l2))))
+  (:action finish :parameters () :precondition (l3) :effect (done))
+  (:action turn-c :parameters () :precondition (and (trap) (a) (b)) :effect (and (c) (not (a))))
+  (:action turn-a :parameters () :precondition (and (trap) (b) (c)) :effect (and (a) (not (b))))
+  (:action turn-b :parameters () :precondition (and (trap) (c) (a)) :effect (and (b) (not (c))))
+  (:action finish-trap :parameters () :precondition (and (trap) (a) (b) (c)) :effect (done)))"""
+TRAP_PROBLEM = "(define (problem t) (:domain trap) (:init (start) (a) (b)) (:goal (done)))"
+
+
+def test_ff_falls_back_when_hill_climbing_meets_a_dead_end(tmp_path, monkeypatch):
+    """h_FF leads into the trap (2 relaxed steps left; really a dead end: a, b and c never hold
+    together, though every pair does, so h² keeps finish-trap); enforced hill-climbing fails
+    there, and FF's complete fallback finds the long way."""
+    (tmp_path / "d.pddl").write_text(TRAP_DOMAIN)
+    (tmp_path / "p.pddl").write_text(TRAP_PROBLEM)
+    domain = load_domain(str(tmp_path / "d.pddl"))
+    problem = load_problem(tmp_path / "p.pddl", domain)
+    monkeypatch.setitem(
+        PLANNERS, "ehc", FastDownward("ehc", ["--search", "ehc(ff(), preferred=[ff()])"], optimal=False)
+    )
+    assert plan(domain, problem, "ehc", timeout=30).status != "solved"  # hill-climbing alone is trapped
+    report = plan(domain, problem, "ff", timeout=30)
+    assert report.status == "solved" and report.plan == ["(go-l1)", "(go-l2)", "(go-l3)", "(finish)"]
+
+
+def test_ff_solves_the_carry_example_and_a_scrubbed_official_problem():
+    domain = load_domain(str(ROOT / "examples" / "authoring" / "carry.yaml"))
+    report = plan(domain, load_problem(ROOT / "examples" / "authoring" / "problem.pddl", domain), "ff", timeout=30)
+    assert report.status == "solved" and report.length == len(report.plan) > 0
+    if SMALL[0].is_file():
+        rearrangement = load_domain("rearrangement")
+        report = plan(rearrangement, load_problem(SMALL[0], rearrangement), "ff", timeout=30)
+        assert report.status == "solved"

@@ -12,6 +12,10 @@ from tgc.backends.planners.sat import SatPlanner
 from tgc.backends.planners.up_engine import UpEngine
 from tgc.errors import TgcError, did_you_mean
 
+FF_SEARCH = (
+    "iterated([ehc(ff(), preferred=[ff()]), lazy_greedy([ff()], preferred=[ff()])], "
+    "continue_on_solve=false, pass_bound=false, repeat_last=false)"
+)
 PLANNERS: dict[str, Planner] = {
     p.name: p
     for p in (
@@ -19,6 +23,9 @@ PLANNERS: dict[str, Planner] = {
         FastDownward("fd-lama", ["--alias", "lama"], optimal=False, anytime=True),
         FastDownward("fd-opt-lmcut", ["--alias", "seq-opt-lmcut"], optimal=True),
         FastDownward("symk", ["--search", "sym_bd()"], optimal=True, wheel="up-symk"),
+        # FF (Hoffmann & Nebel 2001) from Fast Downward's parts: enforced hill-climbing on h_FF with
+        # helpful actions, and where it fails, complete greedy best-first search, as FF does
+        FastDownward("ff", ["--search", FF_SEARCH], optimal=False),
         Pyperplan("pyperplan-gbfs-hff", "gbf", "hff", optimal=False),
         Pyperplan("pyperplan-astar-hmax", "astar", "hmax", optimal=True),
         Bfws("bfws", "DUAL-BFWS"),
