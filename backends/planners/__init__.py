@@ -7,6 +7,7 @@ from tgc.backends.planners.base import STATUSES, Planner, Result
 from tgc.backends.planners.fast_downward import FastDownward
 from tgc.backends.planners.lapkt import Bfws
 from tgc.backends.planners.learned import LEARNED
+from tgc.backends.planners.not_distributed import NotDistributed
 from tgc.backends.planners.pyperplan import Pyperplan
 from tgc.backends.planners.sat import SatPlanner
 from tgc.backends.planners.up_engine import UpEngine
@@ -37,6 +38,10 @@ PLANNERS: dict[str, Planner] = {
         UpEngine("aries", "aries", "up_aries"),
         UpEngine("tamer", "tamer", "up_tamer"),
         *LEARNED,
+        NotDistributed("cerberus", "Cerberus (IPC 2018)", optimal=False),
+        NotDistributed("decstar", "DecStar (IPC 2018, satisficing)", optimal=False),
+        NotDistributed("decstar-opt", "DecStar (IPC 2018, optimal)", optimal=True),
+        NotDistributed("delfi", "Delfi (IPC 2018)", optimal=True),
     )
 }
 
