@@ -220,3 +220,24 @@ def test_ff_solves_the_carry_example_and_a_scrubbed_official_problem():
         rearrangement = load_domain("rearrangement")
         report = plan(rearrangement, load_problem(SMALL[0], rearrangement), "ff", timeout=30)
         assert report.status == "solved"
+
+
+def test_regression_solves_small_problems_and_proves_a_dead_end_unsolvable(tmp_path):
+    carry = load_domain(str(ROOT / "examples" / "authoring" / "carry.yaml"))
+    report = plan(
+        carry, load_problem(ROOT / "examples" / "authoring" / "problem.pddl", carry), "regression", timeout=60
+    )
+    assert report.status == "solved" and report.length == 12  # validated on the problem by plan()
+    (tmp_path / "d.pddl").write_text(TRAP_DOMAIN)
+    (tmp_path / "p.pddl").write_text(TRAP_PROBLEM)
+    trap = load_domain(str(tmp_path / "d.pddl"))
+    report = plan(trap, load_problem(tmp_path / "p.pddl", trap), "regression", timeout=60)
+    assert report.status == "solved" and report.plan == ["(go-l1)", "(go-l2)", "(go-l3)", "(finish)"]
+    # inside the trap: every pair of a, b, c holds somewhere, all three never; relaxed, done is reachable
+    (tmp_path / "in.pddl").write_text(TRAP_PROBLEM.replace("(start)", "(trap)"))
+    report = plan(trap, load_problem(tmp_path / "in.pddl", trap), "regression", timeout=60)
+    assert report.status == "unsolvable"
+    if SMALL[0].is_file():
+        rearrangement = load_domain("rearrangement")
+        report = plan(rearrangement, load_problem(SMALL[0], rearrangement), "regression", timeout=60)
+        assert report.status == "solved"

@@ -9,6 +9,7 @@ from tgc.backends.planners.lapkt import Bfws
 from tgc.backends.planners.learned import LEARNED
 from tgc.backends.planners.not_distributed import NotDistributed
 from tgc.backends.planners.pyperplan import Pyperplan
+from tgc.backends.planners.regression import Regression
 from tgc.backends.planners.sat import SatPlanner
 from tgc.backends.planners.up_engine import UpEngine
 from tgc.errors import TgcError, did_you_mean
@@ -33,6 +34,7 @@ PLANNERS: dict[str, Planner] = {
         Bfws("bfws-f5", "BFWS-f5"),
         SatPlanner("sat", "sequential", optimal=True),
         SatPlanner("sat-exists-step", "exists-step", optimal=False),
+        Regression("regression"),
         UpEngine("lpg", "lpg", "up_lpg", imports="pkg_resources"),
         UpEngine("enhsp", "enhsp", "up_enhsp", needs="java"),
         UpEngine("aries", "aries", "up_aries"),

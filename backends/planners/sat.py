@@ -14,31 +14,21 @@ import importlib.util
 import sys
 from pathlib import Path
 
-from tgc.backends.planners.base import Planner, Result, finish, limits_status
-from tgc.backends.planners.runner import run_limited
+from tgc.backends.planners.child import UNSOLVABLE_EXIT, ChildPlanner
 
 SOLVER = "cadical153"
-UNSOLVABLE_EXIT = 11  # as Fast Downward's
 
 
-class SatPlanner(Planner):
+class SatPlanner(ChildPlanner):
     engine = f"tgc's SAT encodings + python-sat ({SOLVER})"
+    module = "tgc.backends.planners.sat"
 
     def __init__(self, name: str, encoding: str, optimal: bool):
         self.name, self.encoding, self.optimal = name, encoding, optimal
+        self.arguments = (encoding,)
 
     def unavailable(self) -> str | None:
         return None if importlib.util.find_spec("pysat") else "python-sat is not installed (pip install python-sat)"
-
-    def solve(self, domain: Path, problem: Path, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:
-        command = [sys.executable, "-m", "tgc.backends.planners.sat", str(domain), str(problem), self.encoding]
-        run = run_limited(command, workdir, timeout, memory_mb)
-        plan = workdir / "plan"
-        text = plan.read_text() if plan.is_file() else None
-        status = limits_status(run, memory_mb)
-        if status is None:
-            status = "solved" if text is not None else "unsolvable" if run.returncode == UNSOLVABLE_EXIT else "error"
-        return finish(run, status, text, [])
 
 
 def goal_layer(problem) -> int | None:
