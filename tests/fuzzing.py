@@ -223,9 +223,16 @@ def readers() -> list[Reader]:
     pddl_domains = sorted((OFFICIAL.parent / "taskography-domains").glob("*.pddl")) if OFFICIAL.is_dir() else []
     spec_text = [p.read_text() for p in domains] + [(ROOT / "examples" / "authoring" / "carry.yaml").read_text()]
     goal = "inreceptacle(item1_apple_smallitem, receptacle3_shelf)"
+    wipe = (ROOT / "examples" / "wipe" / "wipe.yaml").read_text()
     return [
         Reader("spec", spec_text, _text_file(".yaml"), cli("compile", "{input}", "--out", "{out}")),
         Reader("sampler", [p.read_text() for p in builtin_samplers().values()], _text_file(".yaml"), _read_sampler),
+        Reader(
+            "relations",
+            ["scene:" + wipe.split("\nscene:")[1]],
+            _text_file(".yaml"),
+            cli("compile", ROOT / "examples" / "wipe" / "wipe.yaml", "--relations", "{input}", "--out", "{out}"),
+        ),
         Reader(
             "pddl-domain",
             [p.read_text() for p in pddl_domains]

@@ -241,3 +241,17 @@ def test_regression_solves_small_problems_and_proves_a_dead_end_unsolvable(tmp_p
         rearrangement = load_domain("rearrangement")
         report = plan(rearrangement, load_problem(SMALL[0], rearrangement), "regression", timeout=60)
         assert report.status == "solved"
+
+
+def test_mcts_finds_valid_plans_of_small_problems(tmp_path):
+    (tmp_path / "d.pddl").write_text(TRAP_DOMAIN)
+    (tmp_path / "p.pddl").write_text(TRAP_PROBLEM)
+    trap = load_domain(str(tmp_path / "d.pddl"))
+    assert plan(trap, load_problem(tmp_path / "p.pddl", trap), "mcts", timeout=60).status == "solved"
+    carry = load_domain(str(ROOT / "examples" / "authoring" / "carry.yaml"))
+    report = plan(carry, load_problem(ROOT / "examples" / "authoring" / "problem.pddl", carry), "mcts", timeout=60)
+    assert report.status == "solved" and report.length >= 12  # valid on the problem (plan() validates), not short
+    if SMALL[0].is_file():
+        rearrangement = load_domain("rearrangement")
+        report = plan(rearrangement, load_problem(SMALL[0], rearrangement), "mcts", timeout=60)
+        assert report.status == "solved"

@@ -7,6 +7,7 @@ from tgc.backends.planners.base import STATUSES, Planner, Result
 from tgc.backends.planners.fast_downward import FastDownward
 from tgc.backends.planners.lapkt import Bfws
 from tgc.backends.planners.learned import LEARNED
+from tgc.backends.planners.mcts import Mcts
 from tgc.backends.planners.not_distributed import NotDistributed
 from tgc.backends.planners.pyperplan import Pyperplan
 from tgc.backends.planners.regression import Regression
@@ -35,6 +36,7 @@ PLANNERS: dict[str, Planner] = {
         SatPlanner("sat", "sequential", optimal=True),
         SatPlanner("sat-exists-step", "exists-step", optimal=False),
         Regression("regression"),
+        Mcts("mcts"),
         UpEngine("lpg", "lpg", "up_lpg", imports="pkg_resources"),
         UpEngine("enhsp", "enhsp", "up_enhsp", needs="java"),
         UpEngine("aries", "aries", "up_aries"),

@@ -1,0 +1,132 @@
+"""tgc's MCTS planner: UCT (Kocsis & Szepesvári 2006) over tgc's ground actions, as the paper's
+MCTS row. Each iteration descends the tree by UCB1 (untried actions first), then plays random
+actions to a depth bound; the reward is 1 where the goal is reached and, short of it, the share of
+goal facts that hold at the end (without that shaping, random play on ~200-step Taskography plans
+never sees a reward). The first playout that reaches the goal is the plan. Runs in a child process
+(`python -m tgc.backends.planners.mcts DOMAIN PROBLEM`) under tgc's hard limits; it never proves
+a problem unsolvable, so a failure is a timeout.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+import sys
+from pathlib import Path
+
+from tgc.backends.planners.child import UNSOLVABLE_EXIT, ChildPlanner
+
+EXPLORATION = math.sqrt(2)
+DEPTH_SLACK = 3  # the depth bound: this many times the h_add estimate of the goal, and at least 50
+
+
+class Mcts(ChildPlanner):
+    engine = "tgc's UCT: random playouts to a depth bound, goal-share reward"
+    module = "tgc.backends.planners.mcts"
+
+    def __init__(self, name: str):
+        self.name, self.optimal, self.arguments = name, False, ()
+
+
+def successor(action, state: frozenset[int]) -> frozenset[int] | None:
+    """The state after `action`, or None where it is not applicable."""
+    if not state.issuperset(action.pre) or state.intersection(action.pre_false):
+        return None
+    adds, deletes = set(action.add), set(action.delete)
+    for c in action.conditional:
+        if state.issuperset(c.when) and not state.intersection(c.when_false):
+            adds |= set(c.add)
+            deletes |= set(c.delete)
+    return frozenset((state - (deletes - adds)) | adds)
+
+
+def search(problem, seed: int = 0) -> list[str] | None:
+    """A plan from the first playout that reaches the goal (runs until killed where none does)."""
+    from tgc.backends.planners.regression import h_add
+
+    goal, goal_false = set(problem.goal), set(problem.goal_false)
+    if not problem.goal_reachable:
+        return None
+    estimate = sum(h_add(problem)[f] for f in goal)
+    depth_bound = max(50, int(DEPTH_SLACK * estimate))
+    rng = random.Random(seed)
+    visits: dict[frozenset[int], int] = {}
+    stats: dict[tuple[frozenset[int], int], list[float]] = {}  # (state, action) → [visits, total reward]
+    applicable: dict[frozenset[int], list[tuple[int, frozenset[int]]]] = {}
+
+    def moves(state):
+        if state not in applicable:
+            applicable[state] = [
+                (i, after) for i, a in enumerate(problem.actions) if (after := successor(a, state)) is not None
+            ]
+        return applicable[state]
+
+    def reached(state) -> bool:
+        return goal <= state and not goal_false & state
+
+    def reward(state) -> float:
+        return 1.0 if reached(state) else 0.5 * len(goal & state) / max(1, len(goal))
+
+    root = frozenset(problem.init)
+    if reached(root):
+        return []
+    while True:
+        state, path, trail = root, [], []
+        while len(path) < depth_bound and not reached(state):  # selection and expansion
+            options = moves(state)
+            if not options:
+                break
+            untried = [(i, s) for i, s in options if (state, i) not in stats]
+            if untried:
+                i, after = rng.choice(untried)
+                stats[(state, i)] = [0, 0.0]
+                trail.append((state, i))
+                path.append(i)
+                state = after
+                break
+            n = visits.get(state, 1)
+            i, after = max(
+                options,
+                key=lambda m: (
+                    stats[(state, m[0])][1] / stats[(state, m[0])][0]
+                    + EXPLORATION * math.sqrt(math.log(n) / stats[(state, m[0])][0])
+                ),
+            )
+            trail.append((state, i))
+            path.append(i)
+            state = after
+        while len(path) < depth_bound and not reached(state):  # random playout
+            options = moves(state)
+            if not options:
+                break
+            i, state = rng.choice(options)
+            path.append(i)
+        if reached(state):
+            return [str(problem.actions[i]) for i in path]
+        value = reward(state)
+        for node, i in trail:  # back-up
+            visits[node] = visits.get(node, 0) + 1
+            entry = stats[(node, i)]
+            entry[0] += 1
+            entry[1] += value
+
+
+def main() -> int:
+    domain, problem = sys.argv[1:3]
+    from tgc.errors import read_source
+    from tgc.passes.ground import ground
+    from tgc.pddl.reader import parse_domain, parse_problem
+
+    parsed = parse_domain(read_source(domain))
+    grounded = ground(parsed, parse_problem(read_source(problem), parsed))
+    print(f"grounded: {len(grounded.fluents)} fluents, {len(grounded.actions)} actions", flush=True)
+    plan = search(grounded)
+    if plan is None:
+        print("the goal is not even relaxed-reachable: unsolvable")
+        return UNSOLVABLE_EXIT
+    Path("plan").write_text("".join(step + "\n" for step in plan))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
