@@ -2,7 +2,8 @@
 MCTS row. Each iteration descends the tree by UCB1 (untried actions first), then plays random
 actions to a depth bound; the reward is 1 where the goal is reached and, short of it, the share of
 goal facts that hold at the end (without that shaping, random play on ~200-step Taskography plans
-never sees a reward). The first playout that reaches the goal is the plan. Runs in a child process
+never sees a reward). The first playout that reaches the goal is the plan, with the circles of its
+random walk cut out. Runs in a child process
 (`python -m tgc.backends.planners.mcts DOMAIN PROBLEM`) under tgc's hard limits; it never proves
 a problem unsolvable, so a failure is a timeout.
 """
@@ -102,13 +103,32 @@ def search(problem, seed: int = 0) -> list[str] | None:
             i, state = rng.choice(options)
             path.append(i)
         if reached(state):
-            return [str(problem.actions[i]) for i in path]
+            return [str(problem.actions[i]) for i in without_loops(problem, root, path)]
         value = reward(state)
         for node, i in trail:  # back-up
             visits[node] = visits.get(node, 0) + 1
             entry = stats[(node, i)]
             entry[0] += 1
             entry[1] += value
+
+
+def without_loops(problem, root: frozenset[int], path: list[int]) -> list[int]:
+    """`path` with every stretch that returns to a state it visited before cut out: random play
+    walks in circles, and a plan needs none of them."""
+    kept, states, at = [], [root], {root: 0}
+    state = root
+    for i in path:
+        state = successor(problem.actions[i], state)
+        if state in at:  # back where the plan already was: forget the circle
+            for dropped in states[at[state] + 1 :]:
+                del at[dropped]
+            del kept[at[state] :]
+            del states[at[state] + 1 :]
+        else:
+            kept.append(i)
+            states.append(state)
+            at[state] = len(kept)
+    return kept
 
 
 def main() -> int:
