@@ -1,7 +1,7 @@
 """tgc's MCTS planner: UCT (Kocsis & Szepesvári 2006) over tgc's ground actions, as the paper's
 MCTS row. Each iteration descends the tree by UCB1 (untried actions first), then plays random
-actions to a depth bound; the reward is 1 where the goal is reached and, short of it, the share of
-goal facts that hold at the end (without that shaping, random play on ~200-step Taskography plans
+actions to a depth bound; the reward is 1 where the goal is reached and, short of it, half the share
+of goal facts that hold at the end (without that shaping, random play on ~200-step Taskography plans
 never sees a reward). The first playout that reaches the goal is the plan, with the circles of its
 random walk cut out. Runs in a child process
 (`python -m tgc.backends.planners.mcts DOMAIN PROBLEM`) under tgc's hard limits; it never proves
