@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
+from typing import Callable
 
 from tgc.backends.planners.base import Planner, Result, finish, limits_status
 from tgc.backends.planners.runner import run_limited
@@ -29,3 +30,22 @@ class ChildPlanner(Planner):
         if status is None:
             status = "solved" if text is not None else "unsolvable" if run.returncode == UNSOLVABLE_EXIT else "error"
         return finish(run, status, text, [])
+
+
+def search_main(search: Callable[..., tuple[list[str] | None, int, str]]) -> int:
+    """The child's body: DOMAIN PROBLEM ARGS... from the command line, tgc's grounding, then
+    `search(grounded, *ARGS)`, which gives a plan, or None with the exit code and why."""
+    from tgc.errors import read_source
+    from tgc.passes.ground import ground
+    from tgc.pddl.reader import parse_domain, parse_problem
+
+    domain_file, problem_file, *arguments = sys.argv[1:]
+    domain = parse_domain(read_source(domain_file))
+    grounded = ground(domain, parse_problem(read_source(problem_file), domain))
+    print(f"grounded: {len(grounded.fluents)} fluents, {len(grounded.actions)} actions", flush=True)
+    plan, code, why = search(grounded, *arguments)
+    if plan is None:
+        print(why, file=sys.stderr)
+        return code
+    Path("plan").write_text("".join(step + "\n" for step in plan))
+    return 0

@@ -13,9 +13,8 @@ from __future__ import annotations
 import math
 import random
 import sys
-from pathlib import Path
 
-from tgc.backends.planners.child import UNSOLVABLE_EXIT, ChildPlanner
+from tgc.backends.planners.child import UNSOLVABLE_EXIT, ChildPlanner, search_main
 
 EXPLORATION = math.sqrt(2)
 DEPTH_SLACK = 3  # the depth bound: this many times the h_add estimate of the goal, and at least 50
@@ -131,22 +130,5 @@ def without_loops(problem, root: frozenset[int], path: list[int]) -> list[int]:
     return kept
 
 
-def main() -> int:
-    domain, problem = sys.argv[1:3]
-    from tgc.errors import read_source
-    from tgc.passes.ground import ground
-    from tgc.pddl.reader import parse_domain, parse_problem
-
-    parsed = parse_domain(read_source(domain))
-    grounded = ground(parsed, parse_problem(read_source(problem), parsed))
-    print(f"grounded: {len(grounded.fluents)} fluents, {len(grounded.actions)} actions", flush=True)
-    plan = search(grounded)
-    if plan is None:
-        print("the goal is not even relaxed-reachable: unsolvable")
-        return UNSOLVABLE_EXIT
-    Path("plan").write_text("".join(step + "\n" for step in plan))
-    return 0
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(search_main(lambda grounded: (search(grounded), UNSOLVABLE_EXIT, "the goal is not relaxed-reachable")))

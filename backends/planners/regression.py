@@ -17,9 +17,8 @@ from __future__ import annotations
 import heapq
 import itertools
 import sys
-from pathlib import Path
 
-from tgc.backends.planners.child import UNSOLVABLE_EXIT, ChildPlanner
+from tgc.backends.planners.child import UNSOLVABLE_EXIT, ChildPlanner, search_main
 
 GAVE_UP_EXIT = 12  # exhausted, but having passed over actions it cannot regress: no proof
 
@@ -142,25 +141,12 @@ def search(problem) -> tuple[list[str] | None, bool]:
     return None, complete
 
 
-def main() -> int:
-    domain, problem = sys.argv[1:3]
-    from tgc.errors import read_source
-    from tgc.passes.ground import ground
-    from tgc.pddl.reader import parse_domain, parse_problem
-
-    parsed = parse_domain(read_source(domain))
-    grounded = ground(parsed, parse_problem(read_source(problem), parsed))
-    print(f"grounded: {len(grounded.fluents)} fluents, {len(grounded.actions)} actions", flush=True)
+def _search(grounded):
     plan, complete = search(grounded)
-    if plan is None and complete:
-        print("regression exhausted the reachable subgoal sets: unsolvable")
-        return UNSOLVABLE_EXIT
-    if plan is None:
-        print("regression exhausted what it can regress; some conditional effects it cannot", file=sys.stderr)
-        return GAVE_UP_EXIT
-    Path("plan").write_text("".join(step + "\n" for step in plan))
-    return 0
+    if complete:
+        return plan, UNSOLVABLE_EXIT, "regression exhausted the reachable subgoal sets: unsolvable"
+    return plan, GAVE_UP_EXIT, "regression exhausted what it can regress; some conditional effects it cannot"
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(search_main(_search))

@@ -9,12 +9,10 @@ tgc.backends.planners.sat DOMAIN PROBLEM`) under tgc's hard limits like every ot
 
 from __future__ import annotations
 
-import argparse
 import importlib.util
 import sys
-from pathlib import Path
 
-from tgc.backends.planners.child import UNSOLVABLE_EXIT, ChildPlanner
+from tgc.backends.planners.child import UNSOLVABLE_EXIT, ChildPlanner, search_main
 
 SOLVER = "cadical153"
 
@@ -77,26 +75,10 @@ def solve_horizons(ground_problem, encoding: str, log=print) -> list[str] | None
         horizon += 1
 
 
-def main() -> int:
-    parser = argparse.ArgumentParser(description="tgc's SAT planner on a PDDL domain and problem")
-    parser.add_argument("domain")
-    parser.add_argument("problem")
-    parser.add_argument("encoding")
-    args = parser.parse_args()
-    from tgc.errors import read_source
-    from tgc.passes.ground import ground
-    from tgc.pddl.reader import parse_domain, parse_problem
-
-    domain = parse_domain(read_source(args.domain))
-    grounded = ground(domain, parse_problem(read_source(args.problem), domain))
-    print(f"grounded: {len(grounded.fluents)} fluents, {len(grounded.actions)} actions", flush=True)
-    plan = solve_horizons(grounded, args.encoding)
-    if plan is None:
-        print("the goal is not relaxed-reachable: unsolvable")
-        return UNSOLVABLE_EXIT
-    Path("plan").write_text("".join(step + "\n" for step in plan))
-    return 0
+def _search(grounded, encoding: str):
+    plan = solve_horizons(grounded, encoding)
+    return plan, UNSOLVABLE_EXIT, "the goal is not relaxed-reachable: unsolvable"
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(search_main(_search))
