@@ -378,9 +378,11 @@ def _completed(jobs: list[Job], workers: int, cluster: str | None, claimed: Call
     local = cluster.startswith("local:")
     if local and not cluster[6:].isdigit():
         raise TgcError(f"--cluster {cluster}: local:N takes a number of workers, e.g. local:4")
-    mine = [job for job in jobs if claimed(job)]
+    mine = []
     for job in jobs:
-        if job not in mine:
+        if claimed(job):
+            mine.append(job)
+        else:
             yield job, None
     spawned = LocalCluster(n_workers=int(cluster[6:]), threads_per_worker=1, processes=True) if local else None
     try:

@@ -657,11 +657,8 @@ def _scrub_check(args: argparse.Namespace) -> int:
     checked = check_scrub(domain, args.sampler, args.problems, args.planner, args.timeout, args.mode, args.seed)
     print(f"{'scene':24s} {'objects':>11s} {'full':>6s} {'scrubbed':>9s}  verdict")
     for c in checked:
-        length = {None: "-"}
-        print(
-            f"{c.scene:24s} {c.kept:5d}/{c.total:<5d} {length.get(c.full_length, c.full_length)!s:>6s} "
-            f"{length.get(c.scrubbed_length, c.scrubbed_length)!s:>9s}  {c.verdict}"
-        )
+        full, scrubbed = ("-" if n is None else str(n) for n in (c.full_length, c.scrubbed_length))
+        print(f"{c.scene:24s} {c.kept:5d}/{c.total:<5d} {full:>6s} {scrubbed:>9s}  {c.verdict}")
         if c.dropped_used:
             print(f"  dropped but used by the full plan: {', '.join(c.dropped_used)}")
         for suggestion in c.suggestions:

@@ -69,7 +69,8 @@ def with_builtin_sections(domain: Domain) -> Domain:
     official Taskography file) with that built-in's scene binding and SCRUB relations."""
     from tgc.ir.compare import signature
 
-    twin = next((name for name, twin in _builtin_signatures().items() if twin == signature(domain)), None)
+    own = signature(domain)
+    twin = next((name for name, theirs in _builtin_signatures().items() if theirs == own), None)
     if twin is None:
         return domain
     if domain.span and domain.span.source.name not in _told:

@@ -35,6 +35,10 @@ class PlanReport:
     objects_used: int | None = None  # learned planners: objects of the last attempt
     message: str = ""
 
+    def plan_objects(self) -> set[str]:
+        """The objects the plan's steps name."""
+        return {arg for step in self.plan for arg in step.strip("()").split()[1:]}
+
     @property
     def wall_seconds(self) -> float:
         return self.compile_seconds + self.planner_seconds + self.validate_seconds

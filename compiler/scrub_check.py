@@ -87,10 +87,9 @@ def check_scrub(
             len(small.objects),
             len(full.objects),
         )
-        if checked.verdict not in ("ok",) and full_plan.status == "solved":
+        if checked.verdict != "ok" and full_plan.status == "solved":
             kept = {o.name for o in small.objects}
-            used = {arg for step in full_plan.plan for arg in step.strip("()").split()[1:]}
-            checked.dropped_used = sorted(used - kept)
+            checked.dropped_used = sorted(full_plan.plan_objects() - kept)
             roots = _roots(domain, full, checked.dropped_used) or checked.dropped_used
             checked.suggestions = sorted({s for o in roots for s in _keepers(domain, full, o, kept)})
         out.append(checked)

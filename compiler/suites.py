@@ -11,7 +11,7 @@ import json
 import math
 import os
 from dataclasses import dataclass, replace
-from functools import lru_cache
+from functools import lru_cache, partial
 from pathlib import Path
 from typing import Any
 
@@ -146,14 +146,16 @@ def collect_scenes(folder: Path) -> dict[str, tuple[SceneGraph, str]]:
 
 
 def generated_scenes(preset: str, seed: int, plan: dict) -> dict[str, tuple[SceneGraph, str]]:
+    count = plan["generated"]["train"] + plan["generated"]["test"]
+    return {name: (scene, origin) for name, scene, origin in map(partial(_generated, preset, seed), range(count))}
+
+
+def _generated(preset: str, seed: int, index: int) -> tuple[str, SceneGraph, str]:
+    """The `index`-th generated scene of a seed: its name, the scene, where it came from."""
     from tgc.scenes.generator import generate
 
-    count = plan["generated"]["train"] + plan["generated"]["test"]
-    out = {}
-    for i in range(count):
-        scene = generate(preset, seed * 1000 + i)
-        out[scene.name] = (scene, f"generator preset {preset} seed {seed * 1000 + i}")
-    return out
+    scene = generate(preset, seed * 1000 + index)
+    return scene.name, scene, f"generator preset {preset} seed {seed * 1000 + index}"
 
 
 RESERVE_FACTOR = 4  # generated scenes tried per scene a split needs, before giving up on a sampler
@@ -180,12 +182,8 @@ class _SceneSupply:
             name = self.reserves.pop(0)
             yield (name, *self.pool[name])
         while self.generate and self.generated < self.cap:
-            from tgc.scenes.generator import generate
-
-            index = self.seed * 1000 + self.generated
             self.generated += 1
-            scene = generate(self.generate, index)
-            yield scene.name, scene, f"generator preset {self.generate} seed {index}"
+            yield _generated(self.generate, self.seed, self.generated - 1)
 
 
 def _domain_copy(ref: str, files: dict[str, str]) -> dict[str, str]:
@@ -255,54 +253,53 @@ def sample(
         "skipped_scenes": [],
     }
     number = 0
-    bar = progress_bar(sum(plan["lists"][part]["problems"] for part in SPLITS), "problem", quiet, desc="sampling")
-    for part in SPLITS:
-        total = plan["lists"][part]["problems"]
-        per_scene = math.ceil(total / len(supply.assignment[part]))
-        first = number
-        for scene_name, scene, origin in supply.scenes(part):
-            if number - first >= total:
-                break
-            try:
-                tasks = TaskSampler(sampler, scene, binding_input.where, binding_input.kind)
-                drawn = [tasks.task(seed, index) for index in range(min(per_scene, total - (number - first)))]
-            except SceneCannotServe as why:
-                reason = why.message + (f" ({why.hint})" if why.hint else "")
-                manifest["skipped_scenes"].append({"scene": scene_name, "split": part, "reason": reason})
-                continue
-            for task in drawn:
-                problem = bind(domain, scene, replace(task, name=f"{scene_name}_{suite.name}_problem{number}"))
-                entry = {
-                    "file": f"{part}/problem{number}.pddl",
-                    "split": part,
-                    "scene": scene_name,
-                    "scene_source": origin,
-                    "start": task.inputs[sampler.start_input],
-                    "objects": len(problem.objects),
-                    "facts": len(problem.init),
-                    "goal_size": sampler.count,
-                }
-                if suite.scrub and part == "test":  # as officially: the authors' SCRUB sparsifies the test problems
-                    full = problem
-                    problem = scrub(domain, problem, "authors")
-                    entry.update(
-                        objects=len(problem.objects),
-                        facts=len(problem.init),
-                        objects_total=len(full.objects),
-                        facts_total=len(full.init),
-                    )
-                files[entry["file"]] = render_problem(problem)
-                manifest["problems"].append(entry)
-                number += 1
-                bar.update()
-        if number - first < total:
-            skipped = [s for s in manifest["skipped_scenes"] if s["split"] == part]
-            raise TgcError(
-                f"sampler {sampler.name}: {supply.where} gave {number - first} of the {total} {part} problems; "
-                f"{len(skipped)} scene(s) could not give its tasks",
-                hint=(f"the first: {skipped[0]['scene']}: {skipped[0]['reason']}" if skipped else "add scenes"),
-            )
-    bar.close()
+    with progress_bar(sum(plan["lists"][p]["problems"] for p in SPLITS), "problem", quiet, desc="sampling") as bar:
+        for part in SPLITS:
+            total = plan["lists"][part]["problems"]
+            per_scene = math.ceil(total / len(supply.assignment[part]))
+            first = number
+            for scene_name, scene, origin in supply.scenes(part):
+                if number - first >= total:
+                    break
+                try:
+                    tasks = TaskSampler(sampler, scene, binding_input.where, binding_input.kind)
+                    drawn = [tasks.task(seed, index) for index in range(min(per_scene, total - (number - first)))]
+                except SceneCannotServe as why:
+                    reason = why.message + (f" ({why.hint})" if why.hint else "")
+                    manifest["skipped_scenes"].append({"scene": scene_name, "split": part, "reason": reason})
+                    continue
+                for task in drawn:
+                    problem = bind(domain, scene, replace(task, name=f"{scene_name}_{suite.name}_problem{number}"))
+                    entry = {
+                        "file": f"{part}/problem{number}.pddl",
+                        "split": part,
+                        "scene": scene_name,
+                        "scene_source": origin,
+                        "start": task.inputs[sampler.start_input],
+                        "objects": len(problem.objects),
+                        "facts": len(problem.init),
+                        "goal_size": sampler.count,
+                    }
+                    if suite.scrub and part == "test":  # as officially: the authors' SCRUB sparsifies the test problems
+                        full = problem
+                        problem = scrub(domain, problem, "authors")
+                        entry.update(
+                            objects=len(problem.objects),
+                            facts=len(problem.init),
+                            objects_total=len(full.objects),
+                            facts_total=len(full.init),
+                        )
+                    files[entry["file"]] = render_problem(problem)
+                    manifest["problems"].append(entry)
+                    number += 1
+                    bar.update()
+            if number - first < total:
+                skipped = [s for s in manifest["skipped_scenes"] if s["split"] == part]
+                raise TgcError(
+                    f"sampler {sampler.name}: {supply.where} gave {number - first} of the {total} {part} problems; "
+                    f"{len(skipped)} scene(s) could not give its tasks",
+                    hint=(f"the first: {skipped[0]['scene']}: {skipped[0]['reason']}" if skipped else "add scenes"),
+                )
     files["manifest.json"] = json.dumps(manifest, indent=1) + "\n"
     write_files(out, files)
     return manifest

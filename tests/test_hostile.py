@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import io
 import json
-import pickle
 import re
 import zipfile
+from collections import OrderedDict
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +19,7 @@ from tgc.ir.check import PDDL_KEYWORDS
 from tgc.limits import MAX_INFLATED_BYTES, MAX_NESTING
 from tgc.loading import load_domain, load_problem
 from tgc.resources import builtin_domains
+from tgc.scenes.gibson import safe_load_npz
 
 FLAT = ROOT / "examples" / "scenes" / "flat.yaml"
 APARTMENT = ROOT / "examples" / "apartment" / "problem.pddl"
@@ -224,8 +225,23 @@ def test_an_inflation_bomb_is_refused_before_inflating(tmp_path):
 
 
 def test_a_real_pickle_still_loads(tmp_path):
-    data = {"building": {"name": "T"}, "room": {}, "object": {}, "set": {1, 2}, "t": (1, 2)}
-    assert pickle.loads(pickle.dumps(data)) == data
+    """The budgeted unpickler still builds what real archives hold: sets, tuples, ordered
+    dicts, byte strings and numpy arrays (object and numeric)."""
+    data = {
+        "building": {"name": "T"},
+        "set": {1, 2},
+        "t": (1, 2),
+        "ordered": OrderedDict(a=1),
+        "bytes": b"xyz",
+        "array": np.arange(6.0).reshape(2, 3),
+        "objects": np.array([None, "a"], dtype=object),
+    }
+    np.savez(tmp_path / "d.npz", output=np.array(data, dtype=object), allow_pickle=True)
+    loaded = safe_load_npz(tmp_path / "d.npz")
+    assert {k: v for k, v in loaded.items() if k not in ("array", "objects")} == {
+        k: v for k, v in data.items() if k not in ("array", "objects")
+    }
+    assert (loaded["array"] == data["array"]).all() and list(loaded["objects"]) == [None, "a"]
     path = gibson(tmp_path)
     code, stdout, stderr = tgc_in_process("scene", "info", path)
     assert code == 0 and "scene 'tinyville'" in stdout, stderr

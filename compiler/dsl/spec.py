@@ -127,8 +127,7 @@ def _merged_sections(root: Located, top: dict[str, Located], chain: tuple[str, .
     """The spec's sections after `extends`: parents' entries first, an entry of the same
     name replaced in place by the later one, so a child overrides what it redefines."""
     merged: dict[str, dict[str, tuple[Located, Located | None]]] = {s: {} for s in SECTIONS}
-    parents = top.get("extends")
-    for ref in parents.items("extends") if parents and parents.kind == "list" else [parents] if parents else []:
+    for ref in _extends(top):
         parent_path = _resolve_parent(ref, root.source)
         if str(parent_path) in chain:
             raise ref.error("a spec cannot extend itself", "extends chain: " + " -> ".join(chain + (str(parent_path),)))
@@ -153,11 +152,28 @@ def spec_files(path: Path) -> list[Path]:
         out.append(current)
         source = read_source(current)
         top = fields(Located(source, compose(source)), "a domain spec", SPEC_KEYS)
-        parents = top.get("extends")
-        for ref in parents.items("extends") if parents and parents.kind == "list" else [parents] if parents else []:
+        for ref in _extends(top):
             if ref.text("extends") not in builtin_domains():
                 todo.append(_resolve_parent(ref, source).resolve())
     return out
+
+
+def _extends(top: dict[str, Located]) -> list[Located]:
+    """The specs a spec's `extends:` names: one, or a list."""
+    parents = top.get("extends")
+    if parents is None:
+        return []
+    return parents.items("extends") if parents.kind == "list" else [parents]
+
+
+def file_beside(name: str, beside: str | Path) -> Path | None:
+    """The file `name` relative to the folder of the file `beside` (how specs and samplers name
+    other files), or None where there is none."""
+    path = Path(beside).parent / name
+    try:
+        return path if path.is_file() else None
+    except OSError:  # a name no file system takes (too long, say): not found either
+        return None
 
 
 def _resolve_parent(ref: Located, child: Source) -> Path:
@@ -165,12 +181,9 @@ def _resolve_parent(ref: Located, child: Source) -> Path:
     builtins = builtin_domains()
     if name in builtins:
         return builtins[name]
-    path = Path(child.name).parent / name
-    try:
-        if path.is_file():
-            return path
-    except OSError:  # a name no file system takes (too long, say): not found either
-        pass
+    path = file_beside(name, child.name)
+    if path is not None:
+        return path
     raise ref.error(
         f"cannot find the spec '{name}' to extend",
         did_you_mean(name, builtins) or "give a built-in domain name or a path relative to this file",

@@ -17,11 +17,6 @@ class Training:
     losses: dict[str, list[tuple[float, float]]]
 
 
-def plan_objects(report) -> set[str]:
-    """The objects a plan's steps name."""
-    return {arg for step in report.plan for arg in step.strip("()").split()[1:]}
-
-
 def train(suite_ref: str, teacher: str, epochs: int, seed: int, out, limit=None, timeout=30.0, quiet=False):
     from tgc.bench import resolve_suite
     from tgc.learning.graphs import Vocabulary, goal_objects, problem_graph
@@ -42,7 +37,7 @@ def train(suite_ref: str, teacher: str, epochs: int, seed: int, out, limit=None,
         report = plan(domain, problem, teacher, timeout=timeout, scrub="instances")
         if report.status != "solved":
             continue  # no labels from a problem the teacher does not solve
-        used = plan_objects(report) | goal_objects(problem)
+        used = report.plan_objects() | goal_objects(problem)
         graph = problem_graph(domain, problem, vocabulary)
         labels = [float(name in used) for name in graph.objects]
         types = {o.name: o.type for o in problem.objects}

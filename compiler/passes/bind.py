@@ -120,9 +120,8 @@ def resolve_values(f: ir.Formula, names: set[str], classes: set[str], inputs: se
     """`f` on one scene: a class written in `classof(x, CLASS)` spelt as the scene spells class
     objects (`dining_table` and `diningtable` are both `diningtable`), and every other name an
     input, a size (any name: families define their own) or one of the scene's `names` (entities
-    and objects). A class neither the
-    scene nor the knowledge base knows, or a name nothing binds, is an error at its position:
-    never a silent literal that matches nothing."""
+    and objects). A class neither the scene nor the knowledge base knows, or a name nothing
+    binds, is an error at its position: never a silent literal that matches nothing."""
 
     def value(atom: ir.Formula, term: ir.Term, position: int | None) -> ir.Term:
         if not isinstance(term, ir.Constant) or term.name in inputs:

@@ -165,6 +165,7 @@ def build_scene(raw: RawScene, kb: Knowledge | None = None) -> SceneGraph:
     if not rooms:
         raise TgcError.in_file(where, "the scene has no rooms")
     receptacles, items = [], []
+    own: dict[str, str] = {}  # the source's own classes: 'receptacle' or an item's size
     seen_objects = set()
     for o in sorted(raw.objects, key=lambda o: o.id):
         if o.id in seen_objects:
@@ -183,14 +184,15 @@ def build_scene(raw: RawScene, kb: Knowledge | None = None) -> SceneGraph:
                 f"object {o.id} ({o.cls}) names room {o.room}, which the scene does not have",
                 hint=f"rooms: {', '.join(map(str, sorted(rooms)))}",
             )
-        kind = (
-            kb.classify(label) if label in kb.vocabulary else ("receptacle" if o.own_kind == "receptacle" else "item")
-        )
+        if label in kb.vocabulary:
+            kind = kb.classify(label)
+        else:  # a class of the source's own
+            kind = "receptacle" if o.own_kind == "receptacle" else "item"
+            own[label] = o.own_kind
         if kind == "receptacle":
             receptacles.append((o, label))
         elif kind == "item":
             items.append((o, label))
-    own_size = {pddl_name(o.cls): o.own_kind for o in raw.objects if o.own_kind and o.own_kind != "receptacle"}
 
     scene = SceneGraph(pddl_name(raw.name), where)
     for floor in sorted({r.floor for r in rooms.values()}):
@@ -267,7 +269,7 @@ def build_scene(raw: RawScene, kb: Knowledge | None = None) -> SceneGraph:
         receptacle_places[rec.id] = (place, n)
         scene.add_receptacle(f"receptacle{rec.id}_{label}", center, label, label in kb.openable, rec.position)
     for item, label in items:
-        size = kb.item_size.get(label) or own_size[label]
+        size = kb.item_size.get(label) or item.own_kind
         holder = supporter.get(item.id)
         place, n = receptacle_places[holder.id] if holder else item_places[item.id]
         at = location(place, n, rooms[item.room], item.position)
@@ -281,7 +283,6 @@ def build_scene(raw: RawScene, kb: Knowledge | None = None) -> SceneGraph:
             if end not in rooms:
                 raise TgcError.in_file(where, f"a connection names room {end}, which the scene does not have")
         scene.connect(room_name[a], room_name[b])
-    own = {label: o.own_kind for o in raw.objects if o.own_kind and (label := pddl_name(o.cls)) not in kb.vocabulary}
     if own:  # lifted domains name a class object per class: the scene's own classes too
         scene.graph.nodes[scene.name]["vocabulary"] = {
             "items": sorted({*kb.item_classes, *(c for c, k in own.items() if k != "receptacle")}),

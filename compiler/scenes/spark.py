@@ -32,7 +32,6 @@ def is_spark_json(data) -> bool:
 
 
 SYMBOL_NAME = re.compile(r"[A-Za-z]\(\d+\)")  # spark_dsg's default node name, O(0): no label
-NO_LABEL = 2**32 - 1  # spark_dsg's NO_SEMANTIC_LABEL (and anything negative)
 
 
 def _labelspaces(data: dict) -> dict[tuple[int, int], dict[int, str]]:
@@ -141,8 +140,8 @@ def read_spark(source: Source) -> RawScene:
 
     places = []  # the graph's own places layer: kept, each in the room it links to
     for n, (layer, attrs) in sorted(nodes.items()):
-        room = min((m for m in neighbours[n] if m in room_ids), default=None)
-        if layer == PLACES and room is not None:
+        room = min((m for m in neighbours[n] if m in room_ids), default=None) if layer == PLACES else None
+        if room is not None:
             places.append(RawPlace(n & INDEX_BITS, room & INDEX_BITS, position(attrs, f"place {n & INDEX_BITS}")))
     kept_places = {p.id for p in places}
 
