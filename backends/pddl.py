@@ -57,11 +57,28 @@ def effect(effects: tuple[ir.Effect, ...] | ir.Effect, indent: int = 2) -> str:
         return f"(when {formula(effects.condition, indent + 2)}\n{pad}{effect(effects.effects, indent + 2)})"
     if isinstance(effects, ir.ForallEffect):
         return f"(forall ({parameters(effects.variables)})\n{pad}{effect(effects.effects, indent + 2)})"
-    if len(effects) == 1:
-        return effect(effects[0], indent)
-    if not effects:
+    return _conjunction([effect(e, indent + 2) for e in effects], indent)
+
+
+def _conjunction(parts: list[str], indent: int) -> str:
+    if len(parts) == 1:
+        return parts[0]
+    if not parts:
         return "(and)"
-    return "(and\n" + "\n".join(pad + effect(e, indent + 2) for e in effects) + ")"
+    return "(and\n" + "\n".join(" " * indent + part for part in parts) + ")"
+
+
+def function_term(t: ir.FunctionTerm) -> str:
+    return "(" + " ".join([t.function, *map(term, t.args)]) + ")"
+
+
+def action_effect(action: ir.Action, indent: int = 2) -> str:
+    """An action's effects, its cost as `(increase (total-cost) ...)` among them."""
+    parts = [effect(e, indent + 2) for e in action.effects]
+    if action.cost is not None:
+        cost = function_term(action.cost) if isinstance(action.cost, ir.FunctionTerm) else str(action.cost)
+        parts.append(f"(increase ({ir.TOTAL_COST}) {cost})")
+    return _conjunction(parts, indent)
 
 
 def requirements(domain: ir.Domain) -> list[str]:
@@ -90,6 +107,8 @@ def requirements(domain: ir.Domain) -> list[str]:
         found.append(":conditional-effects")
     if domain.derived:
         found.append(":derived-predicates")
+    if domain.has_costs:
+        found.append(":action-costs")
     return found
 
 
@@ -101,7 +120,13 @@ def _environment() -> jinja2.Environment:
         keep_trailing_newline=True,
         autoescape=False,
     )
-    env.filters.update(pddl_formula=formula, pddl_effect=effect, pddl_parameters=parameters)
+    env.filters.update(
+        pddl_formula=formula,
+        pddl_effect=effect,
+        pddl_action_effect=action_effect,
+        pddl_parameters=parameters,
+        pddl_function_term=function_term,
+    )
     return env
 
 

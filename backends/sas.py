@@ -22,7 +22,8 @@ from __future__ import annotations
 
 from collections import defaultdict
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
+import dataclasses
+from dataclasses import dataclass, field
 
 from tgc.errors import TgcError
 from tgc.passes.ground import GroundProblem, mutex_groups
@@ -102,10 +103,12 @@ class Operator:
     name: str
     pre: dict[int, int]
     effects: list[tuple[list[tuple[int, int]], int, int]]
+    cost: int = 1
 
     def behaviour(self) -> tuple:
         """What the operator does: operators alike in it (a bag's slots filled in another
-        order, say) are interchangeable in any plan, and the task keeps the first by name."""
+        order, say) are interchangeable in any plan, and the task keeps the cheapest, the
+        first by name among equals."""
         return frozenset(self.pre.items()), frozenset((tuple(c), var, value) for c, var, value in self.effects)
 
     def lines(self) -> list[str]:
@@ -117,7 +120,7 @@ class Operator:
             facts = " ".join(f"{v} {x}" for v, x in condition)
             fields = (str(len(condition)), facts, str(var), str(self.pre.get(var, -1)), str(value))
             lines.append(" ".join(filter(None, fields)))
-        return lines + ["1", "end_operator"]
+        return lines + [str(self.cost), "end_operator"]
 
 
 def sas_operator(variables: Variables, action) -> Operator | None:
@@ -143,7 +146,7 @@ def sas_operator(variables: Variables, action) -> Operator | None:
             if var in post:
                 raise _Conflict(f"{action} changes one fluent both always and conditionally")
             effects.append((condition, var, value))
-    return Operator(" ".join((action.name, *action.args)), pre, effects) if effects else None
+    return Operator(" ".join((action.name, *action.args)), pre, effects, action.cost) if effects else None
 
 
 def h2_reachable(state: list[int], operators: list[Operator], goal) -> Callable[[Iterable], bool] | None:
@@ -244,8 +247,10 @@ def _relaxed_order(compiled: list[tuple], reached: int) -> list[tuple]:
     return [compiled[i] for i in order if compiled[i][2]]
 
 
-def _task(values: list[list[str]], groups: list, state: list[int], goal: list, operators: list[list[str]]) -> str:
-    lines = ["begin_version", "3", "end_version", "begin_metric", "0", "end_metric", str(len(values))]
+def _task(
+    values: list[list[str]], groups: list, state: list[int], goal: list, operators: list[list[str]], metric=False
+) -> str:
+    lines = ["begin_version", "3", "end_version", "begin_metric", str(int(metric)), "end_metric", str(len(values))]
     for var, names in enumerate(values):
         lines += ["begin_variable", f"var{var}", "-1", str(len(names)), *names, "end_variable"]
     lines.append(str(len(groups)))
@@ -268,36 +273,74 @@ def _trivial(solved: bool) -> str:
 UNSOLVABLE, SOLVED = _trivial(False), _trivial(True)
 
 
-def sas_task(problem: GroundProblem) -> str:
-    """The SAS+ task of `problem`, with unit costs, without the operators h² proves never
-    applicable, and with one operator (the first by name) of those that do the same. A goal the
-    delete relaxation or h² cannot reach, or one asking two values of a variable, gives a task
-    whose goal no operator reaches, which the search reports unsolvable, as it would after its
-    own translator."""
+@dataclass
+class _Pruned:
+    """A ground problem's SAS+ variables and the operators left after h² (see sas_task), or
+    `verdict` where its goal is decided without search ('unsolvable' or 'solved')."""
+
+    variables: Variables | None = None
+    state: list[int] = field(default_factory=list)
+    goal: set = field(default_factory=set)
+    operators: list[Operator] = field(default_factory=list)
+    verdict: str | None = None
+
+
+def _pruned(problem: GroundProblem) -> _Pruned:
     if not problem.goal_reachable:
-        return UNSOLVABLE
+        return _Pruned(verdict="unsolvable")
     try:
         variables = Variables(problem)
         alike: dict[tuple, Operator] = {}
         for a in problem.actions:
             if (op := sas_operator(variables, a)) is not None:
-                alike.setdefault(op.behaviour(), op)
+                kept = alike.setdefault(op.behaviour(), op)
+                if op.cost < kept.cost:
+                    alike[op.behaviour()] = op
     except _Conflict as conflict:
         raise TgcError(f"no SAS+ translation of this problem: {conflict}") from None
     goal = {variables.fact[f] for f in problem.goal} | {variables.negated(f) for f in problem.goal_false}
     if len({var for var, _ in goal}) < len(goal):
-        return UNSOLVABLE
+        return _Pruned(verdict="unsolvable")
     if not variables.values:  # no fluent changes, and the goal holds (else it is not reachable)
-        return SOLVED
+        return _Pruned(verdict="solved")
     state, operators = variables.initial_state(problem), list(alike.values())
     pairwise = h2_reachable(state, operators, goal)
     if pairwise is not None:  # operators whose preconditions no reachable state holds are dropped
         if not pairwise(goal):
-            return UNSOLVABLE
+            return _Pruned(verdict="unsolvable")
         operators = [op for op in operators if pairwise(op.pre.items())]
+    return _Pruned(variables, state, goal, operators)
+
+
+def sas_task(problem: GroundProblem) -> str:
+    """The SAS+ task of `problem`, with its action costs where it minimises them (else unit
+    costs), without the operators h² proves never applicable, and with one operator (the
+    cheapest, the first by name among equals) of those that do the same. A goal the delete
+    relaxation or h² cannot reach, or one asking two values of a variable, gives a task whose
+    goal no operator reaches, which the search reports unsolvable, as it would after its own
+    translator."""
+    pruned = _pruned(problem)
+    if pruned.verdict is not None:
+        return SOLVED if pruned.verdict == "solved" else UNSOLVABLE
+    variables = pruned.variables
     groups = [[variables.fact[f] for f in g] for g in variables.groups]
     groups = [g for g in groups if len({var for var, _ in g}) > 1]  # else the variable says it already
-    return _task(variables.values, groups, state, sorted(goal), [op.lines() for op in operators])
+    lines = [op.lines() for op in pruned.operators]
+    return _task(variables.values, groups, pruned.state, sorted(pruned.goal), lines, problem.metric)
+
+
+def useful_actions(problem: GroundProblem) -> GroundProblem | None:
+    """`problem` with only the actions sas_task keeps (h² pruning, one of actions alike), for
+    searches of tgc's ground task; None where no plan exists. Where no SAS+ translation is
+    made (conflicting effects), the problem as it is."""
+    try:
+        pruned = _pruned(problem)
+    except TgcError:
+        return problem
+    if pruned.verdict == "unsolvable":
+        return None
+    by_name = {" ".join((a.name, *a.args)): a for a in problem.actions}
+    return dataclasses.replace(problem, actions=tuple(by_name[op.name] for op in pruned.operators))
 
 
 def translate(domain, problem) -> str | None:

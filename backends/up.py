@@ -17,7 +17,7 @@ from tgc.passes.inline_derived import inline_derived
 class _Translation:
     def __init__(self, domain: ir.Domain, name: str):
         import unified_planning.model as model
-        from unified_planning.shortcuts import BoolType, UserType, get_environment
+        from unified_planning.shortcuts import BoolType, IntType, UserType, get_environment
 
         self.model = model
         self.em = get_environment().expression_manager
@@ -43,12 +43,20 @@ class _Translation:
                 continue
             self.types[t.name] = UserType(t.name, self.types.get(parent))
         self.fluents = {}
+        self.costs: dict[Any, Any] = {}
         for p in domain.predicates:
             fluent = model.Fluent(
                 p.name, BoolType(), [model.Parameter(x.name, self.type(x.type)) for x in p.parameters]
             )
             self.problem.add_fluent(fluent, default_initial_value=False)
             self.fluents[p.name] = fluent
+        self.functions = {}
+        for f in domain.functions:  # static: set in the initial state, read by action costs only
+            fluent = model.Fluent(
+                f.name, IntType(0), [model.Parameter(x.name, self.type(x.type)) for x in f.parameters]
+            )
+            self.problem.add_fluent(fluent)
+            self.functions[f.name] = fluent
         self.objects: dict[str, Any] = {}
         self.add_objects(domain.constants)
 
@@ -114,6 +122,18 @@ class _Translation:
             action.add_precondition(self.formula(a.precondition, scope))
         self.effects(action, a.effects, scope)
         self.problem.add_action(action)
+        if isinstance(a.cost, ir.FunctionTerm):
+            self.costs[action] = self.functions[a.cost.function](*[self.term(t, scope) for t in a.cost.args])
+        else:
+            self.costs[action] = self.em.Int(a.cost or 0)
+
+    def add_metric(self, problem: ir.Problem) -> None:
+        """The problem's function values, and where it minimises total-cost, UP's metric of it."""
+        for term, value in problem.function_values:
+            fact = self.functions[term.function](*[self.term(t, {}) for t in term.args])
+            self.problem.set_initial_value(fact, self.em.Int(value))
+        if problem.metric:
+            self.problem.add_quality_metric(self.model.metrics.MinimizeActionCosts(self.costs))
 
 
 def to_up(domain: ir.Domain, problem: ir.Problem | None = None):
@@ -131,6 +151,7 @@ def to_up(domain: ir.Domain, problem: ir.Problem | None = None):
                 up_problem.set_initial_value(translation.atom(fact, {}), True)
             if problem.goal != ir.And(()):
                 up_problem.add_goal(translation.formula(problem.goal, {}))
+            translation.add_metric(problem)
     except Exception as exc:  # UP's own checks (name clashes, types) on input our checks allowed
         if type(exc).__module__.startswith("unified_planning"):
             raise TgcError(

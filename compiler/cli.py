@@ -4,6 +4,7 @@ that need them only, so `tgc --help` and `tgc compile --to pddl` start fast."""
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import os
 import re
@@ -580,13 +581,16 @@ def cmd_plan(args: argparse.Namespace) -> int:
     report = plan(domain, problem, args.planner, args.timeout, args.memory, args.scrub, started, args.stats, args.model)
     if args.out and report.plan:
         out = Path(args.out)
-        write_files(out.parent, {out.name: "\n".join(report.plan) + f"\n; cost = {report.length} (unit cost)\n"})
+        kind = "general cost" if problem.metric else "unit cost"
+        write_files(out.parent, {out.name: "\n".join(report.plan) + f"\n; cost = {report.cost} ({kind})\n"})
     if args.json:
         print(json.dumps(report.as_json(), indent=1))
     else:
         for step in report.plan:
             print(step)
         length = f", length {report.length}" if report.length is not None else ""
+        if report.cost is not None and problem.metric:
+            length += f", cost {report.cost}"
         print(f"; status: {report.status}{length}")
         print(
             f"; wall {report.wall_seconds:.2f} s: compile {report.compile_seconds:.2f}, planner "
@@ -619,10 +623,16 @@ def cmd_planners(args: argparse.Namespace) -> int:
     from tgc.backends.planners import PLANNERS
 
     width = max(len(p.engine) for p in PLANNERS.values())
-    print(f"{'planner':22s} {'kind':12s} {'engine':{width}s} runs here")
+    accepts = max(len(p.accepts) for p in PLANNERS.values())
+    print(f"{'planner':22s} {'kind':12s} {'accepts':{accepts}s} {'engine':{width}s} runs here")
     for p in PLANNERS.values():
         reason = p.unavailable()
-        print(f"{p.name:22s} {p.kind:12s} {p.engine:{width}s} {'yes' if reason is None else 'no: ' + reason}")
+        runs = "yes" if reason is None else "no: " + reason
+        print(f"{p.name:22s} {p.kind:12s} {p.accepts:{accepts}s} {p.engine:{width}s} {runs}")
+    if importlib.util.find_spec("unified_planning") is not None:
+        from tgc.backends.planners.up_engine import installed_engines
+
+        print("unified-planning's planners, as --planner up:NAME: " + ", ".join(sorted(installed_engines())))
     return EXIT_OK
 
 

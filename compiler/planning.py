@@ -20,6 +20,7 @@ class PlanReport:
     planner: str
     plan: list[str] = field(default_factory=list)
     length: int | None = None
+    cost: int | None = None  # the plan's total cost where the problem minimises it, else its length
     compile_seconds: float = 0.0
     planner_seconds: float = 0.0
     validate_seconds: float = 0.0
@@ -71,13 +72,18 @@ def plan(
     started: float | None = None,
     stats: bool = False,
     model: str | None = None,
+    workdir: Path | None = None,
 ) -> PlanReport:
     """Solve `problem` (SCRUBbed first in mode `scrub`, falling back as scrubbed_targets says)
-    and validate the plan on the full problem."""
+    and validate the plan on the full problem. The planner works in `workdir` where one is
+    given (a caller that watches an anytime planner's plans), else in a temporary folder."""
     from tgc.backends.planners import planner
 
     engine = planner(planner_name)
     start = started if started is not None else time.perf_counter()
+    if validate_plan(domain, problem, []):  # the goal holds already: some planners refuse such tasks
+        seconds = time.perf_counter() - start
+        return PlanReport("solved", planner_name, length=0, cost=0, validate_seconds=seconds, message="the goal holds initially")
     if engine.chooses_objects:  # a learned planner: its own loop of subproblems
         if scrub:
             raise TgcError(f"planner '{planner_name}' chooses its own objects", hint="drop --scrub")
@@ -90,7 +96,7 @@ def plan(
             break
         report.scrub, report.scrub_fallback = mode, number > 0
         report.objects_kept, report.facts_kept = len(target.objects), len(target.init)
-        attempt(report, engine, domain, problem, target, left, memory_mb, start)
+        attempt(report, engine, domain, problem, target, left, memory_mb, start, workdir)
         start = time.perf_counter()
         if report.status == "solved":
             break
@@ -103,11 +109,14 @@ def plan(
     return report
 
 
-def attempt(report, engine, domain, problem, target, timeout, memory_mb, start) -> None:
+def attempt(report, engine, domain, problem, target, timeout, memory_mb, start, workdir=None) -> None:
     """One planner run on `target`, its times added to `report`, its plan validated on `problem`."""
-    handed_domain, handed_problem = engine.prepare(domain, target)
+    from tgc.passes.costs import for_planner
+
+    costed_domain, costed_problem, note = for_planner(engine, domain, target)
+    handed_domain, handed_problem = engine.prepare(costed_domain, costed_problem)
     with tempfile.TemporaryDirectory(prefix="tgc-plan-") as tmp:
-        work = Path(tmp)
+        work = workdir or Path(tmp)
         if engine.translates_ir:
             report.compile_seconds += time.perf_counter() - start
             result = engine.solve_ir(handed_domain, handed_problem, work, timeout, memory_mb)
@@ -117,15 +126,16 @@ def attempt(report, engine, domain, problem, target, timeout, memory_mb, start) 
             files = write_pddl(handed_domain, handed_problem, work)
             report.compile_seconds += time.perf_counter() - start
             result = engine.solve(*files, work, timeout, memory_mb)
-    report.status, report.message, report.expansions = result.status, result.message, result.expansions
+    report.status, report.expansions = result.status, result.expansions
+    report.message = "\n".join(filter(None, (note, result.message)))
     report.planner_seconds += result.wall
-    report.plan, report.length = [], None
+    report.plan, report.length, report.cost = [], None, None
     if result.plan is not None:
         before = time.perf_counter()
         steps = parse_plan(Source("plan", result.plan))
         verdict = validate_plan(domain, problem, steps)
         report.validate_seconds += time.perf_counter() - before
         report.plan = [str(s) for s in steps]
-        report.length = len(steps)
+        report.length, report.cost = len(steps), verdict.cost
         if not verdict:
             report.status, report.message = "invalid", verdict.message

@@ -47,6 +47,7 @@ class Validation:
     valid: bool
     message: str
     failed_step: int | None = None  # 0-based index into the plan; None when the plan ran
+    cost: int | None = None  # the plan's total cost where the problem minimises it, else its length
 
     def __bool__(self) -> bool:
         return self.valid
@@ -99,6 +100,7 @@ class _Simulator(Evaluator):
 
     def run(self, plan: list[Step]) -> Validation:
         state: set[GroundAtom] = {self.ground(a, {}) for a in self.problem.init}
+        values, cost = ir.cost_values(self.problem), 0
         for index, step in enumerate(plan):
             action = self.domain.action(step.action)
             where = f"step {index + 1} {step}"
@@ -124,6 +126,10 @@ class _Simulator(Evaluator):
                     f"(with {', '.join(f'?{k}={v}' for k, v in binding.items())})",
                     index,
                 )
+            step_cost = ir.action_cost(action, binding, values) if self.problem.metric else 1
+            if step_cost is None:
+                return Validation(False, f"{where}: its cost {_pddl_term(action.cost)} has no value", index)
+            cost += step_cost
             adds: set[GroundAtom] = set()
             deletes: set[GroundAtom] = set()
             self.changes(action.effects, state, binding, adds, deletes)
@@ -131,7 +137,8 @@ class _Simulator(Evaluator):
         if not self.holds(self.problem.goal, {}, state):
             part = self.failing_part(self.problem.goal, state, {})
             return Validation(False, f"the goal is not reached: {_pddl(part)} is false after the plan")
-        return Validation(True, f"valid plan of {len(plan)} steps")
+        costs = f", cost {cost}" if self.problem.metric else ""
+        return Validation(True, f"valid plan of {len(plan)} steps{costs}", cost=cost)
 
 
 def _pddl(f: ir.Formula) -> str:
@@ -139,6 +146,12 @@ def _pddl(f: ir.Formula) -> str:
     from tgc.backends.pddl import formula
 
     return formula(f)
+
+
+def _pddl_term(t: ir.FunctionTerm) -> str:
+    from tgc.backends.pddl import function_term
+
+    return function_term(t)
 
 
 def validate_plan(domain: ir.Domain, problem: ir.Problem, plan: list[Step]) -> Validation:

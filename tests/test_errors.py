@@ -156,11 +156,32 @@ PDDL_CASES = [
         "did you mean inroom?",
     ),
     (
-        "numeric fluents",
+        "undeclared function",
         PROBLEM.replace("(:init (inroom robot kitchen))", "(:init (= (cost) 3))"),
-        "PDDL syntax error",
-        "3:11",
-        "numeric",
+        "unknown function 'cost'",
+        "3:14",
+        "(:functions ...)",
+    ),
+    (
+        "fractional cost",
+        PROBLEM.replace("(:init (inroom robot kitchen))", "(:init (= (cost) 2.5))"),
+        "the number 2.5 is not a whole number",
+        "3:20",
+        "non-negative integers",
+    ),
+    (
+        "other metric",
+        PROBLEM.replace("(:init (inroom robot kitchen))", "(:init) (:metric maximize (total-cost))"),
+        "metric maximize (total-cost) is not supported",
+        None,
+        "(:metric minimize (total-cost))",
+    ),
+    (
+        "numeric fluents",
+        PROBLEM.replace("(define (problem p) (:domain d)", "(define (problem p) (:domain d) (:requirements :fluents)"),
+        "requirement :fluents (numeric fluents) is not supported",
+        "1:48",
+        "action costs",
     ),
 ]
 

@@ -335,7 +335,7 @@ def test_a_sampler_file_name_cannot_inject_pddl(tmp_path):
 
 def test_the_keyword_list_is_the_grammars():
     grammar = (ROOT / "compiler" / "pddl" / "pddl.lark").read_text()
-    assert PDDL_KEYWORDS == {word.lower() for word in re.findall(r'"([a-z]+)"i', grammar)}
+    assert PDDL_KEYWORDS == {word.lower() for word in re.findall(r'"([a-z\-]+)"i', grammar)}
 
 
 # ---------------------------------------------------------------- options

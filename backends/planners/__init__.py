@@ -3,6 +3,8 @@ machine and solves a PDDL domain and problem under hard time and memory limits."
 
 from __future__ import annotations
 
+import importlib.util
+
 from tgc.backends.planners.base import STATUSES, Planner, Result
 from tgc.backends.planners.fast_downward import FastDownward
 from tgc.backends.planners.lapkt import Bfws
@@ -50,7 +52,12 @@ PLANNERS: dict[str, Planner] = {
 }
 
 
+UP_PREFIX = "up:"  # up:NAME: the engine NAME of unified-planning's factory
+
+
 def planner(name: str) -> Planner:
+    if name.startswith(UP_PREFIX):
+        return _up_planner(name[len(UP_PREFIX) :])
     if name not in PLANNERS:
         raise TgcError(f"unknown planner '{name}'", hint=did_you_mean(name, PLANNERS) or "see `tgc planners`")
     found = PLANNERS[name]
@@ -58,6 +65,20 @@ def planner(name: str) -> Planner:
     if reason:
         raise TgcError(f"planner '{name}' does not run here: {reason}")
     return found
+
+
+def _up_planner(up_name: str) -> Planner:
+    if importlib.util.find_spec("unified_planning") is None:
+        raise TgcError("up: planners need unified-planning (pip install unified-planning)")
+    from tgc.backends.planners.up_engine import installed_engines
+
+    engines = installed_engines()
+    if up_name not in engines:
+        raise TgcError(
+            f"unified-planning has no one-shot planner '{up_name}' here",
+            hint=did_you_mean(up_name, engines) or "see `tgc planners` for the installed ones",
+        )
+    return UpEngine.from_factory(up_name)
 
 
 __all__ = ["PLANNERS", "STATUSES", "Planner", "Result", "planner"]

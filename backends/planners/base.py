@@ -23,12 +23,24 @@ class Planner:
     name: str
     engine: str
     optimal: bool
+    needs_grounding = False  # True: it plans on tgc's ground task, which takes no disjunction over fluents
+    cost_aware = False  # True: it reads action costs (an optimal one minimises them); else it gets none
     chooses_objects = False  # True: it plans on the IR itself (plan_ir), picking its own subproblems
     translates_ir = False  # True: it takes the IR itself (solve_ir) and translates it within its limits
 
     @property
     def kind(self) -> str:
         return "optimal" if self.optimal else "satisficing"
+
+    @property
+    def accepts(self) -> str:
+        """What of PDDL it plans on (tgc compiles the rest away, or refuses), for `tgc planners`."""
+        reads = "ADL without fluent disjunctions" if self.needs_grounding else "ADL"
+        if not self.cost_aware:
+            costs = "costs refused" if self.optimal else "costs ignored"
+        else:
+            costs = "costs minimised" if self.optimal else "costs"
+        return f"{reads}, {costs}"
 
     def prepare(self, domain, problem):
         """The domain and problem this planner is handed (a planner that reads less of PDDL

@@ -4,6 +4,7 @@ UNSOLVABLE_EXIT where it proves there is none (any other failure is an error).""
 
 from __future__ import annotations
 
+import re
 import sys
 from pathlib import Path
 from typing import Callable
@@ -16,7 +17,9 @@ UNSOLVABLE_EXIT = 11  # as Fast Downward's
 
 class ChildPlanner(Planner):
     module: str
+    needs_grounding = True
     arguments: tuple[str, ...] = ()
+    expansions_pattern: str | None = None  # where the child logs its expanded nodes
 
     def unavailable(self) -> str | None:
         return None
@@ -29,7 +32,8 @@ class ChildPlanner(Planner):
         status = limits_status(run, memory_mb)
         if status is None:
             status = "solved" if text is not None else "unsolvable" if run.returncode == UNSOLVABLE_EXIT else "error"
-        return finish(run, status, text, [])
+        expansions = re.findall(self.expansions_pattern, run.stdout) if self.expansions_pattern else []
+        return finish(run, status, text, expansions)
 
 
 def search_main(search: Callable[..., tuple[list[str] | None, int, str]]) -> int:

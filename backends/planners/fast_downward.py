@@ -87,6 +87,8 @@ def translate_and_search(search_options: list[str], domain: Path, problem: Path)
 class FastDownward(Planner):
     """A configuration of a Fast Downward driver: `--alias NAME`, or search options (SymK)."""
 
+    cost_aware = True  # every configuration here searches on the operators' costs
+
     def __init__(
         self, name: str, options: list[str], optimal: bool, anytime: bool = False, wheel: str = "up-fast-downward"
     ):

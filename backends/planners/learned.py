@@ -17,6 +17,7 @@ INNER = "fd-lama-first"
 class LearnedPlanner(Planner):
     optimal = False
     chooses_objects = True
+    cost_aware = True  # its planner (INNER) is
 
     def __init__(self, name: str, scoring: str, seek: bool):
         self.name, self.scoring, self.seek = name, scoring, seek

@@ -1,59 +1,106 @@
-"""pyperplan (the package up-pyperplan ships), run as a process under tgc's limits.
+"""pyperplan's searches and heuristics (the package up-pyperplan ships) on tgc's ground task.
 
-pyperplan reads STRIPS with typing only, so tgc compiles negative preconditions and equality
-away first (tgc.passes.positive) — the step unified-planning's pyperplan engines ask of their
-users. pyperplan ignores UP's timeout; here the process is killed like any other planner.
+pyperplan's own PDDL reader takes STRIPS with typing only, and its grounder is most of its run
+on a Taskography problem (a SCRUBbed medium rearrangement(1) problem timed out at 60 s). pyperplan
+is a library, so the child process grounds with tgc's grounder, prunes with h² as the SAS+ writer
+does, and hands pyperplan's search a STRIPS `Task` of that: negative conditions become facts
+that say a fluent is false, and conditional effects are split into one operator per case (up to
+MAX_CASES per action). The search is pyperplan's own, unchanged.
 """
 
 from __future__ import annotations
 
 import importlib.util
-import re
+import itertools
+import logging
 import sys
-from pathlib import Path
 
-from tgc.backends.planners.base import Planner, Result, finish, limits_status
-from tgc.backends.planners.runner import run_limited
+from tgc.backends.planners.child import UNSOLVABLE_EXIT, ChildPlanner, search_main
+
+MAX_CASES = 64  # operators one ground action with conditional effects may become
+ERROR_EXIT = 3
 
 
-class Pyperplan(Planner):
-    engine = "pyperplan (up-pyperplan)"
+class Pyperplan(ChildPlanner):
+    engine = "pyperplan (up-pyperplan) on tgc's grounding"
+    module = __name__
+    expansions_pattern = r"(\d+) Nodes expanded"
 
     def __init__(self, name: str, search: str, heuristic: str, optimal: bool):
-        self.name, self.search, self.heuristic, self.optimal = name, search, heuristic, optimal
+        self.name, self.optimal = name, optimal
+        self.arguments = (search, heuristic)
 
     def unavailable(self) -> str | None:
         return (
             None if importlib.util.find_spec("pyperplan") else "pyperplan is not installed (pip install up-pyperplan)"
         )
 
-    def prepare(self, domain, problem):
-        from tgc.passes.positive import positive
 
-        return positive(domain, problem)
+def _cases(action, negation: dict[int, int]):
+    """(pre, add, delete) of each STRIPS operator the ground action becomes: one per choice of
+    which conditional effects fire, each non-firing one by one of its literals being false."""
+    base_pre = {*action.pre, *(negation[f] for f in action.pre_false)}
+    choices = []
+    for c in action.conditional:
+        fires = ({*c.when, *(negation[f] for f in c.when_false)}, c)
+        fails = [({negation[f]}, None) for f in c.when] + [({f}, None) for f in c.when_false]
+        choices.append([fires, *fails])
+    for choice in itertools.product(*choices):
+        pre, add, delete = set(base_pre), set(action.add), set(action.delete)
+        for condition, effect in choice:
+            pre |= condition
+            if effect is not None:
+                add |= set(effect.add)
+                delete |= set(effect.delete)
+        delete -= add  # an atom both added and deleted ends up true, as in PDDL
+        if any(negation.get(f) in pre for f in pre):  # a fluent both true and false
+            continue
+        yield pre, add | {negation[f] for f in delete if f in negation}, delete | {
+            negation[f] for f in add if f in negation
+        }
 
-    def solve(self, domain: Path, problem: Path, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:
-        command = [
-            sys.executable,
-            "-m",
-            "pyperplan",
-            "-s",
-            self.search,
-            "-H",
-            self.heuristic,
-            str(domain),
-            str(problem),
-        ]
-        run = run_limited(command, workdir, timeout, memory_mb)
-        solution = Path(str(problem) + ".soln")
-        text = solution.read_text() if solution.is_file() else None
-        expanded = re.findall(r"(\d+) Nodes expanded", run.stdout + run.stderr)
-        status = limits_status(run, memory_mb)
-        if status is None:
-            if text is not None:
-                status = "solved"
-            elif "No solution could be found" in run.stdout + run.stderr:
-                status = "unsolvable"
-            else:
-                status = "error"
-        return finish(run, status, text, expanded)
+
+def strips_task(grounded):
+    """pyperplan's Task of a ground problem, its operators named as plan steps."""
+    from pyperplan.task import Operator, Task
+
+    negated = set(grounded.goal_false)
+    for a in grounded.actions:
+        negated.update(a.pre_false)
+        for c in a.conditional:
+            negated.update(c.when, c.when_false)
+    count = len(grounded.fluents)
+    negation = {f: count + i for i, f in enumerate(sorted(negated))}  # the fact "f is false"
+    operators = []
+    for a in grounded.actions:
+        name = str(a)
+        cases = list(itertools.islice(_cases(a, negation), MAX_CASES + 1))
+        if len(cases) > MAX_CASES:
+            raise ValueError(f"{name} has more than {MAX_CASES} cases of conditional effects")
+        operators += [Operator(name, pre, add, delete) for pre, add, delete in cases]
+    init = set(grounded.init) | {n for f, n in negation.items() if f not in grounded.init}
+    goal = {*grounded.goal, *(negation[f] for f in grounded.goal_false)}
+    return Task("tgc", set(range(count + len(negation))), frozenset(init), frozenset(goal), operators)
+
+
+def _search(grounded, search: str, heuristic: str):
+    from pyperplan.planner import HEURISTICS, SEARCHES
+
+    from tgc.backends.sas import useful_actions
+
+    if not grounded.goal_reachable or (grounded := useful_actions(grounded)) is None:
+        return None, UNSOLVABLE_EXIT, "the goal is unreachable (relaxed reachability or h²)"
+    try:
+        task = strips_task(grounded)
+    except ValueError as too_many:
+        return None, ERROR_EXIT, f"pyperplan takes STRIPS: {too_many}; plan with a Fast Downward planner"
+    print(f"pyperplan's task: {len(task.facts)} facts, {len(task.operators)} operators", flush=True)
+    logging.basicConfig(level=logging.INFO, format="%(message)s", stream=sys.stdout)
+    solution = SEARCHES[search](task, HEURISTICS[heuristic](task))
+    if solution is None:
+        return None, UNSOLVABLE_EXIT, "pyperplan's search found no plan (its searches are complete)"
+    return [op.name for op in solution], 0, ""
+
+
+if __name__ == "__main__":
+    sys.exit(search_main(_search))

@@ -1,16 +1,19 @@
-"""Planners that exist only as unified-planning engines (LPG, ENHSP, Aries, Tamer).
+"""Planners reached through unified-planning's factory: LPG, ENHSP, Aries and Tamer by tgc
+names, and any installed engine as `up:NAME` (`up:fast-downward`, `up:enhsp`, ...).
 
 Each runs in a child process of its own (`python -m tgc.backends.planners.up_engine ENGINE
-DOMAIN PROBLEM PLAN`), so tgc's hard limits hold even for engines that ignore UP's timeout
-(Tamer does): the child reads tgc's PDDL with tgc's reader, builds the UP problem from the IR
-and asks UP's factory for the engine by name.
+DOMAIN PROBLEM PLAN [TIMEOUT]`), so tgc's hard limits hold even for engines that ignore UP's
+timeout (Tamer does; the others are handed it): the child reads tgc's PDDL with tgc's reader,
+builds the UP problem from the IR and asks UP's factory for the engine by name.
 """
 
 from __future__ import annotations
 
+import functools
 import importlib.util
 import shutil
 import sys
+import warnings
 from pathlib import Path
 
 from tgc.backends.planners.base import Planner, Result, finish, limits_status
@@ -31,6 +34,18 @@ class UpEngine(Planner):
         self.imports = imports  # a module the engine's package imports that may be missing
         self.engine = f"{engine} through unified-planning ({package.replace('_', '-')})"
 
+    @classmethod
+    def from_factory(cls, up_name: str) -> "UpEngine":
+        """`up:NAME`: an engine of UP's factory, optimal and cost-aware as the engine says."""
+        from unified_planning.engines import OptimalityGuarantee
+
+        engine = installed_engines()[up_name]
+        found = cls(f"up:{up_name}", up_name, engine.__module__.split(".")[0])
+        found.engine = f"{up_name} through unified-planning ({engine.__name__})"
+        found.optimal = bool(engine.satisfies(OptimalityGuarantee.SOLVED_OPTIMALLY))
+        found.cost_aware = "ACTIONS_COST" in engine.supported_kind().features
+        return found
+
     def unavailable(self) -> str | None:
         if importlib.util.find_spec(self.package) is None:
             return f"{self.package.replace('_', '-')} is not installed (pip install {self.package.replace('_', '-')})"
@@ -46,6 +61,8 @@ class UpEngine(Planner):
     def solve(self, domain: Path, problem: Path, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:
         plan = workdir / "plan"
         command = [sys.executable, "-m", __name__, self.up_name, str(domain), str(problem), str(plan)]
+        if timeout is not None:
+            command.append(str(timeout))
         run = run_limited(command, workdir, timeout, memory_mb)
         status = limits_status(run, memory_mb)
         reported = run.stdout.strip().splitlines()[-1] if run.stdout.strip() else ""
@@ -55,7 +72,18 @@ class UpEngine(Planner):
         return finish(run, status, text, [])
 
 
-def _child(engine: str, domain_file: str, problem_file: str, plan_file: str) -> None:
+@functools.cache
+def installed_engines() -> dict:
+    """UP's one-shot planners that import here, by factory name (tgc's own left out)."""
+    from unified_planning.engines.mixins import OneshotPlannerMixin
+    from unified_planning.shortcuts import get_environment
+
+    factory = get_environment().factory
+    engines = {name: factory.engine(name) for name in factory.engines if not name.startswith("tgc-")}
+    return {name: engine for name, engine in engines.items() if issubclass(engine, OneshotPlannerMixin)}
+
+
+def _child(engine: str, domain_file: str, problem_file: str, plan_file: str, timeout: str | None = None) -> None:
     from unified_planning.shortcuts import OneshotPlanner, get_environment
 
     from tgc.backends.up import to_up
@@ -64,8 +92,9 @@ def _child(engine: str, domain_file: str, problem_file: str, plan_file: str) -> 
     get_environment().credits_stream = None
     domain = load_domain(domain_file)
     up_problem = to_up(domain, load_problem(problem_file, domain))
-    with OneshotPlanner(name=engine) as planner:
-        result = planner.solve(up_problem)
+    with OneshotPlanner(name=engine) as planner, warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=".*does not support timeout.*")  # tgc's limit holds
+        result = planner.solve(up_problem, timeout=float(timeout) if timeout else None)
     name = result.status.name
     if result.plan is not None and name.startswith("SOLVED"):
         lines = [f"({a.action.name} {' '.join(str(p) for p in a.actual_parameters)})" for a in result.plan.actions]
@@ -78,4 +107,4 @@ def _child(engine: str, domain_file: str, problem_file: str, plan_file: str) -> 
 
 
 if __name__ == "__main__":
-    _child(*sys.argv[1:5])
+    _child(*sys.argv[1:6])

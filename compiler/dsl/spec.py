@@ -341,7 +341,14 @@ class _SpecReader:
             yield ir.DerivedPredicate(predicate, body, key.span)
 
     def actions(self, entries: Entries):
-        keys = {"parameters": False, "precondition": False, "effect": True, "foreach": False, "doc": False}
+        keys = {
+            "parameters": False,
+            "precondition": False,
+            "effect": True,
+            "cost": False,
+            "foreach": False,
+            "doc": False,
+        }
         for key, entry, env in self._entries(entries, "actions", keys, None):
             params = self._params(entry.get("parameters"), env)
             variables = frozenset(p.name for p in params)
@@ -351,7 +358,20 @@ class _SpecReader:
                 precondition=self._formula(entry.get("precondition"), env, variables),
                 effects=self._effects(entry["effect"], env, variables),
                 span=key.span,
+                cost=self._cost(entry.get("cost"), env),
             )
+
+    def _cost(self, node: Located | None, env: dict[str, Any]) -> int | None:
+        """An action's `cost:`, a whole number or a compile-time value (`2 * k`), 0 or more."""
+        if node is None or node.kind == "null":
+            return None
+        value = node.value()
+        if not isinstance(value, int) or isinstance(value, bool):
+            builder = self._builder(node, env)
+            value = builder.value(parse(node.text("a cost"), "value", builder.where))
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            raise node.error(f"an action's cost is a whole number, 0 or more, not {value!r}", "e.g. cost: 3")
+        return value
 
     # ------------------------------------------------------------ scene binding
 

@@ -17,7 +17,10 @@ from tgc.limits import check_nesting
 NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*\Z")  # PDDL's, and so every backend's
 # the words of PDDL itself (pddl.lark's keywords): a name that is one cannot be read back
 PDDL_KEYWORDS = frozenset(
-    ("define", "domain", "problem", "either", "and", "or", "not", "imply", "exists", "forall", "when")
+    (
+        *("define", "domain", "problem", "either", "and", "or", "not", "imply", "exists", "forall", "when"),
+        *("increase", "decrease", "assign", "scale-up", "scale-down"),
+    )
 )
 
 
@@ -131,24 +134,32 @@ class _Scope:
         return self.objects[term.name]
 
     def atom(self, atom: ir.Atom) -> None:
-        predicate = self.domain.predicate(atom.predicate)
-        if predicate is None:
-            known = [p.name for p in self.domain.predicates] + [d.predicate.name for d in self.domain.derived]
-            raise TgcError(f"unknown predicate '{atom.predicate}'", atom.span, did_you_mean(atom.predicate, known))
-        if len(atom.args) != predicate.arity:
-            signature = ", ".join(f"{p.name}: {p.type}" for p in predicate.parameters)
+        known = [p.name for p in self.domain.predicates] + [d.predicate.name for d in self.domain.derived]
+        self.call("predicate", atom.predicate, atom.args, atom.span, self.domain.predicate(atom.predicate), known)
+
+    def function_term(self, term: ir.FunctionTerm) -> None:
+        known = [f.name for f in self.domain.functions]
+        self.call("function", term.function, term.args, term.span, self.domain.function(term.function), known)
+
+    def call(self, what: str, name: str, args, span, declared: ir.Predicate | None, known: list[str]) -> None:
+        """`name(args)` against its declaration: it exists, and its arity and argument types fit."""
+        if declared is None:
+            declare = "(:functions ...)" if what == "function" else "(:predicates ...)"
+            raise TgcError(f"unknown {what} '{name}'", span, did_you_mean(name, known) or f"declare it in {declare}")
+        if len(args) != declared.arity:
+            signature = ", ".join(f"{p.name}: {p.type}" for p in declared.parameters)
             raise TgcError(
-                f"predicate '{atom.predicate}' takes {predicate.arity} argument(s), got {len(atom.args)}",
-                atom.span,
-                f"it is declared as {atom.predicate}({signature})",
+                f"{what} '{name}' takes {declared.arity} argument(s), got {len(args)}",
+                span,
+                f"it is declared as {name}({signature})",
             )
-        for arg, param in zip(atom.args, predicate.parameters):
+        for arg, param in zip(args, declared.parameters):
             arg_type = self.type_of(arg)
             if not self.types.is_subtype(arg_type, param.type):
                 raise TgcError(
-                    f"argument '{arg.name}' of '{atom.predicate}' has type '{arg_type}', expected '{param.type}'",
-                    arg.span or atom.span,
-                    f"'{param.name}' of {atom.predicate} takes a {param.type}",
+                    f"argument '{arg.name}' of '{name}' has type '{arg_type}', expected '{param.type}'",
+                    arg.span or span,
+                    f"'{param.name}' of {name} takes a {param.type}",
                 )
 
     def formula(self, f: ir.Formula) -> None:
@@ -217,9 +228,10 @@ def check_domain(domain: ir.Domain) -> TypeHierarchy:
     constants = _declare(domain.constants, "constant", types, {})
     scope = _Scope(domain, types, constants)
     seen: set[str] = set()
-    for p in [*domain.predicates, *(d.predicate for d in domain.derived)]:
+    for p in [*domain.predicates, *(d.predicate for d in domain.derived), *domain.functions]:
+        check_name(p.name, p.span, "function" if p in domain.functions else "predicate")
         if p.name in seen:
-            raise TgcError(f"predicate '{p.name}' is declared twice", p.span)
+            raise TgcError(f"predicate or function '{p.name}' is declared twice", p.span)
         seen.add(p.name)
         scope.bind(p.parameters, f"parameter of '{p.name}'")
     for axiom in domain.derived:
@@ -238,6 +250,10 @@ def _check_action(action: ir.Action, scope: _Scope, seen: set[str]) -> None:
     inner.formula(action.precondition)
     for e in action.effects:
         inner.effect(e)
+    if isinstance(action.cost, ir.FunctionTerm):
+        inner.function_term(action.cost)
+    elif action.cost is not None and not (isinstance(action.cost, int) and action.cost >= 0):
+        raise TgcError(f"action '{action.name}' costs {action.cost!r}", action.span, "a cost is an integer, 0 or more")
 
 
 def check_problem(problem: ir.Problem, domain: ir.Domain) -> None:
@@ -256,4 +272,13 @@ def check_problem(problem: ir.Problem, domain: ir.Domain) -> None:
         scope.atom(fact)
         if any(isinstance(a, ir.Variable) for a in fact.args):
             raise TgcError("initial facts take objects, not variables", fact.span)
+    given: set[tuple] = set()
+    for term, value in problem.function_values:
+        scope.function_term(term)
+        key = (term.function, *(a.name for a in term.args))
+        if key in given:
+            raise TgcError(f"({' '.join(key)}) is given two values", term.span)
+        given.add(key)
+        if not isinstance(value, int) or value < 0:
+            raise TgcError(f"({' '.join(key)}) = {value!r}", term.span, "a function value is an integer, 0 or more")
     scope.formula(problem.goal)

@@ -157,6 +157,25 @@ class ForallEffect:
 Effect = Union[Literal, When, ForallEffect]
 
 
+# ---------------------------------------------------------------- action costs
+
+
+TOTAL_COST = "total-cost"
+
+
+@dataclass(frozen=True)
+class FunctionTerm:
+    """The value of a static numeric function, `(road-length ?from ?to)` in PDDL: an action's
+    cost where it is not a number (PDDL's :action-costs allows exactly these two)."""
+
+    function: str
+    args: tuple[Term, ...] = ()
+    span: Span | None = _span()
+
+
+Cost = Union[int, FunctionTerm]
+
+
 # ---------------------------------------------------------------- declarations
 
 
@@ -185,6 +204,7 @@ class Action:
     precondition: Formula
     effects: tuple[Effect, ...]
     span: Span | None = _span()
+    cost: Cost | None = None  # `(increase (total-cost) cost)`; None: the action costs nothing
 
 
 @dataclass(frozen=True)
@@ -265,6 +285,15 @@ class Domain:
     span: Span | None = _span()
     scene: SceneBinding | None = field(default=None, compare=False, repr=False)
     relations: ScrubRelations | None = field(default=None, compare=False, repr=False)
+    functions: tuple[Predicate, ...] = ()  # static numeric functions that costs may name
+
+    @property
+    def has_costs(self) -> bool:
+        """Some action has a cost (the domain uses PDDL's :action-costs)."""
+        return any(a.cost is not None for a in self.actions)
+
+    def function(self, name: str) -> Predicate | None:
+        return next((f for f in self.functions if f.name == name), None)
 
     def predicate(self, name: str) -> Predicate | None:
         for predicate in self.predicates:
@@ -287,6 +316,24 @@ class Problem:
     init: tuple[Atom, ...] = ()
     goal: Formula = TRUE
     span: Span | None = _span()
+    metric: bool = False  # `(:metric minimize (total-cost))`: plans are judged by cost, not length
+    function_values: tuple[tuple[FunctionTerm, int], ...] = ()  # `(= (road-length a b) 5)`
+
+
+def cost_values(problem: Problem) -> dict[tuple[str, ...], int]:
+    """The problem's function values by ground term (function, arg, ...)."""
+    return {(term.function, *(a.name for a in term.args)): value for term, value in problem.function_values}
+
+
+def action_cost(action: Action, binding: dict[str, str], values: dict[tuple[str, ...], int]) -> int | None:
+    """What one instance of `action` costs (0 without a cost); None where its cost function has
+    no value for these arguments, which in PDDL makes the instance inapplicable."""
+    if action.cost is None:
+        return 0
+    if isinstance(action.cost, int):
+        return action.cost
+    key = (action.cost.function, *(binding[a.name] if isinstance(a, Variable) else a.name for a in action.cost.args))
+    return values.get(key)
 
 
 # ---------------------------------------------------------------- traversal

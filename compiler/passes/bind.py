@@ -329,7 +329,12 @@ def bind(domain: ir.Domain, scene: SceneGraph, task: Task = Task(), kb: Knowledg
         for args in sorted(found, key=lambda t: [natural_key(a) for a in t]):
             init.append(ir.Atom(rule.head.predicate, tuple(ir.Constant(a) for a in args)))
     problem = ir.Problem(
-        task.name or f"{scene.name}-{domain.name}", domain.name, tuple(objects), tuple(init), task.goal
+        task.name or f"{scene.name}-{domain.name}",
+        domain.name,
+        tuple(objects),
+        tuple(init),
+        task.goal,
+        metric=domain.has_costs,
     )
     ir.check_problem(problem, domain)
     return problem

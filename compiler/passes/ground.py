@@ -44,6 +44,7 @@ class GroundAction:
     add: tuple[int, ...]
     delete: tuple[int, ...]  # PDDL semantics: an atom both added and deleted ends up true
     conditional: tuple[Conditional, ...] = ()
+    cost: int = 1  # the action's cost where the problem minimises total-cost, else 1
 
     def __str__(self) -> str:
         return "(" + " ".join((self.name, *self.args)) + ")"
@@ -57,6 +58,7 @@ class GroundProblem:
     goal: tuple[int, ...]
     goal_false: tuple[int, ...]
     goal_reachable: bool  # False: some goal atom is not even relaxed-reachable
+    metric: bool = False  # costs are the actions' own (the problem minimises total-cost)
 
 
 class _Unsupported(Exception):
@@ -316,6 +318,7 @@ class _Grounder:
                 args,
                 *(numbered(part) for part in main),
                 tuple(Conditional(*(numbered(part) for part in c)) for c in conditional),
+                self.costs.get((name, args), 1),
             )
             for name, args, main, *conditional in folded
             if main[2] - main[0] or main[3] or conditional  # else it changes nothing
@@ -327,14 +330,23 @@ class _Grounder:
             numbered(goal[2][0]) if goal else (),
             numbered(goal[2][1]) if goal else (),
             goal is not None,
+            self.problem.metric,
         )
 
     def _instances(self):
         """Every relaxed-reachable instance (see _instance), each effect group a (when,
-        when_false, add, delete) of atom sets."""
+        when_false, add, delete) of atom sets; where the problem minimises total-cost, their
+        costs in self.costs (an instance whose cost has no value is not applicable, as in PDDL)."""
+        values = ir.cost_values(self.problem)
+        self.costs: dict[tuple, int] = {}
         for action in sorted(self.domain.actions, key=lambda a: a.name):
             schema = self.schemas[action.name]
             for _, binding in sorted(self.found[action.name].items()):
+                if self.problem.metric:
+                    cost = ir.action_cost(action, binding, values)
+                    if cost is None:
+                        continue
+                    self.costs[(action.name, tuple(binding[p.name] for p in action.parameters))] = cost
                 pre = [(atom(binding), True) for atom in schema.fluent_joins]
                 pre += [(atom(binding), False) for atom in schema.negated]
                 for c in schema.rest:

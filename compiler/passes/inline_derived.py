@@ -92,8 +92,8 @@ def inline_derived(domain: ir.Domain, problem: ir.Problem | None = None) -> tupl
     definitions = {d.predicate.name: d for d in domain.derived}
     _check_not_recursive(definitions)
     actions = tuple(
-        ir.Action(
-            a.name, a.parameters, _expand(a.precondition, {}, definitions), _effects(a.effects, definitions), a.span
+        dataclasses.replace(
+            a, precondition=_expand(a.precondition, {}, definitions), effects=_effects(a.effects, definitions)
         )
         for a in domain.actions
     )

@@ -120,7 +120,7 @@ def positive(domain: ir.Domain, problem: ir.Problem) -> tuple[ir.Domain, ir.Prob
                 if (p.name, args) not in true:
                     init.append(ir.Atom(negated_name(p.name), tuple(ir.Constant(a) for a in args)))
     actions = tuple(
-        ir.Action(a.name, a.parameters, _rewrite(nnf(a.precondition)), _effects(a.effects, negated))
+        dataclasses.replace(a, precondition=_rewrite(nnf(a.precondition)), effects=_effects(a.effects, negated))
         for a in domain.actions
     )
     domain = dataclasses.replace(domain, predicates=tuple(predicates), actions=actions)

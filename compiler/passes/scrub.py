@@ -239,10 +239,11 @@ def rooms_by_object(domain: ir.Domain, problem: ir.Problem) -> dict[str, set[str
 
 
 def restrict(problem: ir.Problem, kept: set[str]) -> ir.Problem:
-    """`problem` with only the `kept` objects and the facts over them."""
+    """`problem` with only the `kept` objects and the facts and function values over them."""
     objects = tuple(o for o in problem.objects if o.name in kept)
     init = tuple(f for f in problem.init if all(a.name in kept for a in f.args))
-    return dataclasses.replace(problem, objects=objects, init=init)
+    values = tuple((t, v) for t, v in problem.function_values if all(a.name in kept for a in t.args))
+    return dataclasses.replace(problem, objects=objects, init=init, function_values=values)
 
 
 def _nearest_instances(links: _Links, literals: list[list[str]], distance: dict[str, int]) -> set[str]:

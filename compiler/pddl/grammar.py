@@ -8,6 +8,7 @@ built. Names are lower-cased, since PDDL is case-insensitive.
 from __future__ import annotations
 
 import threading
+from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
@@ -16,7 +17,18 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 
 from tgc import ir
 from tgc.errors import Source, Span, TgcError
-from tgc.limits import check_parentheses
+from tgc.limits import check_int_size, check_parentheses
+from tgc.pddl.requirements import UNSUPPORTED_REQUIREMENTS
+
+CLASSICAL = "tgc plans classical problems: STRIPS/ADL, derived predicates and action costs (:action-costs)"
+
+
+@dataclass(frozen=True)
+class _Increase:
+    """`(increase (total-cost) cost)` while effects are read; the action keeps it as its cost."""
+
+    cost: ir.Cost
+    span: Span
 
 
 class _ToIR(Transformer):
@@ -60,7 +72,24 @@ class _ToIR(Transformer):
         return ir.Predicate(name.value.lower(), tuple(params), self._span(name))
 
     def requirements(self, children):
+        for token in children:
+            what = UNSUPPORTED_REQUIREMENTS.get(token.value.lower())
+            if what:
+                raise TgcError(f"requirement {token.value} ({what}) is not supported", self._span(token), CLASSICAL)
         return ("requirements", [c.value.lower() for c in children])
+
+    def function_decl(self, children):
+        declared, *result = children
+        if result and result[0].value.lower() != "number":
+            raise TgcError(
+                f"function '{declared.name}' has type '{result[0].value}'; only numeric functions are supported",
+                self._span(result[0]),
+                CLASSICAL,
+            )
+        return declared
+
+    def functions(self, children):
+        return ("functions", children)
 
     def types(self, children):
         return ("types", [ir.Type(t.name, t.type, t.type_span or t.span) for t in children[0]])
@@ -83,14 +112,19 @@ class _ToIR(Transformer):
     def action(self, children):
         name, *parts = children
         found = dict(parts)
+        effects = found.get("effect", ())
+        costs = [e for e in effects if isinstance(e, _Increase)]
+        if len(costs) > 1:
+            raise TgcError(f"action '{name.value}' increases total-cost twice", costs[1].span, "give it one cost")
         return (
             "actions",
             ir.Action(
                 name.value.lower(),
                 found.get("parameters", ()),
                 found.get("precondition", ir.TRUE),
-                found.get("effect", ()),
+                tuple(e for e in effects if not isinstance(e, _Increase)),
                 self._span(name),
+                costs[0].cost if costs else None,
             ),
         )
 
@@ -105,7 +139,14 @@ class _ToIR(Transformer):
 
     def domain(self, children):
         name, *parts = children
-        found: dict[str, list] = {"types": [], "constants": [], "predicates": [], "actions": [], "derived": []}
+        found: dict[str, list] = {
+            "types": [],
+            "constants": [],
+            "predicates": [],
+            "functions": [],
+            "actions": [],
+            "derived": [],
+        }
         for key, value in parts:
             if key == "requirements":
                 continue
@@ -119,6 +160,7 @@ class _ToIR(Transformer):
             actions=tuple(found["actions"]),
             derived=tuple(found["derived"]),
             span=self._span(name),
+            functions=tuple(f for f in found["functions"] if f.name != ir.TOTAL_COST),
         )
 
     # formulas
@@ -172,10 +214,84 @@ class _ToIR(Transformer):
         return (ir.Literal(children[0], True, children[0].span),)
 
     def forall_effect(self, children):
-        return (ir.ForallEffect(tuple(children[0]), children[1]),)
+        return (ir.ForallEffect(tuple(children[0]), self._unconditional_cost(children[1])),)
 
     def when(self, children):
-        return (ir.When(children[0], children[1]),)
+        return (ir.When(children[0], self._unconditional_cost(children[1])),)
+
+    def _unconditional_cost(self, effects: tuple) -> tuple:
+        for e in effects:
+            if isinstance(e, _Increase):
+                raise TgcError(
+                    "total-cost is increased inside a conditional or universal effect",
+                    e.span,
+                    "an action's cost must be one unconditional (increase (total-cost) ...)",
+                )
+        return effects
+
+    # action costs
+    def number(self, children):
+        token = children[0]
+        if not token.value.isdigit():
+            raise TgcError(
+                f"the number {token.value} is not a whole number of 0 or more",
+                self._span(token),
+                "action costs and function values are non-negative integers (as Fast Downward takes them)",
+            )
+        check_int_size(token.value, self._span(token))
+        return int(token.value), self._span(token)
+
+    def function_term(self, children):
+        name, *args = children
+        return ir.FunctionTerm(name.value.lower(), tuple(args), self._span(name))
+
+    def arithmetic(self, children):
+        raise TgcError("numeric expressions are not supported", self._numeric_span(children[0]), CLASSICAL)
+
+    def numeric_condition(self, children):
+        raise TgcError(
+            f"numeric condition ({children[0].value} ...): numeric fluents are not supported",
+            self._span(children[0]),
+            CLASSICAL,
+        )
+
+    def numeric_effect(self, children):
+        raise TgcError(
+            f"numeric effect ({children[0].value} ...): numeric fluents are not supported",
+            self._span(children[0]),
+            CLASSICAL,
+        )
+
+    def _numeric_span(self, value) -> Span | None:
+        return value[1] if isinstance(value, tuple) else getattr(value, "span", None)
+
+    def increase(self, children):
+        target, value = children
+        if target.function != ir.TOTAL_COST or target.args:
+            raise TgcError(
+                f"({target.function} ...) is increased: numeric fluents other than total-cost are not supported",
+                target.span,
+                CLASSICAL,
+            )
+        cost = value[0] if isinstance(value, tuple) else value
+        return (_Increase(cost, target.span),)
+
+    def function_value(self, children):
+        term, token = children
+        value, _ = self.number([token])
+        if any(isinstance(a, ir.Variable) for a in term.args):
+            raise TgcError("initial function values take objects, not variables", term.span)
+        return ("value", term, value)
+
+    def metric(self, children):
+        direction, term = children
+        if direction.value.lower() != "minimize" or term.function != ir.TOTAL_COST or term.args:
+            raise TgcError(
+                f"metric {direction.value} ({term.function}) is not supported",
+                self._span(direction),
+                "tgc minimises total-cost: (:metric minimize (total-cost))",
+            )
+        return ("metric", True)
 
     # problems
     def problem_domain(self, children):
@@ -185,7 +301,9 @@ class _ToIR(Transformer):
         return ("objects", tuple(children[0]))
 
     def init(self, children):
-        return ("init", tuple(children))
+        facts = tuple(c for c in children if isinstance(c, ir.Atom))
+        values = tuple((c[1], c[2]) for c in children if isinstance(c, tuple) and c[1].function != ir.TOTAL_COST)
+        return ("init", (facts, values))
 
     def goal(self, children):
         return ("goal", children[0])
@@ -197,9 +315,11 @@ class _ToIR(Transformer):
             name.value.lower(),
             found.get("domain", ""),
             found.get("objects", ()),
-            found.get("init", ()),
+            found.get("init", ((), ()))[0],
             found.get("goal", ir.TRUE),
             self._span(name),
+            metric=found.get("metric", False),
+            function_values=found.get("init", ((), ()))[1],
         )
 
     def start(self, children):
@@ -245,12 +365,14 @@ def _syntax_error(exc: UnexpectedInput, source: Source) -> TgcError:
     if readable:
         message += "; expected " + ", ".join(readable)
     section = isinstance(exc, UnexpectedToken) and exc.token.value.startswith(":")
+    if section and exc.token.value.lower() == ":durative-action":
+        return TgcError("durative actions (:durative-actions) are not supported", span, CLASSICAL)
     hint = (
         "is a parenthesis missing or extra?"
         if section or found in ("end of file", "')'", "'('")
         else (
-            "tgc reads STRIPS/ADL PDDL with typing, quantifiers, conditional effects and derived "
-            "predicates; numeric fluents and durative actions are not supported"
+            "tgc reads STRIPS/ADL PDDL with typing, quantifiers, conditional effects, derived "
+            "predicates and action costs; other numeric fluents and durative actions are not supported"
         )
     )
     if isinstance(exc, UnexpectedEOF):

@@ -15,6 +15,7 @@ import re
 
 from tgc import ir
 from tgc.errors import Source, Span
+from tgc.pddl.requirements import UNSUPPORTED_REQUIREMENTS
 
 _TOKEN = re.compile(r";[^\n]*|[()]|[^\s();]+")
 _NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*")
@@ -95,8 +96,9 @@ def _domain(tokens: _Tokens) -> str:
 
 def _requirements(tokens: _Tokens) -> None:
     while tokens.peek() != ")":
-        if not _REQUIREMENT.fullmatch(tokens.next()):
-            raise _Declined
+        token = tokens.next()
+        if not _REQUIREMENT.fullmatch(token) or token.lower() in UNSUPPORTED_REQUIREMENTS:
+            raise _Declined  # the grammar's reader says why
 
 
 def _objects(tokens: _Tokens) -> tuple[ir.TypedName, ...]:

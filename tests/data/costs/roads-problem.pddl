@@ -1,0 +1,5 @@
+(define (problem trip) (:domain roads)
+  (:objects a b c d - place)
+  (:init (at a) (road a b) (road b c) (road c d) (= (len a b) 1) (= (len b c) 2) (= (len c d) 3) (= (total-cost) 0))
+  (:goal (at d))
+  (:metric minimize (total-cost)))

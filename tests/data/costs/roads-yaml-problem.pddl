@@ -1,0 +1,5 @@
+(define (problem trip) (:domain roads)
+  (:objects a b c d - place)
+  (:init (at a) (road a b) (road b c) (road c d))
+  (:goal (at d))
+  (:metric minimize (total-cost)))
