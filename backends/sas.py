@@ -36,13 +36,14 @@ class Variables:
     """Fluents as (variable, value) facts; binary variables have the fluent's negation as value 1,
     and every variable's last value is the one it has where none of its fluents holds initially."""
 
-    def __init__(self, problem: GroundProblem):
+    def __init__(self, problem: GroundProblem, more_groups: list[list[int]] = ()):
         binary_only = set(problem.goal_false)
         for a in problem.actions:
             binary_only.update(a.pre_false)
             for c in a.conditional:
                 binary_only.update((*c.when, *c.when_false, *c.add, *c.delete))
-        self.groups = mutex_groups(problem)
+        self.binary_only = binary_only
+        self.groups = mutex_groups(problem) + list(more_groups)
         self.values: list[list[str]] = []
         self.fact: dict[int, tuple[int, int]] = {}
         self.binary: set[int] = set()
@@ -219,6 +220,7 @@ def h2_reachable(state: list[int], operators: list[Operator], goal) -> Callable[
         mask = sum(1 << number[fact] for fact in facts)
         return all(with_[number[fact]] & mask == mask for fact in facts)
 
+    pairwise.tracked = number.keys()
     return pairwise
 
 
@@ -285,31 +287,78 @@ class _Pruned:
     verdict: str | None = None
 
 
-def _pruned(problem: GroundProblem) -> _Pruned:
-    if not problem.goal_reachable:
-        return _Pruned(verdict="unsolvable")
+def _operators(problem: GroundProblem, variables: Variables, actions) -> list[Operator]:
+    """The actions as operators, one (the cheapest) of those alike."""
+    alike: dict[tuple, Operator] = {}
     try:
-        variables = Variables(problem)
-        alike: dict[tuple, Operator] = {}
-        for a in problem.actions:
+        for a in actions:
             if (op := sas_operator(variables, a)) is not None:
                 kept = alike.setdefault(op.behaviour(), op)
                 if op.cost < kept.cost:
                     alike[op.behaviour()] = op
     except _Conflict as conflict:
         raise TgcError(f"no SAS+ translation of this problem: {conflict}") from None
-    goal = {variables.fact[f] for f in problem.goal} | {variables.negated(f) for f in problem.goal_false}
+    return list(alike.values())
+
+
+def _goal(problem: GroundProblem, variables: Variables) -> set[tuple[int, int]]:
+    return {variables.fact[f] for f in problem.goal} | {variables.negated(f) for f in problem.goal_false}
+
+
+def _pruned(problem: GroundProblem) -> _Pruned:
+    """Operators h² shows applicable, and variables that merge the binary ones h² shows
+    mutually exclusive (see mutex_cliques)."""
+    if not problem.goal_reachable:
+        return _Pruned(verdict="unsolvable")
+    variables = Variables(problem)
+    operators = _operators(problem, variables, problem.actions)
+    goal = _goal(problem, variables)
     if len({var for var, _ in goal}) < len(goal):
         return _Pruned(verdict="unsolvable")
     if not variables.values:  # no fluent changes, and the goal holds (else it is not reachable)
         return _Pruned(verdict="solved")
-    state, operators = variables.initial_state(problem), list(alike.values())
+    state = variables.initial_state(problem)
     pairwise = h2_reachable(state, operators, goal)
-    if pairwise is not None:  # operators whose preconditions no reachable state holds are dropped
-        if not pairwise(goal):
-            return _Pruned(verdict="unsolvable")
-        operators = [op for op in operators if pairwise(op.pre.items())]
+    if pairwise is None:
+        return _Pruned(variables, state, goal, operators)
+    if not pairwise(goal):  # operators whose preconditions no reachable state holds are dropped
+        return _Pruned(verdict="unsolvable")
+    operators = [op for op in operators if pairwise(op.pre.items())]
+    cliques = mutex_cliques(problem, variables, pairwise)
+    if cliques:
+        kept = {op.name for op in operators}
+        variables = Variables(problem, cliques)
+        operators = _operators(problem, variables, [a for a in problem.actions if " ".join((a.name, *a.args)) in kept])
+        goal, state = _goal(problem, variables), variables.initial_state(problem)
     return _Pruned(variables, state, goal, operators)
+
+
+def mutex_cliques(problem: GroundProblem, variables: Variables, pairwise) -> list[list[int]]:
+    """Groups of fluents of binary variables that h² shows no reachable state holds two of,
+    found greedily (each fluent joins the largest group it is exclusive with): invariants that
+    span predicates, which mutex_groups (one predicate, one free argument) cannot see, such as
+    a block being on another, on the table or held (blocksworld: 41 → 11 variables, as Fast
+    Downward's invariant synthesis finds). Only fluents some precondition or the goal names
+    are tracked by h², so only those are merged; and only those no action deletes without
+    requiring them, so that no operator gets a conditional effect (which optimal searches refuse)."""
+    deleted_unrequired = {f for a in problem.actions for f in set(a.delete) - set(a.pre)}
+    fluents = [
+        f
+        for f, (var, value) in sorted(variables.fact.items())
+        if var in variables.binary and value == 0 and f not in variables.binary_only and f not in deleted_unrequired
+    ]
+    tracked = [f for f in fluents if variables.fact[f] in pairwise.tracked]
+    exclusive = {
+        f: {g for g in tracked if g != f and not pairwise([variables.fact[f], variables.fact[g]])} for f in tracked
+    }
+    groups: list[list[int]] = []
+    for f in sorted(tracked, key=lambda f: -len(exclusive[f])):
+        fitting = [g for g in groups if all(x in exclusive[f] for x in g)]
+        if fitting:
+            max(fitting, key=len).append(f)
+        else:
+            groups.append([f])
+    return [sorted(g) for g in groups if len(g) > 1]
 
 
 def sas_task(problem: GroundProblem) -> str:
@@ -344,11 +393,20 @@ def useful_actions(problem: GroundProblem) -> GroundProblem | None:
 
 
 def translate(domain, problem) -> str | None:
-    """tgc's SAS+ task of an IR problem, or None where the grounder or this writer cannot take
-    it (a disjunction over fluents, say): Fast Downward's own translator then reads the PDDL."""
+    """tgc's SAS+ task of an IR problem for Fast Downward's search, or None where the grounder
+    or this writer cannot take it (a disjunction over fluents, say) or where its task is known
+    to be weaker than Fast Downward's: with conditional effects, whose fluents stay binary here
+    (citycar: lama-first times out at 60 s on tgc's task, and solves in 15 s on Fast Downward's,
+    see benchmarks/sas_translation.py). Fast Downward's own translator then reads the PDDL."""
     from tgc.passes.ground import ground
 
     try:
-        return sas_task(ground(domain, problem))
+        grounded = ground(domain, problem)
+    except TgcError:
+        return None
+    if any(a.conditional for a in grounded.actions):
+        return None
+    try:
+        return sas_task(grounded)
     except TgcError:
         return None

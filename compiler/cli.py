@@ -138,6 +138,10 @@ def cmd_compile(args: argparse.Namespace) -> int:
 
         if args.out is None:
             raise TgcError("--to pddl needs --out DIR")
+        if args.strips:
+            from tgc.passes.strips import to_strips
+
+            domain, problem = to_strips(domain, problem)
         files = {"domain.pddl": render_domain(domain)}
         if problem is not None:
             files["problem.pddl"] = render_problem(problem)
@@ -145,6 +149,8 @@ def cmd_compile(args: argparse.Namespace) -> int:
         for name in files:
             print(Path(args.out) / name)
         return EXIT_OK
+    if args.strips:
+        raise TgcError("--strips applies to --to pddl")
     if args.to == "sat":
         return _compile_sat(args, domain, problem)
     if args.to == "sas":
@@ -332,6 +338,14 @@ def build_parser() -> argparse.ArgumentParser:
         "up: build a unified-planning problem and print its kind and counts; "
         "sat: ground the problem and write DIR/problem.cnf (DIMACS) and DIR/varmap.json for --horizon T; "
         "sas: ground it and write Fast Downward's SAS+ input, DIR/output.sas (default: pddl)",
+    )
+    compile_.add_argument(
+        "--strips",
+        action="store_true",
+        help="--to pddl: write STRIPS with typing, for planners that read no more (pyperplan's own CLI): "
+        "derived predicates inlined, quantifiers expanded over the problem's objects, disjunctions and "
+        "conditional effects split into actions NAME--caseK, negation and equality compiled into "
+        "predicates (tgc_not_P, tgc_same); action costs are kept",
     )
     compile_.add_argument(
         "--horizon", type=bounded(int, 0, MAX_HORIZON), metavar="T", help="--to sat: the number of steps"

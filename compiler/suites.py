@@ -256,6 +256,10 @@ def sample(
     with progress_bar(sum(plan["lists"][p]["problems"] for p in SPLITS), "problem", quiet, desc="sampling") as bar:
         for part in SPLITS:
             total = plan["lists"][part]["problems"]
+            if total == 0:
+                continue
+            if not supply.assignment[part]:
+                raise TgcError(f"the {part} split asks for {total} problem(s) on no scenes", hint="give it a scene or more")
             per_scene = math.ceil(total / len(supply.assignment[part]))
             first = number
             for scene_name, scene, origin in supply.scenes(part):

@@ -102,7 +102,7 @@ class _Simulator(Evaluator):
         state: set[GroundAtom] = {self.ground(a, {}) for a in self.problem.init}
         values, cost = ir.cost_values(self.problem), 0
         for index, step in enumerate(plan):
-            action = self.domain.action(step.action)
+            action = self.domain.action(step.action) or self.domain.action(_case_of(step.action))
             where = f"step {index + 1} {step}"
             if action is None:
                 return Validation(False, f"{where}: unknown action '{step.action}'", index)
@@ -128,7 +128,8 @@ class _Simulator(Evaluator):
                 )
             step_cost = ir.action_cost(action, binding, values) if self.problem.metric else 1
             if step_cost is None:
-                return Validation(False, f"{where}: its cost {_pddl_term(action.cost)} has no value", index)
+                term = (action.cost.function, *(self.value(a, binding) for a in action.cost.args))
+                return Validation(False, f"{where}: its cost ({' '.join(term)}) has no value", index)
             cost += step_cost
             adds: set[GroundAtom] = set()
             deletes: set[GroundAtom] = set()
@@ -141,17 +142,17 @@ class _Simulator(Evaluator):
         return Validation(True, f"valid plan of {len(plan)} steps{costs}", cost=cost)
 
 
+def _case_of(name: str) -> str:
+    """The action whose STRIPS case (`tgc compile --strips`) `name` is: plans of the STRIPS
+    output are checked against the domain it came from."""
+    return re.sub(r"--case\d+$", "", name)
+
+
 def _pddl(f: ir.Formula) -> str:
     """`f` as PDDL, for messages (the PDDL backend, and Jinja2 with it, loads only for a failure)."""
     from tgc.backends.pddl import formula
 
     return formula(f)
-
-
-def _pddl_term(t: ir.FunctionTerm) -> str:
-    from tgc.backends.pddl import function_term
-
-    return function_term(t)
 
 
 def validate_plan(domain: ir.Domain, problem: ir.Problem, plan: list[Step]) -> Validation:

@@ -44,6 +44,18 @@ def test_example_problem():
     check_golden("examples/apartment-problem.pddl", render_problem(problem))
 
 
+def test_strips_output():
+    """`tgc compile --strips` of the authoring example: quantifiers, disjunction, a conditional
+    effect and derived predicates compiled away."""
+    from tgc.passes.strips import to_strips
+
+    domain = load_domain(str(ROOT / "examples" / "authoring" / "carry.yaml"))
+    problem = load_problem(ROOT / "examples" / "authoring" / "problem.pddl", domain)
+    strips_domain, strips_problem = to_strips(domain, problem)
+    check_golden("examples/carry-strips-domain.pddl", render_domain(strips_domain))
+    check_golden("examples/carry-strips-problem.pddl", render_problem(strips_problem))
+
+
 def test_output_is_deterministic():
     first = [render_domain(load_domain(n)) for n in sorted(builtin_domains())]
     again = [render_domain(load_domain(n)) for n in sorted(builtin_domains())]

@@ -303,6 +303,18 @@ def _objects(binding: ir.SceneBinding, scene: SceneGraph, kb: Knowledge) -> list
     return out
 
 
+CLASS_KINDS = {"iclass": "item", "rclass": "receptacle"}  # class objects, by the entity kind they class
+
+
+def scene_domains(scene: SceneGraph) -> dict[str, list[str]]:
+    """What a scene formula's quantifier over each scene kind ranges over: the scene's entities
+    of that kind, and for iclass/rclass the class objects of its items and receptacles."""
+    domains = {kind: scene.of_kind(kind) for kind in ("room", "place", "location", "receptacle", "item")}
+    for class_kind, entity in CLASS_KINDS.items():
+        domains[class_kind] = sorted({class_object(scene.attrs(e)["cls"]) for e in domains[entity]})
+    return domains
+
+
 def bind(domain: ir.Domain, scene: SceneGraph, task: Task = Task(), kb: Knowledge | None = None) -> ir.Problem:
     """The problem of `domain` on `scene`: objects and initial facts from the spec's rules."""
     binding = _binding(domain)
@@ -313,6 +325,8 @@ def bind(domain: ir.Domain, scene: SceneGraph, task: Task = Task(), kb: Knowledg
     for o in objects:
         for t in types.ancestors(o.type):
             domains.setdefault(t, []).append(o.name)
+    for kind, entities in scene_domains(scene).items():  # scene kinds the domain has no type for
+        domains.setdefault(kind, entities)
     relations = scene.relations()
     names = set(scene.graph) | {o.name for o in objects}
     resolve = partial(

@@ -16,22 +16,14 @@ from functools import partial
 from tgc import ir
 from tgc.dsl.sampler import Sampler
 from tgc.errors import TgcError
-from tgc.passes.bind import SceneQuery, Task, known_classes, resolve_values
+from tgc.passes.bind import CLASS_KINDS, SceneQuery, Task, known_classes, resolve_values, scene_domains
 from tgc.scenes.knowledge import knowledge
 from tgc.scenes.model import SceneGraph, class_object, natural_key
 
-CLASS_KINDS = {"iclass": "item", "rclass": "receptacle"}
 
 
 class SceneCannotServe(TgcError):
     """This scene cannot give the sampler's tasks (no start that fits, too few goals); another may."""
-
-
-def _domains(scene: SceneGraph) -> dict[str, list[str]]:
-    domains = {kind: scene.of_kind(kind) for kind in ("room", "place", "location", "receptacle", "item")}
-    for class_kind, entity in CLASS_KINDS.items():
-        domains[class_kind] = sorted({class_object(scene.attrs(e)["cls"]) for e in domains[entity]})
-    return domains
 
 
 class TaskSampler:
@@ -40,7 +32,7 @@ class TaskSampler:
     def __init__(self, sampler: Sampler, scene: SceneGraph, start_where: ir.Formula, start_kind: str):
         self.sampler, self.scene = sampler, scene
         relations = scene.relations()
-        self.domains = _domains(scene)
+        self.domains = scene_domains(scene)
         query = SceneQuery(relations, self.domains, {})
         entities = set(scene.graph) | {c for kind in CLASS_KINDS for c in self.domains[kind]}
         self.resolve = partial(resolve_values, names=entities, classes=known_classes(scene, knowledge()), inputs=set())

@@ -4,7 +4,7 @@ end_version
 begin_metric
 0
 end_metric
-16
+13
 begin_variable
 var0
 -1
@@ -16,103 +16,85 @@ end_variable
 begin_variable
 var1
 -1
+4
+Atom lies(box, base)
+Atom lies(box, hall)
+Atom lies(box, lab)
+<none of those>
+end_variable
+begin_variable
+var2
+-1
+3
+Atom lies(drill, hall)
+Atom lies(drill, lab)
+<none of those>
+end_variable
+begin_variable
+var3
+-1
 2
 Atom charged(drill)
 NegatedAtom charged(drill)
 end_variable
 begin_variable
-var2
+var4
 -1
 2
 Atom hand1(rover, box)
 NegatedAtom hand1(rover, box)
 end_variable
 begin_variable
-var3
+var5
 -1
 2
 Atom hand1(rover, drill)
 NegatedAtom hand1(rover, drill)
 end_variable
 begin_variable
-var4
+var6
 -1
 2
 Atom hand2(rover, box)
 NegatedAtom hand2(rover, box)
 end_variable
 begin_variable
-var5
+var7
 -1
 2
 Atom hand2(rover, drill)
 NegatedAtom hand2(rover, drill)
 end_variable
 begin_variable
-var6
--1
-2
-Atom lies(box, base)
-NegatedAtom lies(box, base)
-end_variable
-begin_variable
-var7
--1
-2
-Atom lies(box, hall)
-NegatedAtom lies(box, hall)
-end_variable
-begin_variable
 var8
--1
-2
-Atom lies(box, lab)
-NegatedAtom lies(box, lab)
-end_variable
-begin_variable
-var9
 -1
 2
 Atom lies(drill, base)
 NegatedAtom lies(drill, base)
 end_variable
 begin_variable
-var10
--1
-2
-Atom lies(drill, hall)
-NegatedAtom lies(drill, hall)
-end_variable
-begin_variable
-var11
--1
-2
-Atom lies(drill, lab)
-NegatedAtom lies(drill, lab)
-end_variable
-begin_variable
-var12
+var9
 -1
 2
 Atom open(base, hall)
 NegatedAtom open(base, hall)
 end_variable
 begin_variable
-var13
+var10
 -1
 2
 Atom open(hall, base)
 NegatedAtom open(hall, base)
 end_variable
 begin_variable
-var14
+var11
 -1
 2
 Atom open(hall, lab)
 NegatedAtom open(hall, lab)
 end_variable
 begin_variable
-var15
+var12
 -1
 2
 Atom open(lab, hall)
@@ -121,17 +103,14 @@ end_variable
 0
 begin_state
 1
-1
-1
-1
-1
-1
 0
 1
 1
 1
 1
-0
+1
+1
+1
 1
 1
 1
@@ -139,8 +118,8 @@ begin_state
 end_state
 begin_goal
 2
-1 0
-8 0
+1 2
+3 0
 end_goal
 31
 begin_operator
@@ -148,8 +127,8 @@ drop1 rover box base
 1
 0 0
 2
-0 2 0 1
-0 6 -1 0
+0 1 -1 0
+0 4 0 1
 1
 end_operator
 begin_operator
@@ -157,8 +136,8 @@ drop1 rover box hall
 1
 0 1
 2
-0 2 0 1
-0 7 -1 0
+0 1 -1 1
+0 4 0 1
 1
 end_operator
 begin_operator
@@ -166,8 +145,8 @@ drop1 rover box lab
 1
 0 2
 2
-0 2 0 1
-0 8 -1 0
+0 1 -1 2
+0 4 0 1
 1
 end_operator
 begin_operator
@@ -175,8 +154,8 @@ drop1 rover drill base
 1
 0 0
 2
-0 3 0 1
-0 9 -1 0
+0 5 0 1
+0 8 -1 0
 1
 end_operator
 begin_operator
@@ -184,8 +163,8 @@ drop1 rover drill hall
 1
 0 1
 2
-0 3 0 1
-0 10 -1 0
+0 2 -1 0
+0 5 0 1
 1
 end_operator
 begin_operator
@@ -193,8 +172,8 @@ drop1 rover drill lab
 1
 0 2
 2
-0 3 0 1
-0 11 -1 0
+0 2 -1 1
+0 5 0 1
 1
 end_operator
 begin_operator
@@ -202,8 +181,8 @@ drop2 rover box base
 1
 0 0
 2
-0 4 0 1
-0 6 -1 0
+0 1 -1 0
+0 6 0 1
 1
 end_operator
 begin_operator
@@ -211,8 +190,8 @@ drop2 rover box hall
 1
 0 1
 2
-0 4 0 1
-0 7 -1 0
+0 1 -1 1
+0 6 0 1
 1
 end_operator
 begin_operator
@@ -220,8 +199,8 @@ drop2 rover box lab
 1
 0 2
 2
-0 4 0 1
-0 8 -1 0
+0 1 -1 2
+0 6 0 1
 1
 end_operator
 begin_operator
@@ -229,8 +208,8 @@ drop2 rover drill base
 1
 0 0
 2
-0 5 0 1
-0 9 -1 0
+0 7 0 1
+0 8 -1 0
 1
 end_operator
 begin_operator
@@ -238,8 +217,8 @@ drop2 rover drill hall
 1
 0 1
 2
-0 5 0 1
-0 10 -1 0
+0 2 -1 0
+0 7 0 1
 1
 end_operator
 begin_operator
@@ -247,14 +226,14 @@ drop2 rover drill lab
 1
 0 2
 2
-0 5 0 1
-0 11 -1 0
+0 2 -1 1
+0 7 0 1
 1
 end_operator
 begin_operator
 move rover base hall
 1
-12 0
+9 0
 1
 0 0 0 1
 1
@@ -262,7 +241,7 @@ end_operator
 begin_operator
 move rover hall base
 1
-13 0
+10 0
 1
 0 0 1 0
 1
@@ -270,7 +249,7 @@ end_operator
 begin_operator
 move rover hall lab
 1
-14 0
+11 0
 1
 0 0 1 2
 1
@@ -278,7 +257,7 @@ end_operator
 begin_operator
 move rover lab hall
 1
-15 0
+12 0
 1
 0 0 2 1
 1
@@ -288,8 +267,8 @@ open-door rover hall base
 1
 0 1
 2
-0 12 -1 0
-0 13 1 0
+0 9 -1 0
+0 10 1 0
 1
 end_operator
 begin_operator
@@ -297,140 +276,140 @@ open-door rover hall lab
 1
 0 1
 2
-0 14 1 0
-0 15 -1 0
+0 11 1 0
+0 12 -1 0
 1
 end_operator
 begin_operator
 pick1 rover box base
 2
 0 0
-3 1
+5 1
 2
-0 2 1 0
-0 6 0 1
+0 1 0 3
+0 4 1 0
 1
 end_operator
 begin_operator
 pick1 rover box hall
 2
 0 1
-3 1
+5 1
 2
-0 2 1 0
-0 7 0 1
+0 1 1 3
+0 4 1 0
 1
 end_operator
 begin_operator
 pick1 rover box lab
 2
 0 2
-3 1
+5 1
 2
-0 2 1 0
-0 8 0 1
+0 1 2 3
+0 4 1 0
 1
 end_operator
 begin_operator
 pick1 rover drill base
 2
 0 0
-2 1
+4 1
 2
-0 3 1 0
-0 9 0 1
+0 5 1 0
+0 8 0 1
 1
 end_operator
 begin_operator
 pick1 rover drill hall
 2
 0 1
-2 1
+4 1
 2
-0 3 1 0
-0 10 0 1
+0 2 0 2
+0 5 1 0
 1
 end_operator
 begin_operator
 pick1 rover drill lab
 2
 0 2
-2 1
+4 1
 2
-0 3 1 0
-0 11 0 1
+0 2 1 2
+0 5 1 0
 1
 end_operator
 begin_operator
 pick2 rover box base
 2
 0 0
-5 1
+7 1
 2
-0 4 1 0
-0 6 0 1
+0 1 0 3
+0 6 1 0
 1
 end_operator
 begin_operator
 pick2 rover box hall
 2
 0 1
-5 1
+7 1
 2
-0 4 1 0
-0 7 0 1
+0 1 1 3
+0 6 1 0
 1
 end_operator
 begin_operator
 pick2 rover box lab
 2
 0 2
-5 1
+7 1
 2
-0 4 1 0
-0 8 0 1
+0 1 2 3
+0 6 1 0
 1
 end_operator
 begin_operator
 pick2 rover drill base
 2
 0 0
-4 1
+6 1
 2
-0 5 1 0
-0 9 0 1
+0 7 1 0
+0 8 0 1
 1
 end_operator
 begin_operator
 pick2 rover drill hall
 2
 0 1
-4 1
+6 1
 2
-0 5 1 0
-0 10 0 1
+0 2 0 2
+0 7 1 0
 1
 end_operator
 begin_operator
 pick2 rover drill lab
 2
 0 2
-4 1
+6 1
 2
-0 5 1 0
-0 11 0 1
+0 2 1 2
+0 7 1 0
 1
 end_operator
 begin_operator
 recharge rover
 5
 0 0
-2 1
-3 1
 4 1
 5 1
+6 1
+7 1
 1
-1 9 0 1 -1 0
+1 8 0 3 -1 0
 1
 end_operator
 0

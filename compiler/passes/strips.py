@@ -1,0 +1,188 @@
+"""Compile a domain and problem to STRIPS with typing, for planners that read no more
+(pyperplan's own command line, many learning pipelines): `tgc compile --to pddl --strips`.
+
+Derived predicates are inlined; quantifiers expand over the problem's objects (those a formula
+then names become domain constants); each action becomes one action per case of its
+precondition's disjunctive normal form and of which of its conditional effects fire (a
+conditional effect that does not fire has a false condition, one more disjunction), named
+`NAME--caseK` where there is more than one; negation and equality are compiled away last
+(tgc.passes.positive). Each compiled plan is a plan of the input, its steps renamed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+
+from tgc import ir
+from tgc.errors import TgcError
+from tgc.passes.inline_derived import inline_derived
+from tgc.passes.positive import nnf, positive
+
+MAX_CASES = 256  # actions one action may become, and disjuncts a goal may have (one)
+CASE = "--case"
+
+Literal = ir.Formula  # an atom, an equality, or the negation of one
+
+
+class _Objects:
+    """The objects of each type (constants included), for expanding quantifiers."""
+
+    def __init__(self, domain: ir.Domain, problem: ir.Problem | None):
+        self.problem = problem
+        self.types = ir.TypeHierarchy(domain)
+        self.named = [*domain.constants, *(problem.objects if problem else ())]
+        self.used: set[str] = set()  # problem objects a compiled formula names
+
+    def of(self, type_name: str, span) -> list[str]:
+        if self.problem is None:
+            raise TgcError(
+                "a quantifier has no STRIPS form without the problem's objects",
+                span,
+                "give a problem (--problem or --scene) with --strips",
+            )
+        return [o.name for o in self.named if self.types.is_subtype(o.type, type_name)]
+
+
+def _term(t: ir.Term, binding: dict[str, str]) -> ir.Term:
+    return ir.Constant(binding[t.name]) if isinstance(t, ir.Variable) and t.name in binding else t
+
+
+def _bound(f: ir.Formula, binding: dict[str, str]) -> ir.Formula:
+    def change(leaf):
+        if isinstance(leaf, ir.Atom):
+            return dataclasses.replace(leaf, args=tuple(_term(a, binding) for a in leaf.args))
+        left, right = _term(leaf.left, binding), _term(leaf.right, binding)
+        if isinstance(left, ir.Constant) and isinstance(right, ir.Constant):
+            return ir.TRUE if left.name == right.name else ir.FALSE
+        return dataclasses.replace(leaf, left=left, right=right)
+
+    return ir.map_leaves(f, change)
+
+
+def _bindings(variables, objects: _Objects, span):
+    names = [v.name for v in variables]
+    for values in itertools.product(*(objects.of(v.type, span) for v in variables)):
+        yield dict(zip(names, values))
+
+
+def _expanded(f: ir.Formula, objects: _Objects) -> ir.Formula:
+    """`f` (in NNF) with every quantifier replaced by the disjunction or conjunction of its instances."""
+    if isinstance(f, (ir.Exists, ir.Forall)):
+        kind = ir.Or if isinstance(f, ir.Exists) else ir.And
+        return ir.combine(kind, [_expanded(_bound(f.body, b), objects) for b in _bindings(f.variables, objects, f.span)])
+    if isinstance(f, (ir.And, ir.Or)):
+        return ir.combine(type(f), [_expanded(o, objects) for o in f.operands])
+    return f
+
+
+def _dnf(f: ir.Formula, span) -> list[tuple[Literal, ...]]:
+    """The disjuncts of an NNF, quantifier-free formula, each a conjunction of literals;
+    contradictory ones left out."""
+    if isinstance(f, ir.Or):
+        cases = [case for o in f.operands for case in _dnf(o, span)]
+    elif isinstance(f, ir.And):
+        cases = [()]
+        for o in f.operands:
+            cases = [a + b for a in cases for b in _dnf(o, span)]
+            if len(cases) > MAX_CASES:
+                break
+    elif isinstance(f, ir.Not) and isinstance(f.operand, (ir.And, ir.Or)):  # an equality decided
+        cases = _dnf(nnf(f), span)
+    else:
+        cases = [(f,)]
+    if len(cases) > MAX_CASES:
+        raise TgcError(
+            f"the STRIPS form needs more than {MAX_CASES} cases of one condition", span, "plan on the ADL output"
+        )
+    consistent = []
+    for case in cases:
+        literals = tuple(dict.fromkeys(case))
+        if not any(ir.Not(x) in literals for x in literals) and literals not in consistent:
+            consistent.append(literals)
+    return consistent
+
+
+def _effects(effects, objects: _Objects, binding: dict[str, str]):
+    """(unconditional literals, [(condition, literals)]) of an action's effects, universal
+    effects expanded."""
+    always, conditional = [], []
+    for e in effects:
+        if isinstance(e, ir.Literal):
+            always.append(dataclasses.replace(e, atom=_bound(e.atom, binding)))
+        elif isinstance(e, ir.When):
+            inner, nested = _effects(e.effects, objects, binding)
+            condition = _expanded(nnf(_bound(e.condition, binding)), objects)
+            conditional.append((condition, inner))
+            conditional += [(ir.combine(ir.And, [condition, c]), lits) for c, lits in nested]
+        else:
+            for b in _bindings(e.variables, objects, e.span):
+                inner, nested = _effects(e.effects, objects, {**binding, **b})
+                always += inner
+                conditional += nested
+    return always, conditional
+
+
+def _cases(action: ir.Action, objects: _Objects) -> list[tuple[tuple[Literal, ...], tuple[ir.Literal, ...]]]:
+    """(precondition literals, effects) of each STRIPS action `action` becomes."""
+    always, conditional = _effects(action.effects, objects, {})
+    precondition = _expanded(nnf(action.precondition), objects)
+    cases = []
+    for fired in itertools.product((True, False), repeat=len(conditional)):
+        parts = [precondition]
+        effects = list(always)
+        for fires, (condition, literals) in zip(fired, conditional):
+            parts.append(condition if fires else _expanded(nnf(condition, negate=True), objects))
+            if fires:
+                effects += literals
+        for literals in _dnf(ir.combine(ir.And, parts), action.span):
+            cases.append((literals, tuple(dict.fromkeys(effects))))
+        if len(cases) > MAX_CASES:
+            raise TgcError(
+                f"action '{action.name}' has more than {MAX_CASES} STRIPS cases", action.span, "plan on the ADL output"
+            )
+    return cases
+
+
+def _constants(f, objects: _Objects) -> None:
+    """Note the problem objects `f` names (they become domain constants)."""
+    problem_objects = {o.name for o in objects.problem.objects} if objects.problem else set()
+    for node in ir.walk(f):
+        if isinstance(node, ir.Atom):
+            objects.used.update(a.name for a in node.args if isinstance(a, ir.Constant) and a.name in problem_objects)
+
+
+def to_strips(domain: ir.Domain, problem: ir.Problem | None = None) -> tuple[ir.Domain, ir.Problem | None]:
+    """The STRIPS (typing, positive preconditions) form of `domain` and `problem`."""
+    domain, problem = inline_derived(domain, problem)
+    objects = _Objects(domain, problem)
+    actions = []
+    for action in domain.actions:
+        cases = _cases(action, objects)
+        names = [action.name] if len(cases) == 1 else [f"{action.name}{CASE}{k}" for k in range(1, len(cases) + 1)]
+        for name, (literals, effects) in zip(names, cases):
+            precondition = ir.combine(ir.And, list(literals))
+            for f in (precondition, *(e.atom for e in effects)):
+                _constants(f, objects)
+            actions.append(dataclasses.replace(action, name=name, precondition=precondition, effects=effects))
+    domain = dataclasses.replace(domain, actions=tuple(actions))
+    if problem is None:
+        return positive_domain(domain), None
+    goals = _dnf(_expanded(nnf(problem.goal), objects), getattr(problem.goal, "span", None))
+    if len(goals) != 1:
+        raise TgcError(
+            "the goal is a disjunction, which STRIPS cannot state" if goals else "the goal is never true",
+            problem.span,
+            "plan on the ADL output, or give a goal that is a conjunction",
+        )
+    problem = dataclasses.replace(problem, goal=ir.combine(ir.And, list(goals[0])))
+    if objects.used:
+        moved = tuple(o for o in problem.objects if o.name in objects.used)
+        domain = dataclasses.replace(domain, constants=domain.constants + moved)
+        problem = dataclasses.replace(problem, objects=tuple(o for o in problem.objects if o.name not in objects.used))
+    return positive(domain, problem)
+
+
+def positive_domain(domain: ir.Domain) -> ir.Domain:
+    """The domain of `positive` without a problem (its initial complement facts come with one)."""
+    return positive(domain, ir.Problem("none", domain.name))[0]
