@@ -20,9 +20,9 @@ bags fill their slots in any order, 5,040 `stowinbagthreeslot` operators for 840
 
 from __future__ import annotations
 
+import dataclasses
 from collections import defaultdict
 from collections.abc import Callable, Iterable
-import dataclasses
 from dataclasses import dataclass, field
 
 from tgc.errors import TgcError

@@ -40,8 +40,8 @@ from unified_planning.plans import ActionInstance, SequentialPlan
 
 from tgc import ir
 from tgc.backends.planners import PLANNERS
-from tgc.ir.check import PDDL_KEYWORDS
 from tgc.errors import TgcError
+from tgc.ir.check import PDDL_KEYWORDS
 
 STATUS = {
     "solved": PlanGenerationResultStatus.SOLVED_SATISFICING,
@@ -96,7 +96,9 @@ class UpNames:
         key = (kind, up_name)
         if key not in self.given:
             base = legal_name(up_name)
-            name = next(n for n in itertools.chain([base], (f"{base}-{k}" for k in itertools.count(2))) if n not in self.taken)
+            name = next(
+                n for n in itertools.chain([base], (f"{base}-{k}" for k in itertools.count(2))) if n not in self.taken
+            )
             self.taken.add(name)
             self.given[key] = name
         return self.given[key]
@@ -226,7 +228,9 @@ class _FromUp:
         for name, fluent in self.cost_fluents.items():
             default = self.up.fluents_defaults.get(fluent)
             for args in self.groundings(fluent):
-                value = self.up.explicit_initial_values.get(em.FluentExp(fluent, [em.ObjectExp(o) for o in args]), default)
+                value = self.up.explicit_initial_values.get(
+                    em.FluentExp(fluent, [em.ObjectExp(o) for o in args]), default
+                )
                 if value is None:
                     continue
                 if not value.is_int_constant() or value.constant_value() < 0:
@@ -237,9 +241,7 @@ class _FromUp:
 
     def translate(self) -> tuple[ir.Domain, ir.Problem]:
         problem = self.up
-        types = tuple(
-            ir.Type(self.type(t), self.type(t.father) if t.father else ir.OBJECT) for t in problem.user_types
-        )
+        types = tuple(ir.Type(self.type(t), self.type(t.father) if t.father else ir.OBJECT) for t in problem.user_types)
         metric, costs = self.costs()
         predicates = []
         for fluent in problem.fluents:
@@ -416,7 +418,9 @@ class TgcAnytimePlanner(TgcPlanner, AnytimePlannerMixin):
 
             def run():
                 try:
-                    outcome["report"] = plan(domain, tgc_problem, self.planner_name, timeout, self.memory_mb, workdir=work)
+                    outcome["report"] = plan(
+                        domain, tgc_problem, self.planner_name, timeout, self.memory_mb, workdir=work
+                    )
                 except TgcError as error:
                     outcome["error"] = error
 

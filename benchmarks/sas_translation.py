@@ -27,7 +27,10 @@ HERE = Path(__file__).resolve().parent / "domains"
 
 
 def problems() -> list[tuple[str, Path, Path]]:
-    found = [(f"blocksworld {p.stem}", HERE / "blocksworld" / "domain.pddl", p) for p in sorted(HERE.glob("blocksworld/bw-*.pddl"))]
+    found = [
+        (f"blocksworld {p.stem}", HERE / "blocksworld" / "domain.pddl", p)
+        for p in sorted(HERE.glob("blocksworld/bw-*.pddl"))
+    ]
     spec = importlib.util.find_spec("unified_planning")
     if spec is not None:
         tests = Path(next(iter(spec.submodule_search_locations))) / "test" / "pddl"
@@ -82,7 +85,10 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--limit", type=float, default=60.0)
     args = parser.parse_args()
-    print(f"{'problem':22s} {'translation':11s} {'vars':>5s} {'groups':>6s} {'ops':>6s} {'translate':>10s} {'search':>10s}")
+    print(
+        f"{'problem':22s} {'translation':11s} {'vars':>5s} {'groups':>6s} {'ops':>6s} "
+        f"{'translate':>10s} {'search':>10s}"
+    )
     for name, domain_file, problem_file in problems():
         with tempfile.TemporaryDirectory() as tmp:
             work = Path(tmp)

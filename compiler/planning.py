@@ -83,7 +83,9 @@ def plan(
     start = started if started is not None else time.perf_counter()
     if validate_plan(domain, problem, []):  # the goal holds already: some planners refuse such tasks
         seconds = time.perf_counter() - start
-        return PlanReport("solved", planner_name, length=0, cost=0, validate_seconds=seconds, message="the goal holds initially")
+        return PlanReport(
+            "solved", planner_name, length=0, cost=0, validate_seconds=seconds, message="the goal holds initially"
+        )
     if engine.chooses_objects:  # a learned planner: its own loop of subproblems
         if scrub:
             raise TgcError(f"planner '{planner_name}' chooses its own objects", hint="drop --scrub")

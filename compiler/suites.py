@@ -259,7 +259,9 @@ def sample(
             if total == 0:
                 continue
             if not supply.assignment[part]:
-                raise TgcError(f"the {part} split asks for {total} problem(s) on no scenes", hint="give it a scene or more")
+                raise TgcError(
+                    f"the {part} split asks for {total} problem(s) on no scenes", hint="give it a scene or more"
+                )
             per_scene = math.ceil(total / len(supply.assignment[part]))
             first = number
             for scene_name, scene, origin in supply.scenes(part):

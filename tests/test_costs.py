@@ -52,11 +52,20 @@ def test_grounding_and_sas_carry_the_costs():
 def test_an_action_whose_cost_has_no_value_is_not_applicable():
     domain, problem = roads()
     without = restrict(problem, {"a", "b", "c", "d"})
-    partial = ir.Problem(without.name, without.domain_name, without.objects, without.init, without.goal,
-                         metric=True, function_values=without.function_values[:2])
+    partial = ir.Problem(
+        without.name,
+        without.domain_name,
+        without.objects,
+        without.init,
+        without.goal,
+        metric=True,
+        function_values=without.function_values[:2],
+    )
     grounded = ground(domain, partial)
     assert ("drive", ("c", "d")) not in {(a.name, a.args) for a in grounded.actions}
-    verdict = validate_plan(domain, partial, [Step("drive", ("a", "b")), Step("drive", ("b", "c")), Step("drive", ("c", "d"))])
+    verdict = validate_plan(
+        domain, partial, [Step("drive", ("a", "b")), Step("drive", ("b", "c")), Step("drive", ("c", "d"))]
+    )
     assert not verdict and "(len c d) has no value" in verdict.message
 
 
@@ -68,7 +77,9 @@ def test_scrub_keeps_the_values_of_kept_objects():
 
 def test_validation_reports_cost():
     domain, problem = roads()
-    three = validate_plan(domain, problem, [Step("drive", ("a", "b")), Step("drive", ("b", "c")), Step("drive", ("c", "d"))])
+    three = validate_plan(
+        domain, problem, [Step("drive", ("a", "b")), Step("drive", ("b", "c")), Step("drive", ("c", "d"))]
+    )
     assert three and three.cost == 6
     assert validate_plan(domain, problem, [Step("fly", ("a", "d"))]).cost == 10
 
@@ -96,7 +107,9 @@ def test_yaml_costs(tmp_path):
     text = (out / "domain.pddl").read_text()
     assert "(increase (total-cost) 1)" in text and "(increase (total-cost) 10)" in text
     assert "(:metric minimize (total-cost))" in (out / "problem.pddl").read_text()
-    cheap = json.loads(run_tgc("plan", spec, problem, "--planner", "fd-opt-lmcut", "--param", "flight=2", "--json").stdout)
+    cheap = json.loads(
+        run_tgc("plan", spec, problem, "--planner", "fd-opt-lmcut", "--param", "flight=2", "--json").stdout
+    )
     assert cheap["cost"] == 2 and cheap["length"] == 1  # a cheap flight beats three hops
     (tmp_path / "bad.yaml").write_text(spec.read_text().replace("cost: 1", "cost: -1"))
     bad = run_tgc("compile", tmp_path / "bad.yaml", "--out", tmp_path / "b")
@@ -120,8 +133,10 @@ NUMERIC = [
 
 @pytest.mark.parametrize("part,message", NUMERIC, ids=[m for _, m in NUMERIC])
 def test_unsupported_numeric_pddl_is_refused_by_name(part, message):
-    text = f"(define (domain d) {part} (:predicates (p)))" if part.startswith("(:req") else (
-        f"(define (domain d) (:predicates (p)) (:functions (fuel) - number) {part})"
+    text = (
+        f"(define (domain d) {part} (:predicates (p)))"
+        if part.startswith("(:req")
+        else (f"(define (domain d) (:predicates (p)) (:functions (fuel) - number) {part})")
     )
     with pytest.raises(TgcError, match=message.replace("(", r"\(").replace(")", r"\)").replace(".", r"\.")):
         parse_domain(Source("d.pddl", text))

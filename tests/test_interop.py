@@ -268,7 +268,12 @@ def test_pyperplan_reads_the_strips_output_of_every_builtin_domain(suite, tmp_pa
 def test_strips_splits_disjunctions_and_conditional_effects(tmp_path):
     example = ROOT / "examples" / "authoring"
     out = tmp_path / "strips"
-    assert run_tgc("compile", example / "carry.yaml", "--problem", example / "problem.pddl", "--strips", "--out", out).returncode == 0
+    assert (
+        run_tgc(
+            "compile", example / "carry.yaml", "--problem", example / "problem.pddl", "--strips", "--out", out
+        ).returncode
+        == 0
+    )
     text = (out / "domain.pddl").read_text()
     for word in ("(or", "(when", "(exists", "(forall", "(=", "derived"):
         assert word not in text, word
@@ -286,7 +291,9 @@ def test_strips_errors(tmp_path):
     assert alone.returncode == 2 and "quantifier has no STRIPS form without the problem" in alone.stderr
     either = (example / "problem.pddl").read_text().replace("(:goal (and", "(:goal (or")
     (tmp_path / "p.pddl").write_text(either)
-    disjunctive = run_tgc("compile", example / "carry.yaml", "--problem", tmp_path / "p.pddl", "--strips", "--out", tmp_path / "b")
+    disjunctive = run_tgc(
+        "compile", example / "carry.yaml", "--problem", tmp_path / "p.pddl", "--strips", "--out", tmp_path / "b"
+    )
     assert disjunctive.returncode == 2 and "goal is a disjunction" in disjunctive.stderr
     assert run_tgc("compile", example / "carry.yaml", "--to", "up", "--strips").returncode == 2
 

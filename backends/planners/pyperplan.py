@@ -55,9 +55,11 @@ def _cases(action, negation: dict[int, int]):
         delete -= add  # an atom both added and deleted ends up true, as in PDDL
         if any(negation.get(f) in pre for f in pre):  # a fluent both true and false
             continue
-        yield pre, add | {negation[f] for f in delete if f in negation}, delete | {
-            negation[f] for f in add if f in negation
-        }
+        yield (
+            pre,
+            add | {negation[f] for f in delete if f in negation},
+            delete | {negation[f] for f in add if f in negation},
+        )
 
 
 def strips_task(grounded):

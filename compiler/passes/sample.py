@@ -18,8 +18,7 @@ from tgc.dsl.sampler import Sampler
 from tgc.errors import TgcError
 from tgc.passes.bind import CLASS_KINDS, SceneQuery, Task, known_classes, resolve_values, scene_domains
 from tgc.scenes.knowledge import knowledge
-from tgc.scenes.model import SceneGraph, class_object, natural_key
-
+from tgc.scenes.model import SceneGraph, natural_key
 
 
 class SceneCannotServe(TgcError):

@@ -70,7 +70,9 @@ def _expanded(f: ir.Formula, objects: _Objects) -> ir.Formula:
     """`f` (in NNF) with every quantifier replaced by the disjunction or conjunction of its instances."""
     if isinstance(f, (ir.Exists, ir.Forall)):
         kind = ir.Or if isinstance(f, ir.Exists) else ir.And
-        return ir.combine(kind, [_expanded(_bound(f.body, b), objects) for b in _bindings(f.variables, objects, f.span)])
+        return ir.combine(
+            kind, [_expanded(_bound(f.body, b), objects) for b in _bindings(f.variables, objects, f.span)]
+        )
     if isinstance(f, (ir.And, ir.Or)):
         return ir.combine(type(f), [_expanded(o, objects) for o in f.operands])
     return f
