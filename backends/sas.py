@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import dataclasses
 from collections import defaultdict
-from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 from tgc.errors import TgcError
@@ -150,7 +149,7 @@ def sas_operator(variables: Variables, action) -> Operator | None:
     return Operator(" ".join((action.name, *action.args)), pre, effects, action.cost) if effects else None
 
 
-def h2_reachable(state: list[int], operators: list[Operator], goal) -> Callable[[Iterable], bool] | None:
+def h2_reachable(state: list[int], operators: list[Operator], goal) -> "PairReachability | None":
     """Which pairs of facts some reachable state may hold together, by forward h² (Haslum and
     Geffner's fixpoint over fact pairs, as in Fast Downward's h² preprocessor): a test
     `pairwise(facts)`, False only where no reachable state holds all `facts`, for facts of some
@@ -216,12 +215,24 @@ def h2_reachable(state: list[int], operators: list[Operator], goal) -> Callable[
         compiled.reverse()  # facts travel both ways along the order in two rounds
         grown_before = grown
 
-    def pairwise(facts) -> bool:
-        mask = sum(1 << number[fact] for fact in facts)
-        return all(with_[number[fact]] & mask == mask for fact in facts)
+    return PairReachability(number, with_)
 
-    pairwise.tracked = number.keys()
-    return pairwise
+
+class PairReachability:
+    """h²'s verdict: `self(facts)` is False only where no reachable state holds all `facts`
+    (facts of some precondition or of the goal, the `tracked` ones); `partners(fact)` is the bit
+    set, by `number`, of the tracked facts some reachable state holds together with `fact`."""
+
+    def __init__(self, number: dict[tuple[int, int], int], together: list[int]):
+        self.number, self.together = number, together
+        self.tracked = number.keys()
+
+    def __call__(self, facts) -> bool:
+        mask = sum(1 << self.number[fact] for fact in facts)
+        return all(self.together[self.number[fact]] & mask == mask for fact in facts)
+
+    def partners(self, fact: tuple[int, int]) -> int:
+        return self.together[self.number[fact]]
 
 
 def _relaxed_order(compiled: list[tuple], reached: int) -> list[tuple]:
@@ -341,23 +352,24 @@ def mutex_cliques(problem: GroundProblem, variables: Variables, pairwise) -> lis
     Downward's invariant synthesis finds). Only fluents some precondition or the goal names
     are tracked by h², so only those are merged; and only those no action deletes without
     requiring them, so that no operator gets a conditional effect (which optimal searches refuse)."""
-    deleted_unrequired = {f for a in problem.actions for f in set(a.delete) - set(a.pre)}
-    fluents = [
-        f
-        for f, (var, value) in sorted(variables.fact.items())
-        if var in variables.binary and value == 0 and f not in variables.binary_only and f not in deleted_unrequired
-    ]
-    tracked = [f for f in fluents if variables.fact[f] in pairwise.tracked]
-    exclusive = {
-        f: {g for g in tracked if g != f and not pairwise([variables.fact[f], variables.fact[g]])} for f in tracked
+    kept_binary = variables.binary_only | {f for a in problem.actions for f in set(a.delete) - set(a.pre)}
+    bit = {
+        f: pairwise.number[fact]
+        for f, fact in sorted(variables.fact.items())
+        if fact[0] in variables.binary and fact[1] == 0 and fact in pairwise.tracked and f not in kept_binary
     }
-    groups: list[list[int]] = []
-    for f in sorted(tracked, key=lambda f: -len(exclusive[f])):
-        fitting = [g for g in groups if all(x in exclusive[f] for x in g)]
+    candidates = sum(1 << b for b in bit.values())
+    exclusive = {f: candidates & ~pairwise.partners(variables.fact[f]) & ~(1 << b) for f, b in bit.items()}
+    groups: list[tuple[list[int], list[int]]] = []  # ([its bit set], its fluents)
+    for f in sorted(bit, key=lambda f: (-exclusive[f].bit_count(), f)):
+        fitting = [g for g in groups if not g[0][0] & ~exclusive[f]]
         if fitting:
-            max(fitting, key=len).append(f)
+            mask, members = max(fitting, key=lambda g: len(g[1]))
+            mask[0] |= 1 << bit[f]
+            members.append(f)
         else:
-            groups.append([f])
+            groups.append(([1 << bit[f]], [f]))
+    groups = [members for _, members in groups]
     return [sorted(g) for g in groups if len(g) > 1]
 
 

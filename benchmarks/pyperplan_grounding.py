@@ -2,8 +2,9 @@
 pyperplan's own command line on the same SCRUBbed problems (tgc's STRIPS output, which is what
 tgc handed pyperplan before), side by side: whole-process wall of each, median, and ratio.
 
-Usage: python benchmarks/pyperplan_grounding.py [FOLDER] [--count N] [--limit S]
-(FOLDER: official full problems; default the medium rearrangement(1) ones, SCRUBbed by tgc.)
+Usage: python benchmarks/pyperplan_grounding.py [FOLDER] [--count N] [--limit S] [--mode MODE]
+(FOLDER: official full problems, default the medium rearrangement(1) ones, SCRUBbed by tgc in
+MODE: instances, tgc's default, or authors, the paper's SCRUB, which keeps far more objects.)
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ def main() -> None:
     parser.add_argument("folder", nargs="?", type=Path, default=DEFAULT)
     parser.add_argument("--count", type=int, default=5)
     parser.add_argument("--limit", type=float, default=60.0)
+    parser.add_argument("--mode", default="instances")
     args = parser.parse_args()
     domain = args.folder.parent / (args.folder.name.removesuffix("_test") + ".pddl")
     tgc = [sys.executable, "-m", "tgc"]
@@ -47,7 +49,8 @@ def main() -> None:
         for problem in sorted(args.folder.glob("problem*.pddl"))[: args.count]:
             out = work / problem.stem
             subprocess.run(
-                [*tgc, "compile", domain, "--problem", problem, "--scrub", "--strips", "--out", out], check=True
+                [*tgc, "compile", domain, "--problem", problem, "--scrub", args.mode, "--strips", "--out", out],
+                check=True,
             )
             theirs = timed(
                 [sys.executable, "-m", "pyperplan", "-s", "gbf", "-H", "hff", "domain.pddl", "problem.pddl"],
@@ -55,7 +58,7 @@ def main() -> None:
                 args.limit,
             )
             ours = timed(
-                [*tgc, "plan", str(domain), str(problem), "--scrub", "--planner", "pyperplan-gbfs-hff"],
+                [*tgc, "plan", str(domain), str(problem), "--scrub", args.mode, "--planner", "pyperplan-gbfs-hff"],
                 work,
                 args.limit,
             )
@@ -66,7 +69,7 @@ def main() -> None:
     ours = statistics.median(args.limit if o is None else o for o, _ in rows)
     timeouts = sum(t is None for _, t in rows), sum(o is None for o, _ in rows)
     print(
-        f"{len(rows)} problems of {args.folder.name}, SCRUBbed, limit {args.limit:.0f} s: median pyperplan's CLI "
+        f"{len(rows)} problems of {args.folder.name}, SCRUB {args.mode}, limit {args.limit:.0f} s: median pyperplan's CLI "
         f"{theirs:.2f} s ({timeouts[0]} timeouts), on tgc's grounding {ours:.2f} s ({timeouts[1]} timeouts), "
         f"{theirs / ours:.1f}x"
     )

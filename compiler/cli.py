@@ -408,7 +408,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_domain_and_problem(plan_, DOMAIN_HELP)
     plan_.add_argument(
-        "--planner", default="fd-lama-first", help="a planner of `tgc planners` (default: fd-lama-first)"
+        "--planner",
+        default="fd-lama-first",
+        help="a planner of `tgc planners`, which says what each accepts: Fast Downward's, SymK and the "
+        "learned ones take ADL and action costs; pyperplan's, SAT, regression and MCTS plan on tgc's ground "
+        "task (no disjunction over fluents) and ignore costs (the optimal ones refuse problems judged by cost); "
+        "up:NAME is an engine of unified-planning's factory (default: fd-lama-first)",
     )
     plan_.add_argument("--timeout", type=SECONDS, metavar="S", help="wall-clock limit in seconds for the planner")
     plan_.add_argument("--memory", type=MEGABYTES, metavar="MB", help="memory limit in MB for the planner")
