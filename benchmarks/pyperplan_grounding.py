@@ -69,8 +69,8 @@ def main() -> None:
     ours = statistics.median(args.limit if o is None else o for o, _ in rows)
     timeouts = sum(t is None for _, t in rows), sum(o is None for o, _ in rows)
     print(
-        f"{len(rows)} problems of {args.folder.name}, SCRUB {args.mode}, limit {args.limit:.0f} s: median pyperplan's CLI "
-        f"{theirs:.2f} s ({timeouts[0]} timeouts), on tgc's grounding {ours:.2f} s ({timeouts[1]} timeouts), "
+        f"{len(rows)} problems of {args.folder.name}, SCRUB {args.mode}, limit {args.limit:.0f} s: "
+        f"median pyperplan's CLI {theirs:.2f} s ({timeouts[0]} timeouts), on tgc's grounding {ours:.2f} s ({timeouts[1]} timeouts), "
         f"{theirs / ours:.1f}x"
     )
 
