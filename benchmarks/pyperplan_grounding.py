@@ -70,8 +70,8 @@ def main() -> None:
     timeouts = sum(t is None for _, t in rows), sum(o is None for o, _ in rows)
     print(
         f"{len(rows)} problems of {args.folder.name}, SCRUB {args.mode}, limit {args.limit:.0f} s: "
-        f"median pyperplan's CLI {theirs:.2f} s ({timeouts[0]} timeouts), on tgc's grounding {ours:.2f} s ({timeouts[1]} timeouts), "
-        f"{theirs / ours:.1f}x"
+        f"median pyperplan's CLI {theirs:.2f} s ({timeouts[0]} timeouts), "
+        f"on tgc's grounding {ours:.2f} s ({timeouts[1]} timeouts), {theirs / ours:.1f}x"
     )
 
 
