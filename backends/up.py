@@ -132,7 +132,7 @@ class _Translation:
         for term, value in problem.function_values:
             fact = self.functions[term.function](*[self.term(t, {}) for t in term.args])
             self.problem.set_initial_value(fact, self.em.Int(value))
-        if problem.metric:
+        if problem.metric:  # a domain without costs: each action costs 0, as in PDDL
             self.problem.add_quality_metric(self.model.metrics.MinimizeActionCosts(self.costs))
 
 

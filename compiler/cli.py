@@ -593,6 +593,7 @@ def cmd_scene_generate(args: argparse.Namespace) -> int:
 def cmd_plan(args: argparse.Namespace) -> int:
     import time
 
+    from tgc import ir
     from tgc.planning import plan
 
     started = time.perf_counter()
@@ -600,7 +601,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     report = plan(domain, problem, args.planner, args.timeout, args.memory, args.scrub, started, args.stats, args.model)
     if args.out and report.plan:
         out = Path(args.out)
-        kind = "general cost" if problem.metric else "unit cost"
+        kind = "general cost" if ir.judged_by_cost(domain, problem) else "unit cost"
         write_files(out.parent, {out.name: "\n".join(report.plan) + f"\n; cost = {report.cost} ({kind})\n"})
     if args.json:
         print(json.dumps(report.as_json(), indent=1))
@@ -608,7 +609,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         for step in report.plan:
             print(step)
         length = f", length {report.length}" if report.length is not None else ""
-        if report.cost is not None and problem.metric:
+        if report.cost is not None and ir.judged_by_cost(domain, problem):
             length += f", cost {report.cost}"
         print(f"; status: {report.status}{length}")
         print(

@@ -100,7 +100,7 @@ class _Simulator(Evaluator):
 
     def run(self, plan: list[Step]) -> Validation:
         state: set[GroundAtom] = {self.ground(a, {}) for a in self.problem.init}
-        values, cost = ir.cost_values(self.problem), 0
+        values, cost, by_cost = ir.cost_values(self.problem), 0, ir.judged_by_cost(self.domain, self.problem)
         for index, step in enumerate(plan):
             action = self.domain.action(step.action) or self.domain.action(_case_of(step.action))
             where = f"step {index + 1} {step}"
@@ -126,7 +126,7 @@ class _Simulator(Evaluator):
                     f"(with {', '.join(f'?{k}={v}' for k, v in binding.items())})",
                     index,
                 )
-            step_cost = ir.action_cost(action, binding, values) if self.problem.metric else 1
+            step_cost = ir.action_cost(action, binding, values) if by_cost else 1
             if step_cost is None:
                 term = (action.cost.function, *(self.value(a, binding) for a in action.cost.args))
                 return Validation(False, f"{where}: its cost ({' '.join(term)}) has no value", index)
@@ -138,7 +138,7 @@ class _Simulator(Evaluator):
         if not self.holds(self.problem.goal, {}, state):
             part = self.failing_part(self.problem.goal, state, {})
             return Validation(False, f"the goal is not reached: {_pddl(part)} is false after the plan")
-        costs = f", cost {cost}" if self.problem.metric else ""
+        costs = f", cost {cost}" if by_cost else ""
         return Validation(True, f"valid plan of {len(plan)} steps{costs}", cost=cost)
 
 

@@ -320,6 +320,12 @@ class Problem:
     function_values: tuple[tuple[FunctionTerm, int], ...] = ()  # `(= (road-length a b) 5)`
 
 
+def judged_by_cost(domain: Domain, problem: Problem) -> bool:
+    """The problem minimises total-cost and its domain has costs; else plans are judged by
+    their length (a metric over a domain without costs would make every plan cost 0)."""
+    return problem.metric and domain.has_costs
+
+
 def cost_values(problem: Problem) -> dict[tuple[str, ...], int]:
     """The problem's function values by ground term (function, arg, ...)."""
     return {(term.function, *(a.name for a in term.args)): value for term, value in problem.function_values}

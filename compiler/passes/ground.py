@@ -330,19 +330,19 @@ class _Grounder:
             numbered(goal[2][0]) if goal else (),
             numbered(goal[2][1]) if goal else (),
             goal is not None,
-            self.problem.metric,
+            ir.judged_by_cost(self.domain, self.problem),
         )
 
     def _instances(self):
         """Every relaxed-reachable instance (see _instance), each effect group a (when,
         when_false, add, delete) of atom sets; where the problem minimises total-cost, their
         costs in self.costs (an instance whose cost has no value is not applicable, as in PDDL)."""
-        values = ir.cost_values(self.problem)
+        values, by_cost = ir.cost_values(self.problem), ir.judged_by_cost(self.domain, self.problem)
         self.costs: dict[tuple, int] = {}
         for action in sorted(self.domain.actions, key=lambda a: a.name):
             schema = self.schemas[action.name]
             for _, binding in sorted(self.found[action.name].items()):
-                if self.problem.metric:
+                if by_cost:
                     cost = ir.action_cost(action, binding, values)
                     if cost is None:
                         continue
