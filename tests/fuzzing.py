@@ -33,6 +33,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 OFFICIAL = ROOT.parent / "shared" / "benchmark" / "taskography-pddl"
+COSTS_DOMAIN = ROOT / "tests" / "data" / "costs" / "roads-domain.pddl"  # action costs, static functions
 DEADLINE = 20.0  # seconds one input may take before it counts as a hang
 
 HOSTILE = [
@@ -235,8 +236,11 @@ def readers() -> list[Reader]:
         ),
         Reader(
             "pddl-domain",
-            [p.read_text() for p in pddl_domains]
-            or [p.read_text() for p in (ROOT / "tests" / "golden" / "domains").glob("*.pddl")],
+            (
+                [p.read_text() for p in pddl_domains]
+                or [p.read_text() for p in (ROOT / "tests" / "golden" / "domains").glob("*.pddl")]
+            )
+            + [COSTS_DOMAIN.read_text()],
             _text_file(".pddl"),
             cli("compile", "{input}", "--out", "{out}"),
         ),
@@ -245,6 +249,12 @@ def readers() -> list[Reader]:
             [apartment.read_text()],
             _text_file(".pddl"),
             cli("compile", "rearrangement", "--problem", "{input}", "--out", "{out}"),
+        ),
+        Reader(
+            "costs-problem",
+            [(COSTS_DOMAIN.parent / "roads-problem.pddl").read_text()],
+            _text_file(".pddl"),
+            cli("compile", COSTS_DOMAIN, "--problem", "{input}", "--to", "sas", "--out", "{out}"),
         ),
         *(
             [
