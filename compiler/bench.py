@@ -78,10 +78,16 @@ class Job:
     timeout: float
     memory_mb: int | None
     model: str | None = None
+    budget: float | None = None  # `tgc plan --budget`: the best plan within this wall
+
+    @property
+    def label(self) -> str:
+        """The planner as results name it: with a budget, `NAME@Bs` (its rows apart from NAME's)."""
+        return self.planner if self.budget is None else f"{self.planner}@{self.budget:g}s"
 
     @property
     def key(self) -> tuple:
-        return (self.suite, self.problem, self.planner, int(self.scrub))
+        return (self.suite, self.problem, self.label, int(self.scrub))
 
 
 # ----------------------------------------------------------------- suites
@@ -185,6 +191,7 @@ def jobs_for(
     memory_mb: int | None,
     limit: int | None,
     model: str | None = None,
+    budget: float | None = None,
 ) -> list[Job]:
     from tgc.backends.planners import planner
 
@@ -199,9 +206,10 @@ def jobs_for(
             suite.params,
             name,
             mode,
-            timeout or (OPTIMAL_TIMEOUT if engines[name].optimal else SATISFICING_TIMEOUT),
+            budget or timeout or (OPTIMAL_TIMEOUT if engines[name].optimal else SATISFICING_TIMEOUT),
             memory_mb,
             str(Path(model).resolve()) if model else None,
+            budget,
         )
         for suite in suites
         for problem, path in suite.problems[:limit]
@@ -218,7 +226,7 @@ def run_job(job: Job) -> dict:
     """One `tgc plan --json` process for `job` (tgc's runner: its own session, killed with its
     process group past the limit)."""
     command = [sys.executable, "-m", "tgc", "plan", job.domain, job.path, "--planner", job.planner, "--json"]
-    command += ["--timeout", str(job.timeout)]
+    command += ["--timeout", str(job.timeout)] if job.budget is None else ["--budget", str(job.budget)]
     command += ["--memory", str(job.memory_mb)] if job.memory_mb else []
     command += ["--scrub"] if job.scrub else []
     command += ["--model", job.model] if job.model else []
@@ -239,7 +247,7 @@ def run_job(job: Job) -> dict:
     row.update(
         suite=job.suite,
         problem=job.problem,
-        planner=job.planner,
+        planner=job.label,
         scrub=int(job.scrub),
         wall_seconds=round(time.perf_counter() - start, 4),
         validated=int(report.get("status") == "solved"),  # tgc plan validates every plan on the full problem

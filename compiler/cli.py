@@ -9,6 +9,7 @@ import json
 import os
 import re
 import sys
+import time
 from pathlib import Path
 
 from tgc import __version__
@@ -18,6 +19,20 @@ from tgc.limits import MAX_HORIZON
 from tgc.passes.scrub import MODES as SCRUB_MODES
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+
+
+def _process_age() -> float:
+    """Seconds since this process started (Linux: /proc/self/stat, to the clock tick; else 0),
+    so the interpreter's start-up counts against --budget too."""
+    try:
+        fields = Path("/proc/self/stat").read_text().rsplit(")", 1)[1].split()
+        started = int(fields[19]) / os.sysconf("SC_CLK_TCK")  # field 22, starttime, in ticks since boot
+        return max(0.0, time.clock_gettime(time.CLOCK_BOOTTIME) - started)
+    except (OSError, ValueError, IndexError, AttributeError):
+        return 0.0
+
+
+STARTED = time.perf_counter() - _process_age()  # `tgc plan` counts its wall, --budget included, from here
 
 
 def bounded(kind: type, low, high):
@@ -236,7 +251,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
     from tgc.bench import bench, jobs_for, resolve_suite
 
     suites = [resolve_suite(ref, args.split) for ref in args.suite.split(",")]
-    jobs = jobs_for(suites, args.planners.split(","), args.scrub, args.timeout, args.memory, args.limit, args.model)
+    jobs = jobs_for(
+        suites, args.planners.split(","), args.scrub, args.timeout, args.memory, args.limit, args.model, args.budget
+    )
     retry = frozenset(filter(None, args.retry.split(","))) if args.retry else frozenset()
     unknown = sorted(retry - set(STATUSES) - {"solved"})
     if unknown or "solved" in retry:
@@ -409,11 +426,18 @@ def build_parser() -> argparse.ArgumentParser:
     _add_domain_and_problem(plan_, DOMAIN_HELP)
     plan_.add_argument(
         "--planner",
-        default="fd-lama-first",
+        default=None,
         help="a planner of `tgc planners`, which says what each accepts: Fast Downward's, SymK and the "
         "learned ones take ADL and action costs; pyperplan's, SAT, regression and MCTS plan on tgc's ground "
         "task (no disjunction over fluents) and ignore costs (the optimal ones refuse problems judged by cost); "
-        "up:NAME is an engine of unified-planning's factory (default: fd-lama-first)",
+        "up:NAME is an engine of unified-planning's factory (default: fd-lama-first; with --budget, portfolio)",
+    )
+    plan_.add_argument(
+        "--budget",
+        type=SECONDS,
+        metavar="S",
+        help="the best plan within S seconds of wall (the whole process): the planner stops in time "
+        "for its plan to be shortened by plan-neighbourhood search and action elimination, and validated",
     )
     plan_.add_argument("--timeout", type=SECONDS, metavar="S", help="wall-clock limit in seconds for the planner")
     plan_.add_argument("--memory", type=MEGABYTES, metavar="MB", help="memory limit in MB for the planner")
@@ -491,6 +515,12 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--scrub", choices=["both", "on", "off"], default="off", help="plan with SCRUB (default: off)")
     bench.add_argument(
         "--timeout", type=SECONDS, metavar="S", help="planner limit (default: 30 s satisficing, 600 s optimal)"
+    )
+    bench.add_argument(
+        "--budget",
+        type=SECONDS,
+        metavar="S",
+        help="run each planner as `tgc plan --budget S` (the best plan within S s of wall); its rows are NAME@Ss",
     )
     bench.add_argument("--memory", type=MEGABYTES, metavar="MB", help="planner memory limit")
     bench.add_argument(
@@ -591,14 +621,24 @@ def cmd_scene_generate(args: argparse.Namespace) -> int:
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
-    import time
-
     from tgc import ir
     from tgc.planning import plan
 
-    started = time.perf_counter()
+    started = STARTED
     domain, problem = _domain_and_problem(args)
-    report = plan(domain, problem, args.planner, args.timeout, args.memory, args.scrub, started, args.stats, args.model)
+    planner = args.planner or ("portfolio" if args.budget else "fd-lama-first")
+    report = plan(
+        domain,
+        problem,
+        planner,
+        args.timeout,
+        args.memory,
+        args.scrub,
+        started,
+        args.stats,
+        args.model,
+        budget=args.budget,
+    )
     if args.out and report.plan:
         out = Path(args.out)
         kind = "general cost" if ir.judged_by_cost(domain, problem) else "unit cost"
@@ -611,10 +651,14 @@ def cmd_plan(args: argparse.Namespace) -> int:
         length = f", length {report.length}" if report.length is not None else ""
         if report.cost is not None and ir.judged_by_cost(domain, problem):
             length += f", cost {report.cost}"
+        if report.first_length is not None and report.first_length != report.length:
+            length += f" (the planner's plan: {report.first_length})"
         print(f"; status: {report.status}{length}")
         print(
             f"; wall {report.wall_seconds:.2f} s: compile {report.compile_seconds:.2f}, planner "
-            f"{report.planner_seconds:.2f}, validate {report.validate_seconds:.2f}"
+            f"{report.planner_seconds:.2f}, "
+            + (f"improve {report.improve_seconds:.2f}, " if report.first_length is not None else "")
+            + f"validate {report.validate_seconds:.2f}"
             + (f"; {report.expansions} expansions" if report.expansions is not None else "")
         )
         if args.scrub:

@@ -13,6 +13,9 @@ from tgc import ir
 from tgc.errors import Source, TgcError
 from tgc.validate import parse_plan, validate_plan
 
+# with a budget: what the planner leaves for improvement, and for validation, at most
+IMPROVE_RESERVE, IMPROVE_SHARE, VALIDATE_RESERVE = 0.3, 0.25, 0.03
+
 
 @dataclass
 class PlanReport:
@@ -23,6 +26,7 @@ class PlanReport:
     cost: int | None = None  # the plan's total cost where the problem minimises it, else its length
     compile_seconds: float = 0.0
     planner_seconds: float = 0.0
+    improve_seconds: float = 0.0  # with a budget: plan improvement (tgc.improve)
     validate_seconds: float = 0.0
     expansions: int | None = None
     scrub: str | None = None  # the SCRUB mode of the problem the plan came from
@@ -35,6 +39,7 @@ class PlanReport:
     replanning_steps: int | None = None  # learned planners: planner calls of the incremental loop
     objects_used: int | None = None  # learned planners: objects of the last attempt
     message: str = ""
+    first_length: int | None = None  # with a budget: the planner's plan, before improvement
 
     def plan_objects(self) -> set[str]:
         """The objects the plan's steps name."""
@@ -42,10 +47,27 @@ class PlanReport:
 
     @property
     def wall_seconds(self) -> float:
-        return self.compile_seconds + self.planner_seconds + self.validate_seconds
+        return self.compile_seconds + self.planner_seconds + self.improve_seconds + self.validate_seconds
 
     def as_json(self) -> dict:
         return {**asdict(self), "wall_seconds": round(self.wall_seconds, 4)}
+
+
+def improved(domain: ir.Domain, target: ir.Problem, steps: list, until: float) -> list:
+    """`steps` (a plan of `target`) improved on its ground task until `until` (tgc.improve);
+    the steps as they are where the grounder declines the problem or no time is left."""
+    from tgc.improve import improve
+    from tgc.passes.ground import ground
+    from tgc.validate import Step
+
+    if time.perf_counter() >= until:
+        return steps
+    try:
+        grounded = ground(domain, target)
+    except TgcError:
+        return steps
+    better = improve(grounded, [(s.action, s.args) for s in steps], until)
+    return steps if better is None else [Step(name, args) for name, args in better]
 
 
 def scrubbed_targets(domain: ir.Domain, problem: ir.Problem, mode: str | None) -> list[tuple[str | None, ir.Problem]]:
@@ -73,10 +95,13 @@ def plan(
     stats: bool = False,
     model: str | None = None,
     workdir: Path | None = None,
+    budget: float | None = None,
 ) -> PlanReport:
     """Solve `problem` (SCRUBbed first in mode `scrub`, falling back as scrubbed_targets says)
     and validate the plan on the full problem. The planner works in `workdir` where one is
-    given (a caller that watches an anytime planner's plans), else in a temporary folder."""
+    given (a caller that watches an anytime planner's plans), else in a temporary folder.
+    With a `budget` (seconds of wall from `started`), the planner stops in time for its plan to
+    be improved (tgc.improve) and validated within it."""
     from tgc.backends.planners import planner
 
     engine = planner(planner_name)
@@ -92,13 +117,20 @@ def plan(
         return engine.plan_ir(domain, problem, timeout, memory_mb, model, start)
     targets = scrubbed_targets(domain, problem, scrub)
     report = PlanReport("error", planner_name, objects_total=len(problem.objects), facts_total=len(problem.init))
+    deadline = None if budget is None else start + budget
     for number, (mode, target) in enumerate(targets):
         left = None if timeout is None else timeout - report.planner_seconds
+        improve_until = None
+        if deadline is not None:
+            reserve = min(IMPROVE_RESERVE, IMPROVE_SHARE * budget)
+            until_reserve = deadline - time.perf_counter() - reserve
+            left = until_reserve if left is None else min(left, until_reserve)
+            improve_until = deadline - VALIDATE_RESERVE
         if left is not None and left <= 0:
             break
         report.scrub, report.scrub_fallback = mode, number > 0
         report.objects_kept, report.facts_kept = len(target.objects), len(target.init)
-        attempt(report, engine, domain, problem, target, left, memory_mb, start, workdir)
+        attempt(report, engine, domain, problem, target, left, memory_mb, start, workdir, improve_until)
         start = time.perf_counter()
         if report.status == "solved":
             break
@@ -111,30 +143,44 @@ def plan(
     return report
 
 
-def attempt(report, engine, domain, problem, target, timeout, memory_mb, start, workdir=None) -> None:
-    """One planner run on `target`, its times added to `report`, its plan validated on `problem`."""
+def run_engine(engine, domain, target, work: Path, timeout, memory_mb, ready=None):
+    """`engine` on `target` in the folder `work`, handed what its costs rule and `prepare` make
+    of it (IR or PDDL, as it takes); `ready()` is called as the planner starts. Its Result and
+    the note on costs."""
     from tgc.passes.costs import for_planner
 
     costed_domain, costed_problem, note = for_planner(engine, domain, target)
     handed_domain, handed_problem = engine.prepare(costed_domain, costed_problem)
-    with tempfile.TemporaryDirectory(prefix="tgc-plan-") as tmp:
-        work = workdir or Path(tmp)
-        if engine.translates_ir:
-            report.compile_seconds += time.perf_counter() - start
-            result = engine.solve_ir(handed_domain, handed_problem, work, timeout, memory_mb)
-        else:
-            from tgc.backends.pddl import write_pddl
+    if engine.translates_ir:
+        ready and ready()
+        return engine.solve_ir(handed_domain, handed_problem, work, timeout, memory_mb), note
+    from tgc.backends.pddl import write_pddl
 
-            files = write_pddl(handed_domain, handed_problem, work)
-            report.compile_seconds += time.perf_counter() - start
-            result = engine.solve(*files, work, timeout, memory_mb)
+    files = write_pddl(handed_domain, handed_problem, work)
+    ready and ready()
+    return engine.solve(*files, work, timeout, memory_mb), note
+
+
+def attempt(report, engine, domain, problem, target, timeout, memory_mb, start, workdir=None, improve_until=None):
+    """One planner run on `target`, its times added to `report`, its plan improved until
+    `improve_until` (perf_counter seconds) where that is given, and validated on `problem`."""
+
+    def ready():
+        report.compile_seconds += time.perf_counter() - start
+
+    with tempfile.TemporaryDirectory(prefix="tgc-plan-") as tmp:
+        result, note = run_engine(engine, domain, target, workdir or Path(tmp), timeout, memory_mb, ready)
     report.status, report.expansions = result.status, result.expansions
     report.message = "\n".join(filter(None, (note, result.message)))
     report.planner_seconds += result.wall
     report.plan, report.length, report.cost = [], None, None
     if result.plan is not None:
-        before = time.perf_counter()
         steps = parse_plan(Source("plan", result.plan))
+        if improve_until is not None:
+            before = time.perf_counter()
+            steps, report.first_length = improved(domain, target, steps, improve_until), len(steps)
+            report.improve_seconds += time.perf_counter() - before
+        before = time.perf_counter()
         verdict = validate_plan(domain, problem, steps)
         report.validate_seconds += time.perf_counter() - before
         report.plan = [str(s) for s in steps]
