@@ -14,7 +14,10 @@ from tgc.errors import Source, TgcError
 from tgc.validate import parse_plan, validate_plan
 
 # with a budget: what the planner leaves for improvement, and for validation, at most
-IMPROVE_RESERVE, IMPROVE_SHARE, VALIDATE_RESERVE = 0.3, 0.25, 0.03
+IMPROVE_RESERVE, IMPROVE_SHARE, VALIDATE_RESERVE = 0.15, 0.1, 0.03
+# with a budget and no plan within it: the planner that then looks for the first plan (in place of an
+# anytime one), and its limit where --timeout sets none
+FIRST_PLANNER, FIRST_PLAN_TIMEOUT = "fd-lama-first", 30.0
 
 
 @dataclass
@@ -101,7 +104,9 @@ def plan(
     and validate the plan on the full problem. The planner works in `workdir` where one is
     given (a caller that watches an anytime planner's plans), else in a temporary folder.
     With a `budget` (seconds of wall from `started`), the planner stops in time for its plan to
-    be improved (tgc.improve) and validated within it."""
+    be improved (tgc.improve) and validated within it; where it has no plan by then, the first
+    plan is looked for until `timeout` (FIRST_PLAN_TIMEOUT where none is given): the budget
+    bounds the search for a better plan, never the chance of having one."""
     from tgc.backends.planners import planner
 
     engine = planner(planner_name)
@@ -132,6 +137,13 @@ def plan(
         report.objects_kept, report.facts_kept = len(target.objects), len(target.init)
         attempt(report, engine, domain, problem, target, left, memory_mb, start, workdir, improve_until)
         start = time.perf_counter()
+        if deadline is not None and report.status == "timeout":  # no plan within the budget: the first one
+            rest = (timeout or FIRST_PLAN_TIMEOUT) - report.planner_seconds
+            if rest > 0:
+                first = planner(FIRST_PLANNER) if getattr(engine, "anytime", False) else engine
+                attempt(report, first, domain, problem, target, rest, memory_mb, start, workdir)
+                report.message = f"no plan within the budget; {first.name}'s first plan\n" + report.message
+                start = time.perf_counter()
         if report.status == "solved":
             break
     if stats:

@@ -22,6 +22,7 @@ class Portfolio(Planner):
     translates_ir = True  # each member is handed what it takes
     cost_aware = True  # each member's own rule applies to it
     optimal = False
+    anytime = True  # it runs to its limit
 
     def __init__(self, name: str, members: tuple[str, ...]):
         self.name, self.members = name, members
@@ -70,6 +71,7 @@ class Portfolio(Planner):
             cost, name = min(found)
             best = results[name]
             return Result("solved", best.plan, wall, best.expansions, f"plan of {name}; " + ", ".join(notes))
-        status = min((r.status for r in results.values()), key=ORDER.index, default="error")
+        statuses = ["invalid" if r.status == "solved" else r.status for r in results.values()]  # none checked out
+        status = min(statuses, key=ORDER.index, default="error")
         message = "; ".join(f"{n}: {r.message}" for n, r in results.items() if r.message)
         return Result(status, None, wall, None, message or ", ".join(notes))
