@@ -131,12 +131,15 @@ def plan(
             until_reserve = deadline - time.perf_counter() - reserve
             left = until_reserve if left is None else min(left, until_reserve)
             improve_until = deadline - VALIDATE_RESERVE
-        if left is not None and left <= 0:
+        if left is not None and left <= 0 and deadline is None:
             break
         report.scrub, report.scrub_fallback = mode, number > 0
         report.objects_kept, report.facts_kept = len(target.objects), len(target.init)
-        attempt(report, engine, domain, problem, target, left, memory_mb, start, workdir, improve_until)
-        start = time.perf_counter()
+        if left is None or left > 0:
+            attempt(report, engine, domain, problem, target, left, memory_mb, start, workdir, improve_until)
+            start = time.perf_counter()
+        else:
+            report.status = "timeout"
         if deadline is not None and report.status == "timeout":  # no plan within the budget: the first one
             rest = (timeout or FIRST_PLAN_TIMEOUT) - report.planner_seconds
             if rest > 0:

@@ -96,3 +96,10 @@ def test_bench_rows_of_a_budget_are_their_own(monkeypatch):
         pass
     command = seen["command"]
     assert command[command.index("--budget") + 1] == "1.5" and "--timeout" not in command
+
+
+def test_no_plan_within_the_budget_is_still_a_plan():
+    result = run_tgc("plan", CARRY / "carry.yaml", CARRY / "problem.pddl", "--budget", "0.01", "--json")
+    report = json.loads(result.stdout)
+    assert result.returncode == 0 and report["status"] == "solved"
+    assert "no plan within the budget; fd-lama-first's first plan" in report["message"]
