@@ -14,25 +14,22 @@ import argparse
 import json
 import re
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 from tgc.backends.planners.fast_downward import driver
+from tgc.backends.planners.runner import Run, run_limited
 
 SHARED = Path(__file__).resolve().parents[2] / "shared" / "benchmark" / "taskography-pddl"
 SUITES = ("taskographyv2medium10", "taskographyv3medium10bagslots7", "taskographyv4medium5")
 
 
-def timed(command: list, cwd: Path, limit: float) -> tuple[float, subprocess.CompletedProcess | None]:
-    start = time.perf_counter()
-    try:
-        run = subprocess.run([str(c) for c in command], cwd=cwd, capture_output=True, text=True, timeout=limit)
-    except subprocess.TimeoutExpired:
-        return limit, None
-    return time.perf_counter() - start, run
+def timed(command: list, cwd: Path, limit: float) -> tuple[float, Run | None]:
+    """Wall and run of `command` under tgc's runner, which kills its whole process group at the
+    limit (Fast Downward's driver leaves its search running when only the driver is killed)."""
+    run = run_limited([str(c) for c in command], cwd, limit, None)
+    return (limit, None) if run.timed_out else (run.wall, run)
 
 
 def tgc_arm(extra: list[str]):

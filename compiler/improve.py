@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from tgc.passes.ground import GroundAction, GroundProblem
 
 MAX_DEPTH = 4
+MAX_STATES = 300_000  # states one neighbourhood search may hold (~100 MB): past it, the plan stays
 
 
 @dataclass(frozen=True)
@@ -101,7 +102,7 @@ def _cost(plan: list[_Op]) -> int:
 def _neighbourhood(task: _Task, states: list[int], depth: int, deadline: float) -> list[_Op] | None:
     """The cheapest plan through the plan's states and those within `depth` steps of them
     (uniform-cost search, stopping at the first goal state taken off the queue); None when
-    the deadline passes first."""
+    the deadline passes or MAX_STATES are held first."""
     near = dict.fromkeys(states, 0)  # steps from the plan's states
     best = {task.init: 0}
     parent: dict[int, tuple[int, _Op]] = {}
@@ -117,7 +118,7 @@ def _neighbourhood(task: _Task, states: list[int], depth: int, deadline: float) 
                 state, op = parent[state]
                 plan.append(op)
             return plan[::-1]
-        if time.perf_counter() > deadline:
+        if time.perf_counter() > deadline or len(best) > MAX_STATES:
             return None
         distance = near[state]
         if distance >= depth:
