@@ -145,7 +145,7 @@ def plan(
             if rest > 0:
                 first = planner(FIRST_PLANNER) if getattr(engine, "anytime", False) else engine
                 attempt(report, first, domain, problem, target, rest, memory_mb, start, workdir)
-                report.message = f"no plan within the budget; {first.name}'s first plan\n" + report.message
+                report.message = f"no plan within the budget; then {first.name}, to the time limit\n" + report.message
                 start = time.perf_counter()
         if report.status == "solved":
             break

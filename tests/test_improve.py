@@ -102,4 +102,4 @@ def test_no_plan_within_the_budget_is_still_a_plan():
     result = run_tgc("plan", CARRY / "carry.yaml", CARRY / "problem.pddl", "--budget", "0.01", "--json")
     report = json.loads(result.stdout)
     assert result.returncode == 0 and report["status"] == "solved"
-    assert "no plan within the budget; fd-lama-first's first plan" in report["message"]
+    assert "no plan within the budget; then fd-lama-first, to the time limit" in report["message"]
