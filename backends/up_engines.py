@@ -397,7 +397,8 @@ def _up_validation(problem, up_plan) -> str | None:
 
 
 class TgcAnytimePlanner(TgcPlanner, AnytimePlannerMixin):
-    """An anytime planner of tgc (fd-lama): each better plan it finds, as it finds it."""
+    """An anytime planner of tgc (fd-lama, the portfolio): each plan its searches write, as they
+    write it; the final result is the best."""
 
     def __init__(self, **options):
         TgcPlanner.__init__(self, **options)
@@ -426,10 +427,10 @@ class TgcAnytimePlanner(TgcPlanner, AnytimePlannerMixin):
 
             thread = threading.Thread(target=run, daemon=True)
             thread.start()
-            seen: set[str] = set()
+            watch = _Watch()
             while True:
                 finished = not thread.is_alive()
-                for result in self._new_plans(problem, translation, work, seen, finished):
+                for result in self._new_plans(problem, translation, work, watch):
                     yield result
                 if finished:
                     break
@@ -437,25 +438,38 @@ class TgcAnytimePlanner(TgcPlanner, AnytimePlannerMixin):
         logs = [LogMessage(LogLevel.ERROR, str(outcome["error"]))] if "error" in outcome else []
         yield self._result(problem, translation, outcome.get("report"), logs)
 
-    def _new_plans(self, problem, translation: _FromUp, work: Path, seen: set[str], finished: bool):
-        """The plans the search has written since the last look, each checked by UP's
-        validator, as intermediate results (a plan file is complete once its cost line is)."""
+    def _new_plans(self, problem, translation: _FromUp, work: Path, watch: "_Watch"):
+        """The plans the searches have written since the last look (a plan file is complete
+        once its cost line is), each cheaper than the last one given and checked by UP's
+        validator, as intermediate results; a portfolio's members write in folders below."""
         from tgc.errors import Source
         from tgc.validate import parse_plan
 
-        for path in sorted(work.glob("plan.*"), key=lambda p: int(p.suffix[1:]) if p.suffix[1:].isdigit() else 0):
-            if path.name in seen:
+        numbered = lambda p: (str(p.parent), int(p.suffix[1:]) if p.suffix[1:].isdigit() else 0)  # noqa: E731
+        for path in sorted(work.rglob("plan.*"), key=numbered):
+            if path in watch.seen:
                 continue
             try:
-                text = path.read_text()
+                cost = re.search(r"; cost = (\d+)", path.read_text())
             except OSError:
                 continue
-            if "; cost" not in text:
+            if cost is None:
                 continue
-            seen.add(path.name)
-            up_plan = translation.plan([str(s) for s in parse_plan(Source(path.name, text))])
+            watch.seen.add(path)
+            if int(cost.group(1)) >= watch.best:
+                continue
+            up_plan = translation.plan([str(s) for s in parse_plan(Source(path.name, path.read_text()))])
             if _up_validation(problem, up_plan) is None:
+                watch.best = int(cost.group(1))
                 yield PlanGenerationResult(PlanGenerationResultStatus.INTERMEDIATE, up_plan, self.name)
+
+
+class _Watch:
+    """What an anytime run's watcher has seen: the plan files read, the cost of the last plan given."""
+
+    def __init__(self):
+        self.seen: set[Path] = set()
+        self.best = float("inf")
 
 
 ENGINES = OrderedDict()

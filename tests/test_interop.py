@@ -312,3 +312,11 @@ def test_pyperplan_solves_a_scrubbed_medium_problem():
     problem = OFFICIAL_PDDL / "taskographyv2medium1" / "problem9.pddl"
     result = run_tgc("plan", domain, problem, "--planner", "pyperplan-gbfs-hff", "--scrub", "--timeout", "60")
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_the_portfolio_is_an_anytime_planner_too():
+    problem = _roads()
+    with up.AnytimePlanner(name="tgc-portfolio") as planner:
+        results = list(planner.get_solutions(problem, timeout=10))
+    assert results[-1].status.name == "SOLVED_SATISFICING" and _valid(problem, results[-1].plan)
+    assert all(_valid(problem, r.plan) for r in results if r.plan is not None)
