@@ -450,15 +450,16 @@ class TgcAnytimePlanner(TgcPlanner, AnytimePlannerMixin):
             if path in watch.seen:
                 continue
             try:
-                cost = re.search(r"; cost = (\d+)", path.read_text())
+                text = path.read_text()
             except OSError:
                 continue
+            cost = re.search(r"; cost = (\d+)", text)
             if cost is None:
                 continue
             watch.seen.add(path)
             if int(cost.group(1)) >= watch.best:
                 continue
-            up_plan = translation.plan([str(s) for s in parse_plan(Source(path.name, path.read_text()))])
+            up_plan = translation.plan([str(s) for s in parse_plan(Source(path.name, text))])
             if _up_validation(problem, up_plan) is None:
                 watch.best = int(cost.group(1))
                 yield PlanGenerationResult(PlanGenerationResultStatus.INTERMEDIATE, up_plan, self.name)

@@ -134,8 +134,8 @@ class FastDownward(Planner):
 
     def _result(self, run, workdir: Path, memory_mb: int | None) -> Result:
         plans = sorted(workdir.glob("plan*"), key=lambda p: int(p.suffix[1:]) if p.suffix[1:].isdigit() else 0)
-        complete = [text for text in map(Path.read_text, plans) if "; cost = " in text]  # not cut off by a kill
-        text = complete[-1] if complete else None  # an anytime search's last plan is its best
+        complete = (text for text in map(Path.read_text, reversed(plans)) if "; cost = " in text)  # not cut off
+        text = next(complete, None)  # an anytime search's last plan is its best
         expansions = re.findall(r"Expanded (\d+) state", run.stdout)
         status = limits_status(run, memory_mb)
         if status == "timeout" and self.anytime and text is not None:

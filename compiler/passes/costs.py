@@ -15,7 +15,7 @@ def costs_differ(domain: ir.Domain, problem: ir.Problem) -> bool:
     if not ir.judged_by_cost(domain, problem):
         return False
     costs = {a.cost if a.cost is not None else 0 for a in domain.actions}
-    return len(costs) > 1 or any(isinstance(c, ir.FunctionTerm) for c in costs) or costs == {0}
+    return len(costs) > 1 or any(isinstance(c, ir.FunctionTerm) for c in costs)
 
 
 def drop_costs(domain: ir.Domain, problem: ir.Problem) -> tuple[ir.Domain, ir.Problem]:

@@ -32,6 +32,7 @@ class _Objects:
         self.problem = problem
         self.types = ir.TypeHierarchy(domain)
         self.named = [*domain.constants, *(problem.objects if problem else ())]
+        self.problem_names = {o.name for o in problem.objects} if problem else set()
         self.used: set[str] = set()  # problem objects a compiled formula names
 
     def of(self, type_name: str, span) -> list[str]:
@@ -148,10 +149,10 @@ def _cases(action: ir.Action, objects: _Objects) -> list[tuple[tuple[Literal, ..
 
 def _constants(f, objects: _Objects) -> None:
     """Note the problem objects `f` names (they become domain constants)."""
-    problem_objects = {o.name for o in objects.problem.objects} if objects.problem else set()
     for node in ir.walk(f):
         if isinstance(node, ir.Atom):
-            objects.used.update(a.name for a in node.args if isinstance(a, ir.Constant) and a.name in problem_objects)
+            named = (a.name for a in node.args if isinstance(a, ir.Constant))
+            objects.used.update(n for n in named if n in objects.problem_names)
 
 
 def to_strips(domain: ir.Domain, problem: ir.Problem | None = None) -> tuple[ir.Domain, ir.Problem | None]:
@@ -169,7 +170,7 @@ def to_strips(domain: ir.Domain, problem: ir.Problem | None = None) -> tuple[ir.
             actions.append(dataclasses.replace(action, name=name, precondition=precondition, effects=effects))
     domain = dataclasses.replace(domain, actions=tuple(actions))
     if problem is None:
-        return positive_domain(domain), None
+        return _positive_domain(domain), None
     goals = _dnf(_expanded(nnf(problem.goal), objects), getattr(problem.goal, "span", None))
     if len(goals) != 1:
         raise TgcError(
@@ -185,6 +186,6 @@ def to_strips(domain: ir.Domain, problem: ir.Problem | None = None) -> tuple[ir.
     return positive(domain, problem)
 
 
-def positive_domain(domain: ir.Domain) -> ir.Domain:
+def _positive_domain(domain: ir.Domain) -> ir.Domain:
     """The domain of `positive` without a problem (its initial complement facts come with one)."""
     return positive(domain, ir.Problem("none", domain.name))[0]
