@@ -430,14 +430,20 @@ def build_parser() -> argparse.ArgumentParser:
         help="a planner of `tgc planners`, which says what each accepts: Fast Downward's, SymK and the "
         "learned ones take ADL and action costs; pyperplan's, SAT, regression and MCTS plan on tgc's ground "
         "task (no disjunction over fluents) and ignore costs (the optimal ones refuse problems judged by cost); "
-        "up:NAME is an engine of unified-planning's factory (default: fd-lama-first; with --budget, portfolio)",
+        "up:NAME is an engine of unified-planning's factory (default: fd-lama-first, its plan improved)",
+    )
+    plan_.add_argument(
+        "--improve",
+        action=argparse.BooleanOptionalAction,
+        help="improve a satisficing planner's plan for up to 1 s: its work reordered where the routes between "
+        "cost least, then plan-neighbourhood search and action elimination (default: without --planner)",
     )
     plan_.add_argument(
         "--budget",
         type=SECONDS,
         metavar="S",
-        help="the best plan within S seconds of wall (the whole process): the planner stops in time "
-        "for its plan to be shortened by plan-neighbourhood search and action elimination, and validated",
+        help="the best plan within S seconds of wall (the whole process): the plan is improved until then, "
+        "with restarts, and validated (an anytime planner stops in time for that)",
     )
     plan_.add_argument("--timeout", type=SECONDS, metavar="S", help="wall-clock limit in seconds for the planner")
     plan_.add_argument("--memory", type=MEGABYTES, metavar="MB", help="memory limit in MB for the planner")
@@ -626,7 +632,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
     started = STARTED
     domain, problem = _domain_and_problem(args)
-    planner = args.planner or ("portfolio" if args.budget else "fd-lama-first")
+    from tgc.planning import FIRST_PLANNER
+
+    planner = args.planner or FIRST_PLANNER
     report = plan(
         domain,
         problem,
@@ -638,6 +646,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         args.stats,
         args.model,
         budget=args.budget,
+        improve=args.planner is None if args.improve is None else args.improve,
     )
     if args.out and report.plan:
         out = Path(args.out)

@@ -1,6 +1,12 @@
 """Plan improvement on tgc's ground task: a plan found fast, made short.
 
-Two classical post-processing steps, repeated while they help and time is left:
+First the order of the plan's work is searched (`_reorder`): most steps of a Taskography plan
+only move the agent, so the plan is cut into its *moves* (the steps of the effect component
+that holds most of the plan: fluents that only those actions change) and its *work* (every
+other step), and blocks of work are moved to other places in the sequence, every stretch of moves
+between two work steps re-planned as a cheapest route (Dijkstra over the moving fluents, the
+rest of the state fixed, as the moves cannot change it). Then two classical post-processing
+steps, repeated while they help and time is left:
 - plan-neighbourhood graph search (Nakhost & Müller, ICAPS 2010): a cheapest-path search from the
   initial state over the states the plan visits and every state within `depth` steps of them,
   so detours, cycles and roundabout routes the first search took are cut wherever a shortcut
@@ -17,6 +23,7 @@ from __future__ import annotations
 
 import heapq
 import itertools
+import random
 import time
 from collections import defaultdict
 from dataclasses import dataclass
@@ -25,6 +32,9 @@ from tgc.passes.ground import GroundAction, GroundProblem
 
 MAX_DEPTH = 4
 MAX_STATES = 300_000  # states one neighbourhood search may hold (~100 MB): past it, the plan stays
+MAX_BLOCK = 4  # work steps moved together (a pick, its put and the openings between)
+KICK_MOVES = 3  # random block moves before each restart of the descent
+MAX_ROUTE_STATES = 20_000  # states one route search may settle: past it, no route is known there
 
 
 @dataclass(frozen=True)
@@ -40,6 +50,31 @@ class _Op:
 
 def _mask(fluents) -> int:
     return sum(1 << f for f in set(fluents))
+
+
+def _bits(mask: int) -> list[int]:
+    """The fluents set in `mask`, lowest first."""
+    found = []
+    while mask:
+        low = mask & -mask
+        found.append(low.bit_length() - 1)
+        mask ^= low
+    return found
+
+
+def _changes(op: _Op) -> int:
+    """Every fluent `op` may change, conditional effects included."""
+    mask = op.add | op.delete
+    for _, _, add, delete in op.conditional:
+        mask |= add | delete
+    return mask
+
+
+def _reads(op: _Op) -> int:
+    mask = op.pre | op.pre_false
+    for when, when_false, _, _ in op.conditional:
+        mask |= when | when_false
+    return mask
 
 
 class _Task:
@@ -69,6 +104,9 @@ class _Task:
             if state & when == when and not state & when_false:
                 add, delete = add | c_add, delete | c_delete
         return (state & ~(delete & ~add)) | add
+
+    def holds(self, state: int, need: int, need_false: int) -> bool:
+        return state & need == need and not state & need_false
 
     def is_goal(self, state: int) -> bool:
         return state & self.goal == self.goal and not state & self.goal_false
@@ -151,23 +189,288 @@ def _eliminate(task: _Task, plan: list[_Op]) -> list[_Op]:
     return plan
 
 
-def improve(grounded: GroundProblem, steps: list[tuple[str, tuple[str, ...]]], deadline: float) -> list[tuple] | None:
-    """A plan of `grounded` no costlier than `steps` ((action, args) pairs, a plan of it),
-    improved until `deadline` (perf_counter seconds) or until the neighbourhood search finds
-    nothing shorter at MAX_DEPTH; None where the steps are not a plan of this ground task."""
+def _moving_part(task: _Task, plan: list[_Op]) -> tuple[int, list[_Op]]:
+    """The fluents and actions of the effect component (fluents joined wherever one action
+    changes both) that holds most of the plan's steps: the agent's position, in a Taskography
+    plan. (0, []) where every step of the plan is in it, as there is then no work to reorder."""
+    parent: dict[int, int] = {}
+
+    def root(fluent: int) -> int:
+        while parent.get(fluent, fluent) != fluent:
+            parent[fluent] = parent.get(parent[fluent], parent[fluent])
+            fluent = parent[fluent]
+        return fluent
+
+    for op in task.ops.values():
+        first, *rest = _bits(_changes(op)) or [None]
+        for fluent in rest:
+            top, other = root(first), root(fluent)
+            if top != other:
+                parent[other] = top
+
+    def component(op: _Op):
+        changed = _changes(op)
+        return root((changed & -changed).bit_length() - 1) if changed else None
+
+    counts = defaultdict(int)
+    for op in plan:
+        counts[component(op)] += 1
+    counts.pop(None, None)
+    if not counts:
+        return 0, []
+    chosen = max(counts, key=counts.get)
+    if counts[chosen] == len(plan):
+        return 0, []
+    moves = [op for op in task.ops.values() if component(op) == chosen]
+    moving = 0
+    for op in moves:
+        moving |= _changes(op)
+    return moving, moves
+
+
+class _Search:
+    """Dijkstra over the moves from one state, settled as far as queries need and kept for
+    the next query from the same state."""
+
+    def __init__(self, routes: _Routes, source: int):
+        self.routes, self.source = routes, source
+        self.settled: list[tuple[int, int]] = []  # (cost, state), cheapest first
+        self.best = {source: 0}
+        self.parent: dict[int, tuple[int, _Op]] = {}
+        self.tie = itertools.count()
+        self.queue = [(0, next(self.tie), source)]
+
+    def path(self, state: int) -> tuple[_Op, ...]:
+        steps = []
+        while state != self.source:
+            state, op = self.parent[state]
+            steps.append(op)
+        return tuple(steps[::-1])
+
+    def nearest(self, need: int, need_false: int) -> tuple[int, int, tuple[_Op, ...]] | None:
+        """The cheapest state where `need` holds and `need_false` does not: its cost, the
+        state and the route there."""
+        holds = self.routes.task.holds
+        for cost, state in self.settled:
+            if holds(state, need, need_false):
+                return cost, state, self.path(state)
+        while self.queue and len(self.settled) < MAX_ROUTE_STATES:
+            cost, _, state = heapq.heappop(self.queue)
+            if cost > self.best[state]:
+                continue
+            self.settled.append((cost, state))
+            for op, successor in self.routes.successors(state):
+                reached = cost + op.cost
+                if reached < self.best.get(successor, reached + 1):
+                    self.best[successor] = reached
+                    self.parent[successor] = (state, op)
+                    heapq.heappush(self.queue, (reached, next(self.tie), successor))
+            if holds(state, need, need_false):
+                return cost, state, self.path(state)
+        return None
+
+
+class _Routes:
+    """Cheapest routes of moves from a state to one where a condition on the moving fluents
+    holds. A route depends only on the moving fluents and those the moves read, so searches and
+    answers are shared by every state alike in those."""
+
+    def __init__(self, task: _Task, moving: int, moves: list[_Op]):
+        self.task, self.moving = task, moving
+        self.by_fact: dict[int, list[_Op]] = defaultdict(list)
+        self.free: list[_Op] = []
+        self.relevant = moving
+        for op in moves:
+            self.relevant |= _reads(op)
+            (self.by_fact[(op.pre & -op.pre).bit_length() - 1] if op.pre else self.free).append(op)
+        self.searches: dict[int, _Search] = {}
+        self.answers: dict[tuple[int, int, int], tuple | None] = {}
+
+    def successors(self, state: int):
+        for fluent in _bits(state & self.relevant):
+            for op in self.by_fact.get(fluent, ()):
+                if self.task.applies(op, state):
+                    yield op, self.task.apply(op, state)
+        for op in self.free:
+            if self.task.applies(op, state):
+                yield op, self.task.apply(op, state)
+
+    def route(self, state: int, need: int, need_false: int) -> tuple[int, int, tuple[_Op, ...]] | None:
+        """The cheapest route from `state` to a state where `need` holds and `need_false` does
+        not (both within the moving fluents): its cost, the state reached and the moves."""
+        seen = state & self.relevant
+        key = (seen, need, need_false)
+        if key not in self.answers:
+            search = self.searches.get(seen) or self.searches.setdefault(seen, _Search(self, seen))
+            found = search.nearest(need, need_false)
+            self.answers[key] = found and (found[0], found[1] & self.moving, found[2])
+        found = self.answers[key]
+        return found and (found[0], (state & ~self.moving) | found[1], found[2])
+
+
+@dataclass
+class _Schedule:
+    """Work steps in order, each reached by its cheapest route: `states[k]` and `spent[k]` are
+    the state and the cost of the routes so far before work step k's route (the last entry:
+    before the route to the goal), `legs[k]` the route to step k (the last: to the goal)."""
+
+    work: list[_Op]
+    states: list[int]
+    spent: list[int]
+    legs: list[tuple[_Op, ...]]
+
+    def cost(self) -> int:
+        return self.spent[-1] + _cost(self.legs[-1]) + _cost(self.work)
+
+    def plan(self) -> list[_Op]:
+        steps = []
+        for leg, op in zip(self.legs, self.work):
+            steps += [*leg, op]
+        return steps + list(self.legs[-1])
+
+
+def _realize(task, routes, work, prefix: _Schedule | None, start: int, bound: float):
+    """`work` in that order, its routes re-planned from work step `start` on (those before as in
+    `prefix`), and every stretch of work that leads back to a state it started from (apart from
+    the moving fluents: a put and the pick that undoes it) cut out: a _Schedule costing less than
+    `bound`, else None (also where a step cannot be reached or does not apply)."""
+    done = prefix.work[:start] if prefix else []
+    states = prefix.states[: start + 1] if prefix else [task.init]
+    spent = prefix.spent[: start + 1] if prefix else [0]
+    legs = prefix.legs[:start] if prefix else []
+    moving = routes.moving
+    seen = {state & ~moving: k for k, state in enumerate(states)}
+    done_cost, rest_cost = _cost(done), _cost(work[start:])  # rest_cost: a bound, as a cut may drop some
+    for op in [*work[start:], None]:
+        state, cost = states[-1], spent[-1]
+        need, need_false = (task.goal, task.goal_false) if op is None else (op.pre, op.pre_false)
+        if not task.holds(state, need & ~moving, need_false & ~moving):
+            return None
+        found = routes.route(state, need & moving, need_false & moving)
+        if found is None or cost + found[0] + done_cost + rest_cost >= bound:
+            return None
+        legs.append(found[2])
+        if op is None:
+            return _Schedule(done, states, spent, legs)
+        rest_cost -= op.cost
+        after = task.apply(op, found[1])
+        back = seen.get(after & ~moving)
+        if back is not None:  # a cycle of work: back to the state before work step `back`
+            for key in [s & ~moving for s in states[back + 1 :]]:
+                seen.pop(key, None)
+            del done[back:], states[back + 1 :], spent[back + 1 :], legs[back:]
+            done_cost = _cost(done)
+            continue
+        done.append(op)
+        done_cost += op.cost
+        seen[after & ~moving] = len(states)
+        states.append(after)
+        spent.append(cost + found[0])
+    raise AssertionError("unreachable: the goal's entry returns")
+
+
+class _Reorderer:
+    """Orders of a plan's work, each realized with its cheapest routes (see _realize)."""
+
+    def __init__(self, task: _Task, moving: int, moves: list[_Op]):
+        self.task, self.routes = task, _Routes(task, moving, moves)
+
+    def schedule(self, work: list[_Op], bound: float = float("inf")) -> _Schedule | None:
+        return _realize(self.task, self.routes, work, None, 0, bound)
+
+    def descend(self, best: _Schedule, deadline: float) -> _Schedule:
+        """First improvement over moves of blocks of 1 to MAX_BLOCK work steps, while any
+        helps and time is left."""
+        improving = True
+        while improving:
+            improving = False
+            for size in range(1, MAX_BLOCK + 1):
+                for i in range(len(best.work) - size + 1):
+                    work = best.work
+                    block, rest = work[i : i + size], work[:i] + work[i + size :]
+                    for j in range(len(rest) + 1):
+                        if time.perf_counter() > deadline:
+                            return best
+                        if j == i:
+                            continue
+                        moved = rest[:j] + block + rest[j:]
+                        found = _realize(self.task, self.routes, moved, best, min(i, j), best.cost())
+                        if found is not None:
+                            best, improving = found, True
+                            break
+        return best
+
+    def kick(self, schedule: _Schedule, rng: random.Random, moves: int = KICK_MOVES) -> _Schedule:
+        """`schedule` after `moves` random block moves that keep it a plan, whatever they cost:
+        where iterated local search restarts its descent."""
+        for _ in range(moves * 20):
+            if moves == 0 or len(schedule.work) < 2:
+                break
+            size = rng.randint(1, min(MAX_BLOCK, len(schedule.work) - 1))
+            i = rng.randrange(len(schedule.work) - size + 1)
+            rest = schedule.work[:i] + schedule.work[i + size :]
+            j = rng.randrange(len(rest) + 1)
+            if j == i:
+                continue
+            order = rest[:j] + schedule.work[i : i + size] + rest[j:]
+            moved = _realize(self.task, self.routes, order, schedule, min(i, j), float("inf"))
+            if moved is not None:
+                schedule, moves = moved, moves - 1
+        return schedule
+
+
+def _reorder(task: _Task, plan: list[_Op], deadline: float, restarts: bool) -> list[_Op]:
+    """The plan with blocks of its work moved where the routes between them cost least: a
+    descent, and with `restarts` iterated local search (kick the best order, descend again,
+    keep what is cheaper) until the deadline."""
+    moving, moves = _moving_part(task, plan)
+    if not moving:
+        return plan
+    reorderer = _Reorderer(task, moving, moves)
+    first = reorderer.schedule([op for op in plan if _changes(op) and not _changes(op) & moving], _cost(plan) + 1)
+    if first is None:
+        return plan
+    best = reorderer.descend(first, deadline)
+    rng = random.Random(0)
+    while restarts and time.perf_counter() < deadline:
+        found = reorderer.descend(reorderer.kick(best, rng), deadline)
+        if found.cost() <= best.cost():
+            best = found
+    return best.plan()
+
+
+def improve(
+    grounded: GroundProblem,
+    steps: list[tuple[str, tuple[str, ...]]],
+    deadline: float,
+    depth: int = MAX_DEPTH,
+    restarts: bool = False,
+) -> list[tuple] | None:
+    """A plan of `grounded` no costlier than `steps` ((action, args) pairs, a plan of it): its
+    work reordered, then neighbourhood searches to `depth` and action elimination, until
+    `deadline` (perf_counter seconds) or until nothing more helps; with `restarts`, the rest of
+    the time goes to iterated local search over the order. None where the steps are not a plan
+    of this ground task."""
     task = _Task(grounded)
     plan = [task.ops[step] for step in steps if step in task.ops]  # the rest change nothing
     states = task.run(plan)
     if states is None or not task.is_goal(states[-1]):
         return None
-    depth = 1
-    while depth <= MAX_DEPTH and time.perf_counter() < deadline:
-        found = _neighbourhood(task, states, depth, deadline)
+    plan = _eliminate(task, _shorter(plan, _reorder(task, plan, deadline, restarts=False)))
+    states, level = task.run(plan), 1
+    while level <= depth and time.perf_counter() < deadline:
+        found = _neighbourhood(task, states, level, deadline)
         if found is None:
             break
         found = _eliminate(task, found)
         if _cost(found) < _cost(plan):
             plan, states = found, task.run(found)
         else:
-            depth += 1
+            level += 1
+    if restarts:
+        plan = _eliminate(task, _shorter(plan, _reorder(task, plan, deadline, restarts=True)))
     return [(op.action.name, op.action.args) for op in plan]
+
+
+def _shorter(plan: list[_Op], other: list[_Op]) -> list[_Op]:
+    return other if _cost(other) < _cost(plan) else plan

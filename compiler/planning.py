@@ -5,6 +5,7 @@ status and the time of each stage."""
 from __future__ import annotations
 
 import tempfile
+import threading
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -13,10 +14,13 @@ from tgc import ir
 from tgc.errors import Source, TgcError
 from tgc.validate import parse_plan, validate_plan
 
-# with a budget: what the planner leaves for improvement, and for validation, at most
-IMPROVE_RESERVE, IMPROVE_SHARE, VALIDATE_RESERVE = 0.15, 0.1, 0.03
-# with a budget and no plan within it: the planner that then looks for the first plan (in place of an
-# anytime one), and its limit where --timeout sets none
+# with a budget: what an anytime planner leaves for improvement, and for validation, at most
+IMPROVE_RESERVE, IMPROVE_SHARE, VALIDATE_RESERVE = 0.4, 0.25, 0.03
+# how long a plan is improved at most without a budget (with one: to its end, with restarts),
+# and how deep the neighbourhood searches go (deeper ones rarely help after reordering)
+IMPROVE_SECONDS, IMPROVE_DEPTH = 1.0, 2
+# the planner that looks for the first plan: by default, and in place of an anytime one where it
+# has none within a budget; its limit there where --timeout sets none
 FIRST_PLANNER, FIRST_PLAN_TIMEOUT = "fd-lama-first", 30.0
 
 
@@ -29,7 +33,7 @@ class PlanReport:
     cost: int | None = None  # the plan's total cost where the problem minimises it, else its length
     compile_seconds: float = 0.0
     planner_seconds: float = 0.0
-    improve_seconds: float = 0.0  # with a budget: plan improvement (tgc.improve)
+    improve_seconds: float = 0.0  # plan improvement (tgc.improve)
     validate_seconds: float = 0.0
     expansions: int | None = None
     scrub: str | None = None  # the SCRUB mode of the problem the plan came from
@@ -42,7 +46,7 @@ class PlanReport:
     replanning_steps: int | None = None  # learned planners: planner calls of the incremental loop
     objects_used: int | None = None  # learned planners: objects of the last attempt
     message: str = ""
-    first_length: int | None = None  # with a budget: the planner's plan, before improvement
+    first_length: int | None = None  # where it was improved: the planner's own plan's length
 
     def plan_objects(self) -> set[str]:
         """The objects the plan's steps name."""
@@ -56,21 +60,36 @@ class PlanReport:
         return {**asdict(self), "wall_seconds": round(self.wall_seconds, 4)}
 
 
-def improved(domain: ir.Domain, target: ir.Problem, steps: list, until: float) -> list:
-    """`steps` (a plan of `target`) improved on its ground task until `until` (tgc.improve);
-    the steps as they are where the grounder declines the problem or no time is left."""
-    from tgc.improve import improve
-    from tgc.passes.ground import ground
-    from tgc.validate import Step
+class _Grounding(threading.Thread):
+    """The target's ground task, made while the planner runs (its process has a core of its own),
+    for improving the plan it returns. What it runs is imported first, here: a thread that
+    holds a module's import lock when the planner is forked would leave the child waiting on it."""
 
-    if time.perf_counter() >= until:
-        return steps
-    try:
-        grounded = ground(domain, target)
-    except TgcError:
-        return steps
-    better = improve(grounded, [(s.action, s.args) for s in steps], until)
-    return steps if better is None else [Step(name, args) for name, args in better]
+    def __init__(self, domain: ir.Domain, target: ir.Problem):
+        from tgc import improve  # noqa: F401 - imported before the fork, as the grounder is
+        from tgc.passes.ground import ground
+
+        super().__init__(daemon=True)  # a run that ends without a plan does not wait for it
+        self.domain, self.target, self.grounded, self.ground = domain, target, None, ground
+        self.start()
+
+    def run(self) -> None:
+        try:
+            self.grounded = self.ground(self.domain, self.target)
+        except TgcError:
+            pass  # the grounder declines the problem: the plan stays as it is
+
+    def improved(self, steps: list, until: float, restarts: bool) -> list:
+        """`steps` (a plan of the target) improved until `until` (tgc.improve); as they are
+        where the grounding is not done by then or declined the problem."""
+        from tgc.improve import improve
+        from tgc.validate import Step
+
+        self.join(max(0.0, until - time.perf_counter()))
+        if self.grounded is None or time.perf_counter() >= until:
+            return steps
+        better = improve(self.grounded, [(s.action, s.args) for s in steps], until, IMPROVE_DEPTH, restarts)
+        return steps if better is None else [Step(name, args) for name, args in better]
 
 
 def scrubbed_targets(domain: ir.Domain, problem: ir.Problem, mode: str | None) -> list[tuple[str | None, ir.Problem]]:
@@ -99,14 +118,17 @@ def plan(
     model: str | None = None,
     workdir: Path | None = None,
     budget: float | None = None,
+    improve: bool = False,
 ) -> PlanReport:
     """Solve `problem` (SCRUBbed first in mode `scrub`, falling back as scrubbed_targets says)
     and validate the plan on the full problem. The planner works in `workdir` where one is
     given (a caller that watches an anytime planner's plans), else in a temporary folder.
-    With a `budget` (seconds of wall from `started`), the planner stops in time for its plan to
-    be improved (tgc.improve) and validated within it; where it has no plan by then, the first
-    plan is looked for until `timeout` (FIRST_PLAN_TIMEOUT where none is given): the budget
-    bounds the search for a better plan, never the chance of having one."""
+    With `improve`, a satisficing planner's plan is improved (tgc.improve) for up to
+    IMPROVE_SECONDS. With a `budget` (seconds of wall from `started`), it is improved until the
+    budget's end, less the time to validate it; an anytime planner stops in time for that, and
+    where it has no plan by then, FIRST_PLANNER looks for the first one until `timeout`
+    (FIRST_PLAN_TIMEOUT where none is given): the budget bounds the search for a better plan,
+    never the chance of having one."""
     from tgc.backends.planners import planner
 
     engine = planner(planner_name)
@@ -123,27 +145,28 @@ def plan(
     targets = scrubbed_targets(domain, problem, scrub)
     report = PlanReport("error", planner_name, objects_total=len(problem.objects), facts_total=len(problem.init))
     deadline = None if budget is None else start + budget
+    anytime = getattr(engine, "anytime", False)
+    improving = (improve or budget is not None) and not engine.optimal
     for number, (mode, target) in enumerate(targets):
         left = None if timeout is None else timeout - report.planner_seconds
-        improve_until = None
-        if deadline is not None:
-            reserve = min(IMPROVE_RESERVE, IMPROVE_SHARE * budget)
-            until_reserve = deadline - time.perf_counter() - reserve
-            left = until_reserve if left is None else min(left, until_reserve)
-            improve_until = deadline - VALIDATE_RESERVE
-        if left is not None and left <= 0 and deadline is None:
+        if deadline is not None and left is None and not anytime:
+            left = FIRST_PLAN_TIMEOUT - report.planner_seconds
+        if left is not None and left <= 0:
             break
+        if deadline is not None and anytime:
+            reserve = min(IMPROVE_RESERVE, IMPROVE_SHARE * budget)
+            left = min(left or FIRST_PLAN_TIMEOUT, deadline - time.perf_counter() - reserve)
         report.scrub, report.scrub_fallback = mode, number > 0
         report.objects_kept, report.facts_kept = len(target.objects), len(target.init)
         if left is None or left > 0:
-            attempt(report, engine, domain, problem, target, left, memory_mb, start, workdir, improve_until)
+            attempt(report, engine, domain, problem, target, left, memory_mb, start, workdir, improving, deadline)
             start = time.perf_counter()
         else:
             report.status = "timeout"
-        if deadline is not None and report.status == "timeout":  # no plan within the budget: the first one
+        if anytime and deadline is not None and report.status == "timeout":  # none within the budget
             rest = (timeout or FIRST_PLAN_TIMEOUT) - report.planner_seconds
             if rest > 0:
-                first = planner(FIRST_PLANNER) if getattr(engine, "anytime", False) else engine
+                first = planner(FIRST_PLANNER)
                 attempt(report, first, domain, problem, target, rest, memory_mb, start, workdir)
                 report.message = f"no plan within the budget; then {first.name}, to the time limit\n" + report.message
                 start = time.perf_counter()
@@ -176,12 +199,20 @@ def run_engine(engine, domain, target, work: Path, timeout, memory_mb, ready=Non
     return engine.solve(*files, work, timeout, memory_mb), note
 
 
-def attempt(report, engine, domain, problem, target, timeout, memory_mb, start, workdir=None, improve_until=None):
-    """One planner run on `target`, its times added to `report`, its plan improved until
-    `improve_until` (perf_counter seconds) where that is given, and validated on `problem`."""
+def attempt(
+    report, engine, domain, problem, target, timeout, memory_mb, start, workdir=None, improving=False, deadline=None
+):
+    """One planner run on `target`, its times added to `report`, its plan improved where
+    `improving` (until `deadline`, less the time to validate, where one is given) and validated
+    on `problem`. The ground task for improving is made while the planner runs (started as it
+    starts, so that it does not slow the writing of what the planner reads)."""
+
+    grounding = None
 
     def ready():
+        nonlocal grounding
         report.compile_seconds += time.perf_counter() - start
+        grounding = _Grounding(domain, target) if improving else None
 
     with tempfile.TemporaryDirectory(prefix="tgc-plan-") as tmp:
         result, note = run_engine(engine, domain, target, workdir or Path(tmp), timeout, memory_mb, ready)
@@ -191,9 +222,10 @@ def attempt(report, engine, domain, problem, target, timeout, memory_mb, start, 
     report.plan, report.length, report.cost = [], None, None
     if result.plan is not None:
         steps = parse_plan(Source("plan", result.plan))
-        if improve_until is not None:
+        if grounding is not None:
             before = time.perf_counter()
-            steps, report.first_length = improved(domain, target, steps, improve_until), len(steps)
+            until = before + IMPROVE_SECONDS if deadline is None else deadline - VALIDATE_RESERVE
+            steps, report.first_length = grounding.improved(steps, until, restarts=deadline is not None), len(steps)
             report.improve_seconds += time.perf_counter() - before
         before = time.perf_counter()
         verdict = validate_plan(domain, problem, steps)

@@ -66,40 +66,123 @@ def test_conditional_effects_and_derived_predicates():
     assert len(better) <= len(steps) and validate_plan(domain, problem, [Step(*s) for s in better])
 
 
-def test_budget_plans_with_the_portfolio_and_improves():
+def test_budget_improves_with_restarts_and_an_anytime_planner_leaves_it_time():
     result = run_tgc("plan", CARRY / "carry.yaml", CARRY / "problem.pddl", "--budget", "5", "--json")
     report = json.loads(result.stdout)
-    assert result.returncode == 0 and report["status"] == "solved" and report["planner"] == "portfolio"
+    assert result.returncode == 0 and report["status"] == "solved" and report["planner"] == "fd-lama-first"
     assert report["first_length"] >= report["length"] == 12  # carry's optimum
     assert report["wall_seconds"] <= 5
     chosen = run_tgc(
-        "plan", CARRY / "carry.yaml", CARRY / "problem.pddl", "--budget", "5", "--planner", "mcts", "--json"
+        "plan", CARRY / "carry.yaml", CARRY / "problem.pddl", "--budget", "3", "--planner", "portfolio", "--json"
     )
-    assert json.loads(chosen.stdout)["planner"] == "mcts"
+    report = json.loads(chosen.stdout)
+    assert report["planner"] == "portfolio" and report["length"] == 12 and report["wall_seconds"] <= 3
 
 
-def test_bench_rows_of_a_budget_are_their_own(monkeypatch):
-    from tgc import bench
-
-    job = bench.Job("s", "p1", "p1.pddl", "carry", {}, "portfolio", True, 1.5, None, budget=1.5)
-    assert job.label == "portfolio@1.5s" and job.key == ("s", "p1", "portfolio@1.5s", 1)
-    seen = {}
-
-    def fake(command, cwd, timeout, memory_mb):
-        seen["command"] = command
-        raise RuntimeError("stop")
-
-    monkeypatch.setattr(bench, "run_limited", fake)
-    try:
-        bench.run_job(job)
-    except RuntimeError:
-        pass
-    command = seen["command"]
-    assert command[command.index("--budget") + 1] == "1.5" and "--timeout" not in command
+DELIVERY = ROOT / "tests" / "data" / "delivery"
 
 
-def test_no_plan_within_the_budget_is_still_a_plan():
-    result = run_tgc("plan", CARRY / "carry.yaml", CARRY / "problem.pddl", "--budget", "0.01", "--json")
-    report = json.loads(result.stdout)
-    assert result.returncode == 0 and report["status"] == "solved"
-    assert "no plan within the budget; then fd-lama-first, to the time limit" in report["message"]
+def delivery():
+    domain = parse_domain(read_source(DELIVERY / "domain.pddl"))
+    return domain, parse_problem(read_source(DELIVERY / "problem.pddl"), domain)
+
+
+def steps(text: str) -> list[tuple[str, tuple[str, ...]]]:
+    return [(line.split()[0], tuple(line.split()[1:])) for line in text.strip().splitlines()]
+
+
+FAR_FIRST = """
+move c0 c1
+move c1 c2
+move c2 c3
+move c3 c4
+move c4 c5
+pick b c5
+move c5 c6
+drop b c6
+move c6 c5
+move c5 c4
+move c4 c3
+move c3 c2
+move c2 c1
+pick a c1
+move c1 c2
+drop a c2
+"""
+
+SHORTEST = steps(
+    """
+move c0 c1
+pick a c1
+move c1 c2
+drop a c2
+move c2 c3
+move c3 c4
+move c4 c5
+pick b c5
+move c5 c6
+drop b c6
+"""
+)
+
+
+def test_the_work_is_reordered_where_the_routes_cost_least():
+    """The far parcel first (16 steps): the moves are one effect component, the picks and drops
+    the work; delivering a first and re-planning the routes gives the shortest plan, which no
+    neighbourhood of depth 1 or 2 around the first plan's states reaches."""
+    domain, problem = delivery()
+    first = steps(FAR_FIRST)
+    assert validate_plan(domain, problem, [Step(*s) for s in first])
+    grounded = ground(domain, problem)
+    assert improve(grounded, first, time.perf_counter() + 10) == SHORTEST
+    assert improve(grounded, SHORTEST, time.perf_counter() + 10) == SHORTEST  # never worse
+
+
+def test_work_that_returns_to_a_state_it_left_is_cut():
+    """Parcel a dropped on the way (c3) and picked up again: the drop and the pick undo each
+    other, so both go, and the routes around them are re-planned."""
+    domain, problem = delivery()
+    detour = steps(
+        """
+move c0 c1
+pick a c1
+move c1 c2
+move c2 c3
+drop a c3
+move c3 c4
+move c4 c3
+pick a c3
+move c3 c2
+drop a c2
+move c2 c3
+move c3 c4
+move c4 c5
+pick b c5
+move c5 c6
+drop b c6
+"""
+    )
+    assert validate_plan(domain, problem, [Step(*s) for s in detour])
+    assert improve(ground(domain, problem), detour, time.perf_counter() + 10, depth=0) == SHORTEST
+
+
+def test_restarts_keep_the_plan_valid_and_never_worse():
+    domain, problem = delivery()
+    grounded = ground(domain, problem)
+    for plan in (steps(FAR_FIRST), SHORTEST):
+        better = improve(grounded, plan, time.perf_counter() + 0.3, restarts=True)
+        assert validate_plan(domain, problem, [Step(*s) for s in better]) and len(better) <= len(plan)
+
+
+def test_plan_improves_by_default_and_a_chosen_planner_plans_alone():
+    """Without --planner: fd-lama-first, its plan improved (`first_length` is the planner's);
+    with one, its own plan unless --improve is given."""
+    files = (DELIVERY / "domain.pddl", DELIVERY / "problem.pddl")
+    default = json.loads(run_tgc("plan", *files, "--json").stdout)
+    assert default["planner"] == "fd-lama-first" and default["length"] == 10 and default["first_length"] >= 10
+    alone = json.loads(run_tgc("plan", *files, "--json", "--planner", "bfws").stdout)
+    assert alone["status"] == "solved" and alone["first_length"] is None
+    improved = json.loads(run_tgc("plan", *files, "--json", "--planner", "bfws", "--improve").stdout)
+    assert improved["length"] == 10 and improved["first_length"] == alone["length"]
+    raw = json.loads(run_tgc("plan", *files, "--json", "--no-improve").stdout)
+    assert raw["first_length"] is None

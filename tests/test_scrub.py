@@ -239,3 +239,20 @@ def test_scrub_command_with_stats(tmp_path):
     official = parse_problem(read_source(OFFICIAL_PDDL / "taskographyv2tiny1scrub_test" / "problem90.pddl"), domain)
     written = parse_problem(read_source(tmp_path / "small.pddl"), domain)
     assert set(written.init) == set(official.init)
+
+
+def test_instances_follow_a_tour_from_the_agent():
+    """The instance mode keeps, per goal literal, the item nearest to where the tour is and then
+    the receptacle nearest to that item, not the one nearest to the agent (a sink beside the
+    agent, and one beside the cup): rooms r0 - r1 - r2, the agent in r0, cups in r1 and r2."""
+    from tgc.passes.scrub import _Links, _nearest_instances
+
+    facts = [("in", "s0", "r0"), ("in", "s1", "r1"), ("in", "c1", "r1"), ("in", "c2", "r2")]
+    facts += [("conn", "r0", "r1"), ("conn", "r1", "r2")]
+    facts += [("isa", "c1", "cup"), ("isa", "c2", "cup"), ("isa", "s0", "sink"), ("isa", "s1", "sink")]
+    init = tuple(ir.Atom(p, (ir.Constant(a), ir.Constant(b))) for p, a, b in facts)
+    relations = ir.ScrubRelations(follow=("in",), connectivity=("conn",), instances=("isa",))
+    links = _Links(ir.Problem("p", "d", init=init), relations, "instances")
+    assert _nearest_instances(links, [["cup", "sink"]], {"r0"}) == {"c1", "s1"}
+    # two cups asked for: a different cup (and sink) per literal, the second from where the first ended
+    assert _nearest_instances(links, [["cup", "sink"], ["cup", "sink"]], {"r0"}) == {"c1", "s1", "c2", "s0"}

@@ -16,8 +16,9 @@ declares them. Three modes:
   lengths, survive. A plan of the result is a plan of the full problem (same facts on the
   kept objects), so this mode is sufficient and complete.
 - `instances`: `paths`, where a goal object with instances (declared `instances:` relations,
-  e.g. a lifted goal's item and receptacle classes) keeps only its instance nearest to the
-  agent along the room graph, one per goal literal, instead of all of them. Sufficient but not
+  e.g. a lifted goal's item and receptacle classes) keeps one instance per goal literal,
+  instead of all of them: those a greedy tour of the room graph from the agent reaches first
+  (see _nearest_instances). Sufficient but not
   complete: a caller plans on it and falls back to `paths` when that fails.
 """
 
@@ -207,7 +208,7 @@ def scrub(
     literals = [[a.name for a in f.args] for f in ir.walk(problem.goal) if isinstance(f, ir.Atom)]
     kept = links.close(set(agents), agents)
     if mode == "instances":
-        kept |= _nearest_instances(links, literals, links.room_distances(kept & links.rooms.keys()))
+        kept |= _nearest_instances(links, literals, kept & links.rooms.keys())
     kept |= {name for literal in literals for name in literal} | seeds
     kept = links.close(kept, kept)
     if mode == "authors":
@@ -246,20 +247,45 @@ def restrict(problem: ir.Problem, kept: set[str]) -> ir.Problem:
     return dataclasses.replace(problem, objects=objects, init=init, function_values=values)
 
 
-def _nearest_instances(links: _Links, literals: list[list[str]], distance: dict[str, int]) -> set[str]:
-    """For each goal literal, the instance of each of its class arguments nearest to the agent
-    (room hops, then name), a different one per literal while the class has enough."""
+def _nearest_instances(links: _Links, literals: list[list[str]], start: set[str]) -> set[str]:
+    """Instances for the goal literals' class arguments, chosen along a greedy tour of the room
+    graph from the agent's rooms `start`: next comes the literal whose instances (each argument's
+    nearest to the one before it, a different instance per literal while the class has enough)
+    the fewest room hops reach, and the tour goes on from its last instance. Nearest to the
+    agent alone would pair an item with a receptacle on another floor."""
+    rooms_of = {}
+    distances: dict[frozenset, dict[str, int]] = {}
 
-    def rank(instance: str) -> tuple[int, str]:
-        rooms = links.close({instance}, [instance]) & distance.keys()
-        return (min((distance[r] for r in rooms), default=len(distance) + 1), instance)
+    def rooms(instance: str) -> frozenset:
+        if instance not in rooms_of:
+            rooms_of[instance] = frozenset(links.close({instance}, [instance]) & links.rooms.keys())
+        return rooms_of[instance]
 
-    chosen: set[str] = set()
-    used: dict[str, int] = defaultdict(int)
-    for literal in literals:
-        for name in literal:
-            candidates = sorted(links.instances.get(name, ()), key=rank)
-            if candidates:
-                chosen.add(candidates[used[name] % len(candidates)])
-                used[name] += 1
+    def hops(here: frozenset, instance: str) -> tuple[int, str]:
+        if here not in distances:
+            distances[here] = links.room_distances(set(here))
+        reached = distances[here]
+        return (min((reached[r] for r in rooms(instance) if r in reached), default=len(links.rooms) + 1), instance)
+
+    taken: dict[str, set[str]] = defaultdict(set)
+    pending = [literal for literal in literals if any(links.instances.get(name) for name in literal)]
+    here, chosen = frozenset(start), set()
+    while pending:
+        tours = []
+        for number, literal in enumerate(pending):
+            position, total, picks = here, 0, []
+            for name in literal:
+                candidates = links.instances.get(name)
+                if not candidates:
+                    continue
+                fresh = [c for c in candidates if c not in taken[name]] or candidates
+                steps, pick = min(hops(position, c) for c in fresh)
+                total, position = total + steps, rooms(pick) or position
+                picks.append((name, pick))
+            tours.append((total, number, picks, position))
+        _, number, picks, here = min(tours, key=lambda tour: tour[:2])
+        for name, pick in picks:
+            taken[name].add(pick)
+            chosen.add(pick)
+        del pending[number]
     return chosen

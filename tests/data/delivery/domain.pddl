@@ -1,0 +1,16 @@
+; A courier on a line of cells who carries one parcel at a time: most steps of a plan are moves,
+; so the order of the deliveries decides its length.
+(define (domain delivery)
+  (:requirements :strips :typing)
+  (:types cell parcel)
+  (:predicates (at ?c - cell) (next ?a ?b - cell) (parcel-at ?p - parcel ?c - cell)
+               (holding ?p - parcel) (free))
+  (:action move :parameters (?a ?b - cell)
+    :precondition (and (at ?a) (next ?a ?b))
+    :effect (and (not (at ?a)) (at ?b)))
+  (:action pick :parameters (?p - parcel ?c - cell)
+    :precondition (and (at ?c) (parcel-at ?p ?c) (free))
+    :effect (and (not (parcel-at ?p ?c)) (not (free)) (holding ?p)))
+  (:action drop :parameters (?p - parcel ?c - cell)
+    :precondition (and (at ?c) (holding ?p))
+    :effect (and (parcel-at ?p ?c) (free) (not (holding ?p)))))
