@@ -1,7 +1,9 @@
-"""Plan length against wall: `tgc plan --scrub` (the first plan, default flags) and `tgc plan
---scrub --budget B` (the best plan within B seconds) beside Fast Downward alone
-(`fast-downward.py --alias lama-first`) on the authors' SCRUB file of the same problem, side by
-side in one run: median whole-process wall, mean length, failures, per suite.
+"""Plan length against wall, side by side in one run: Fast Downward alone (`fast-downward.py
+--alias lama-first`) on the authors' SCRUB file of each problem; `tgc plan --scrub --planner
+fd-lama-first` (the planner's first plan, as it is); `tgc plan --scrub` (the default: that plan
+improved); `tgc plan --scrub --budget B` (the best plan within B seconds). Per suite and arm:
+median whole-process wall (and its ratio to Fast Downward's), mean length over the problems
+solved, what was not solved, and the slowest answer on the problems proved unsolvable.
 
 Usage: python benchmarks/plan_quality.py [--count N] [--budget B] [--limit S] [SUITE ...]
 (SUITE: official medium training folders; by default rearrangement(10), courier(10, 7) and
@@ -65,9 +67,11 @@ def main() -> None:
     parser.add_argument("--budget", type=float, default=1.5)
     parser.add_argument("--limit", type=float, default=30.0)
     args = parser.parse_args()
+    limit = ["--timeout", str(args.limit)]
     arms = {
         "Fast Downward alone, authors' SCRUB": fd_alone,
-        "tgc plan --scrub": tgc_arm(["--timeout", str(args.limit)]),
+        "tgc plan --scrub --planner fd-lama-first": tgc_arm(["--planner", "fd-lama-first", *limit]),
+        "tgc plan --scrub": tgc_arm(limit),
         f"tgc plan --scrub --budget {args.budget:g}": tgc_arm(["--budget", str(args.budget)]),
     }
     for suite in args.suites:
@@ -85,10 +89,13 @@ def main() -> None:
             wall = statistics.median(w for w, _, _ in results)
             lengths = [n for _, s, n in results if s == "solved"]
             others = [s for _, s, _ in results if s != "solved"]
+            proofs = [w for w, s, _ in results if s == "unsolvable"]
             mean = f"{statistics.mean(lengths):.1f}" if lengths else "-"
             print(
-                f"  {arm:40s} median wall {wall:5.2f} s ({wall / base:.2f}x)   mean length {mean:>6s}   "
-                f"not solved {len(others)}" + (f" ({', '.join(sorted(set(others)))})" if others else "")
+                f"  {arm:45s} median wall {wall:5.2f} s ({wall / base:.2f}x)   mean length {mean:>6s} "
+                f"({len(lengths)})   not solved {len(others)}"
+                + (f" ({', '.join(f'{others.count(s)} {s}' for s in sorted(set(others)))})" if others else "")
+                + (f"   unsolvable proved in at most {max(proofs):.2f} s" if proofs else "")
             )
 
 

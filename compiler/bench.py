@@ -79,11 +79,15 @@ class Job:
     memory_mb: int | None
     model: str | None = None
     budget: float | None = None  # `tgc plan --budget`: the best plan within this wall
+    improve: bool = False  # `tgc plan --improve`: the planner's plan improved
 
     @property
     def label(self) -> str:
-        """The planner as results name it: with a budget, `NAME@Bs` (its rows apart from NAME's)."""
-        return self.planner if self.budget is None else f"{self.planner}@{self.budget:g}s"
+        """The planner as results name it, its rows apart from NAME's: with a budget `NAME@Bs`,
+        improved `NAME+improve`."""
+        if self.budget is not None:
+            return f"{self.planner}@{self.budget:g}s"
+        return f"{self.planner}+improve" if self.improve else self.planner
 
     @property
     def key(self) -> tuple:
@@ -192,6 +196,7 @@ def jobs_for(
     limit: int | None,
     model: str | None = None,
     budget: float | None = None,
+    improve: bool = False,
 ) -> list[Job]:
     from tgc.backends.planners import planner
 
@@ -210,6 +215,7 @@ def jobs_for(
             memory_mb,
             str(Path(model).resolve()) if model else None,
             budget,
+            improve,
         )
         for suite in suites
         for problem, path in suite.problems[:limit]
@@ -227,6 +233,7 @@ def run_job(job: Job) -> dict:
     process group past the limit)."""
     command = [sys.executable, "-m", "tgc", "plan", job.domain, job.path, "--planner", job.planner, "--json"]
     command += ["--timeout", str(job.timeout)] if job.budget is None else ["--budget", str(job.budget)]
+    command += ["--improve"] if job.improve else []
     command += ["--memory", str(job.memory_mb)] if job.memory_mb else []
     command += ["--scrub"] if job.scrub else []
     command += ["--model", job.model] if job.model else []

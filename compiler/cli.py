@@ -252,7 +252,15 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
     suites = [resolve_suite(ref, args.split) for ref in args.suite.split(",")]
     jobs = jobs_for(
-        suites, args.planners.split(","), args.scrub, args.timeout, args.memory, args.limit, args.model, args.budget
+        suites,
+        args.planners.split(","),
+        args.scrub,
+        args.timeout,
+        args.memory,
+        args.limit,
+        args.model,
+        args.budget,
+        args.improve,
     )
     retry = frozenset(filter(None, args.retry.split(","))) if args.retry else frozenset()
     unknown = sorted(retry - set(STATUSES) - {"solved"})
@@ -272,11 +280,20 @@ def cmd_train(args: argparse.Namespace) -> int:
     from tgc.learning.train import train
 
     result = train(
-        args.suite, args.planner_teacher, args.epochs, args.seed, args.out, args.limit, args.timeout, args.quiet
+        args.suite,
+        args.planner_teacher,
+        args.epochs,
+        args.seed,
+        args.out,
+        args.limit,
+        args.timeout,
+        args.quiet,
+        args.policy,
     )
     for which, losses in result.losses.items():
         best = min(losses, key=lambda pair: pair[1])
-        print(f"{which} scorer: best validation loss {best[1]:.4f} (train {best[0]:.4f}) of {len(losses)} epochs")
+        what = "relational policy" if which == "policy" else f"{which} scorer"
+        print(f"{what}: best validation loss {best[1]:.4f} (train {best[0]:.4f}) of {len(losses)} epochs")
     print(f"{args.out}: trained on {result.labelled} of {result.problems} training problems")
     return EXIT_OK
 
@@ -458,7 +475,9 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="add objects, facts, ground operators and state variables of the full and the planned problem",
     )
-    plan_.add_argument("--model", metavar="MODEL.pt", help="a model of `tgc train` (ploi, hier and their +seek)")
+    plan_.add_argument(
+        "--model", metavar="MODEL.pt", help="a model of `tgc train` (ploi, hier, their +seek, relational-policy)"
+    )
     plan_.add_argument("--out", metavar="PLAN", help="write the plan to this file")
     plan_.add_argument("--json", action="store_true", help="print one JSON object with the summary and the plan")
     plan_.set_defaults(run=cmd_plan)
@@ -528,6 +547,11 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="S",
         help="run each planner as `tgc plan --budget S` (the best plan within S s of wall); its rows are NAME@Ss",
     )
+    bench.add_argument(
+        "--improve",
+        action="store_true",
+        help="run each planner as `tgc plan --improve` (its plan improved for up to 1 s); its rows are NAME+improve",
+    )
     bench.add_argument("--memory", type=MEGABYTES, metavar="MB", help="planner memory limit")
     bench.add_argument(
         "--workers", type=bounded(int, 1, 1024), default=1, help="jobs at a time on the local pool (default: 1)"
@@ -547,7 +571,8 @@ def build_parser() -> argparse.ArgumentParser:
     bench.set_defaults(run=cmd_bench)
     train = commands.add_parser(
         "train",
-        help="train the learned planners' object and room scorers on a suite's training problems",
+        help="train the learned planners' object and room scorers (and the relational policy) on a suite's "
+        "training problems",
         description="Labels are the objects of a teacher planner's plans; the checkpoint with the lowest "
         "validation loss (a fifth of the problems held out) is kept.",
     )
@@ -559,6 +584,11 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--limit", type=COUNT, metavar="N", help="the first N training problems")
     train.add_argument("--timeout", type=SECONDS, default=30.0, help="the teacher's limit per problem (default: 30)")
     train.add_argument("--quiet", action="store_true", help="no progress bars (also without a terminal)")
+    train.add_argument(
+        "--policy",
+        action="store_true",
+        help="also train the relational policy (planner relational-policy) on the teacher's choice in each state",
+    )
     train.set_defaults(run=cmd_train)
     report = commands.add_parser("report", help="paper-style tables and plots from a results database")
     report.add_argument("--db", default="results.sqlite", help="the results database (default: results.sqlite)")

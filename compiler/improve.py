@@ -228,6 +228,10 @@ def _moving_part(task: _Task, plan: list[_Op]) -> tuple[int, list[_Op]]:
     return moving, moves
 
 
+class _OutOfTime(Exception):
+    """The deadline passed inside a route search."""
+
+
 class _Search:
     """Dijkstra over the moves from one state, settled as far as queries need and kept for
     the next query from the same state."""
@@ -255,6 +259,8 @@ class _Search:
             if holds(state, need, need_false):
                 return cost, state, self.path(state)
         while self.queue and len(self.settled) < MAX_ROUTE_STATES:
+            if len(self.settled) % 256 == 255 and time.perf_counter() > self.routes.deadline:
+                raise _OutOfTime
             cost, _, state = heapq.heappop(self.queue)
             if cost > self.best[state]:
                 continue
@@ -275,8 +281,8 @@ class _Routes:
     holds. A route depends only on the moving fluents and those the moves read, so searches and
     answers are shared by every state alike in those."""
 
-    def __init__(self, task: _Task, moving: int, moves: list[_Op]):
-        self.task, self.moving = task, moving
+    def __init__(self, task: _Task, moving: int, moves: list[_Op], deadline: float):
+        self.task, self.moving, self.deadline = task, moving, deadline
         self.by_fact: dict[int, list[_Op]] = defaultdict(list)
         self.free: list[_Op] = []
         self.relevant = moving
@@ -372,15 +378,22 @@ def _realize(task, routes, work, prefix: _Schedule | None, start: int, bound: fl
 class _Reorderer:
     """Orders of a plan's work, each realized with its cheapest routes (see _realize)."""
 
-    def __init__(self, task: _Task, moving: int, moves: list[_Op]):
-        self.task, self.routes = task, _Routes(task, moving, moves)
+    def __init__(self, task: _Task, moving: int, moves: list[_Op], deadline: float):
+        self.task, self.routes = task, _Routes(task, moving, moves, deadline)
 
     def schedule(self, work: list[_Op], bound: float = float("inf")) -> _Schedule | None:
         return _realize(self.task, self.routes, work, None, 0, bound)
 
-    def descend(self, best: _Schedule, deadline: float) -> _Schedule:
+    def descend(self, best: _Schedule) -> _Schedule:
         """First improvement over moves of blocks of 1 to MAX_BLOCK work steps, while any
         helps and time is left."""
+        self.descent = best  # the best order so far, kept should a route search run out of time
+        try:
+            return self._descend(best)
+        except _OutOfTime:
+            return self.descent
+
+    def _descend(self, best: _Schedule) -> _Schedule:
         improving = True
         while improving:
             improving = False
@@ -389,20 +402,27 @@ class _Reorderer:
                     work = best.work
                     block, rest = work[i : i + size], work[:i] + work[i + size :]
                     for j in range(len(rest) + 1):
-                        if time.perf_counter() > deadline:
+                        if time.perf_counter() > self.routes.deadline:
                             return best
                         if j == i:
                             continue
                         moved = rest[:j] + block + rest[j:]
                         found = _realize(self.task, self.routes, moved, best, min(i, j), best.cost())
                         if found is not None:
-                            best, improving = found, True
+                            best = self.descent = found
+                            improving = True
                             break
         return best
 
     def kick(self, schedule: _Schedule, rng: random.Random, moves: int = KICK_MOVES) -> _Schedule:
-        """`schedule` after `moves` random block moves that keep it a plan, whatever they cost:
-        where iterated local search restarts its descent."""
+        """`schedule` after `moves` random block moves that keep it a plan, whatever they cost
+        (fewer where time runs out): where iterated local search restarts its descent."""
+        try:
+            return self._kick(schedule, rng, moves)
+        except _OutOfTime:
+            return schedule
+
+    def _kick(self, schedule: _Schedule, rng: random.Random, moves: int) -> _Schedule:
         for _ in range(moves * 20):
             if moves == 0 or len(schedule.work) < 2:
                 break
@@ -426,14 +446,18 @@ def _reorder(task: _Task, plan: list[_Op], deadline: float, restarts: bool) -> l
     moving, moves = _moving_part(task, plan)
     if not moving:
         return plan
-    reorderer = _Reorderer(task, moving, moves)
-    first = reorderer.schedule([op for op in plan if _changes(op) and not _changes(op) & moving], _cost(plan) + 1)
+    reorderer = _Reorderer(task, moving, moves, deadline)
+    work = [op for op in plan if _changes(op) and not _changes(op) & moving]
+    try:
+        first = reorderer.schedule(work, _cost(plan) + 1)
+    except _OutOfTime:
+        return plan
     if first is None:
         return plan
-    best = reorderer.descend(first, deadline)
+    best = reorderer.descend(first)
     rng = random.Random(0)
     while restarts and time.perf_counter() < deadline:
-        found = reorderer.descend(reorderer.kick(best, rng), deadline)
+        found = reorderer.descend(reorderer.kick(best, rng))
         if found.cost() <= best.cost():
             best = found
     return best.plan()

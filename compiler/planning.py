@@ -132,6 +132,8 @@ def plan(
     from tgc.backends.planners import planner
 
     engine = planner(planner_name)
+    if engine.needs_model:
+        engine = engine.with_model(domain, model)
     start = started if started is not None else time.perf_counter()
     if validate_plan(domain, problem, []):  # the goal holds already: some planners refuse such tasks
         seconds = time.perf_counter() - start

@@ -168,3 +168,17 @@ def test_a_damaged_database_is_bad_input(tmp_path, damage):
     for command in (bench(db, limit=2), run_tgc("report", "--db", db)):
         assert command.returncode == 2 and "Traceback" not in command.stderr, command.stderr
         assert str(db) in command.stderr and "error:" in command.stderr
+
+
+@needs_official
+def test_improved_and_budget_rows_stand_apart_from_the_planners(tmp_path):
+    """`--improve` and `--budget` run `tgc plan` that way; their rows are NAME+improve and
+    NAME@Ss beside NAME's own, never shorter than the improved plans."""
+    db = tmp_path / "r.sqlite"
+    for extra in ((), ("--improve",), ("--budget", "2")):
+        result = bench(db, "--scrub", "on", *extra, limit=1)
+        assert result.returncode == 0 and "1 solved" in result.stdout, result.stderr
+    lengths = {planner: length for _, _, planner, _, status, length in rows(db) if status == "solved"}
+    assert lengths.keys() == {"fd-lama-first", "fd-lama-first+improve", "fd-lama-first@2s"}
+    assert lengths["fd-lama-first@2s"] <= lengths["fd-lama-first+improve"] <= lengths["fd-lama-first"]
+    assert "| fd-lama-first+improve +scrub |" in run_tgc("report", "--db", db).stdout

@@ -26,9 +26,10 @@ def model(tmp_path_factory):
     if not TRAIN.is_dir():
         pytest.skip(f"needs the official benchmark at {OFFICIAL_PDDL}")
     out = tmp_path_factory.mktemp("model") / "model.pt"
-    result = run_tgc("train", TRAIN, "--epochs", "4", "--limit", "6", "--seed", "1", "--out", out)
+    result = run_tgc("train", TRAIN, "--epochs", "4", "--limit", "6", "--seed", "1", "--policy", "--out", out)
     assert result.returncode == 0, result.stderr
     assert "trained on 6 of 6 training problems" in result.stdout and "best validation loss" in result.stdout
+    assert "relational policy: best validation loss" in result.stdout
     return out
 
 
@@ -135,6 +136,32 @@ def test_plan_json_and_bad_models(model, tmp_path):
     (tmp_path / "junk.pt").write_text("junk")
     junk = run_tgc("plan", "rearrangement", problem, "--planner", "ploi", "--model", tmp_path / "junk.pt")
     assert junk.returncode == 2 and "not a model written by `tgc train`" in junk.stderr
+
+
+@needs_official
+def test_the_relational_policy_plans_tiny_scrubbed_problems(model, tmp_path):
+    """Greedy on the trained policy, its own process under the limits: valid plans of scrubbed
+    tiny test problems; without a policy in the model file, or without a model, exit 2."""
+    from tgc.learning.model import Model
+
+    solved = 0
+    for number in (90, 91, 92):
+        result = run_tgc(
+            "plan", "rearrangement", TEST / f"problem{number}.pddl", "--planner", "relational-policy",
+            "--model", model, "--scrub", "--json", "--timeout", "60",
+        )  # fmt: skip
+        report = json.loads(result.stdout)
+        assert report["status"] in ("solved", "error"), report["message"]  # never "unsolvable": it proves nothing
+        solved += report["status"] == "solved"  # validated on the full problem
+    assert solved >= 2
+    loaded = Model.load(model)
+    loaded.policy = None
+    loaded.save(tmp_path / "scorers.pt")
+    problem = TEST / "problem90.pddl"
+    without = (([], "needs a trained policy"), (["--model", tmp_path / "scorers.pt"], "no relational policy"))
+    for extra, message in without:
+        result = run_tgc("plan", "rearrangement", problem, "--planner", "relational-policy", *extra)
+        assert result.returncode == 2 and message in result.stderr
 
 
 def test_the_core_runs_without_torch():

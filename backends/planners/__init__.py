@@ -11,6 +11,7 @@ from tgc.backends.planners.lapkt import Bfws
 from tgc.backends.planners.learned import LEARNED
 from tgc.backends.planners.mcts import Mcts
 from tgc.backends.planners.not_distributed import NotDistributed
+from tgc.backends.planners.policy import RelationalPolicy
 from tgc.backends.planners.portfolio import Portfolio
 from tgc.backends.planners.pyperplan import Pyperplan
 from tgc.backends.planners.regression import Regression
@@ -45,6 +46,7 @@ PLANNERS: dict[str, Planner] = {
         UpEngine("aries", "aries", "up_aries"),
         UpEngine("tamer", "tamer", "up_tamer"),
         *LEARNED,
+        RelationalPolicy("relational-policy"),
         # fd-lama's anytime search and BFWS, one per core: the best plan either has at the limit
         Portfolio("portfolio", ("fd-lama", "bfws")),
         NotDistributed("cerberus", "Cerberus (IPC 2018)", optimal=False),

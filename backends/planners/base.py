@@ -27,6 +27,7 @@ class Planner:
     cost_aware = False  # True: it reads action costs (an optimal one minimises them); else it gets none
     chooses_objects = False  # True: it plans on the IR itself (plan_ir), picking its own subproblems
     translates_ir = False  # True: it takes the IR itself (solve_ir) and translates it within its limits
+    needs_model = False  # True: it runs a model of `tgc train` (with_model)
 
     @property
     def kind(self) -> str:
@@ -55,6 +56,10 @@ class Planner:
         raise NotImplementedError
 
     def solve_ir(self, domain, problem, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:
+        raise NotImplementedError
+
+    def with_model(self, domain, model_path) -> "Planner":
+        """This planner running the model at `model_path`, checked against `domain`."""
         raise NotImplementedError
 
     def plan_ir(self, domain, problem, timeout, memory_mb, model, start):

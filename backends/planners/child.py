@@ -36,18 +36,20 @@ class ChildPlanner(Planner):
         return finish(run, status, text, expansions)
 
 
-def search_main(search: Callable[..., tuple[list[str] | None, int, str]]) -> int:
+def search_main(search: Callable[..., tuple[list[str] | None, int, str]], with_ir: bool = False) -> int:
     """The child's body: DOMAIN PROBLEM ARGS... from the command line, tgc's grounding, then
-    `search(grounded, *ARGS)`, which gives a plan, or None with the exit code and why."""
+    `search(grounded, *ARGS)` (`search(grounded, domain, problem, *ARGS)` `with_ir`), which
+    gives a plan, or None with the exit code and why."""
     from tgc.errors import read_source
     from tgc.passes.ground import ground
     from tgc.pddl.reader import parse_domain, parse_problem
 
     domain_file, problem_file, *arguments = sys.argv[1:]
     domain = parse_domain(read_source(domain_file))
-    grounded = ground(domain, parse_problem(read_source(problem_file), domain))
+    problem = parse_problem(read_source(problem_file), domain)
+    grounded = ground(domain, problem)
     print(f"grounded: {len(grounded.fluents)} fluents, {len(grounded.actions)} actions", flush=True)
-    plan, code, why = search(grounded, *arguments)
+    plan, code, why = search(grounded, *((domain, problem) if with_ir else ()), *arguments)
     if plan is None:
         print(why, file=sys.stderr)
         return code

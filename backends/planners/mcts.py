@@ -15,6 +15,7 @@ import random
 import sys
 
 from tgc.backends.planners.child import UNSOLVABLE_EXIT, ChildPlanner, search_main
+from tgc.passes.ground import successor
 
 EXPLORATION = math.sqrt(2)
 DEPTH_SLACK = 3  # the depth bound: this many times the h_add estimate of the goal, and at least 50
@@ -26,18 +27,6 @@ class Mcts(ChildPlanner):
 
     def __init__(self, name: str):
         self.name, self.optimal, self.arguments = name, False, ()
-
-
-def successor(action, state: frozenset[int]) -> frozenset[int] | None:
-    """The state after `action`, or None where it is not applicable."""
-    if not state.issuperset(action.pre) or state.intersection(action.pre_false):
-        return None
-    adds, deletes = set(action.add), set(action.delete)
-    for c in action.conditional:
-        if state.issuperset(c.when) and not state.intersection(c.when_false):
-            adds |= set(c.add)
-            deletes |= set(c.delete)
-    return frozenset((state - (deletes - adds)) | adds)
 
 
 def search(problem, seed: int = 0) -> list[str] | None:

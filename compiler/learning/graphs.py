@@ -17,14 +17,19 @@ class Vocabulary:
     types: tuple[str, ...]
     unary: tuple[str, ...]
     binary: tuple[str, ...]
+    actions: tuple[str, ...] = ()  # the schemas a relational policy scores, and their arities
+    arities: tuple[int, ...] = ()
 
     @classmethod
     def of(cls, domain: ir.Domain) -> Vocabulary:
         arity = {p.name: p.arity for p in domain.predicates}
+        actions = sorted(domain.actions, key=lambda a: a.name)
         return cls(
             tuple(sorted(t.name for t in domain.types)),
             tuple(sorted(n for n, a in arity.items() if a == 1)),
             tuple(sorted(n for n, a in arity.items() if a == 2)),
+            tuple(a.name for a in actions),
+            tuple(len(a.parameters) for a in actions),
         )
 
     @property

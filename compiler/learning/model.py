@@ -3,9 +3,12 @@ message-passing steps, one logit per object), trained with binary cross-entropy 
 weight 10) and Adam on the objects a teacher planner's plans use.
 
 One model file holds two scorers of the same shape: `objects` (every object) and `rooms` (the
-room-level scorer of the hierarchical planners, trained on room nodes only). torch is an
-optional dependency (`pip install 'tgc[learn]'`); importing this module without it raises a
-TgcError that says so.
+room-level scorer of the hierarchical planners, trained on room nodes only), and, where
+`tgc train --policy` made it, a relational policy: the same graph network over a *state* (its
+facts, the goal's) whose node embeddings, with the action's schema, score each applicable
+ground action, trained with cross-entropy on the teacher's choice in each state of its plans.
+torch is an optional dependency (`pip install 'tgc[learn]'`); importing this module without it
+raises a TgcError that says so.
 """
 
 from __future__ import annotations
@@ -45,13 +48,44 @@ class Scorer(nn.Module):
         self.node_model = _mlp(2 * HIDDEN, HIDDEN)
         self.decode = _mlp(HIDDEN, 1)
 
-    def forward(self, nodes, senders, receivers, edges):
+    def embed(self, nodes, senders, receivers, edges):
+        """Each node's embedding after the message passing."""
         h, e = self.encode_node(nodes), self.encode_edge(edges)
         for _ in range(STEPS):
             e = self.edge_model(torch.cat([e, h[senders], h[receivers]], dim=1))
             incoming = torch.zeros_like(h).index_add_(0, receivers, e)
             h = self.node_model(torch.cat([h, incoming], dim=1))
-        return self.decode(h).squeeze(1)
+        return h
+
+    def forward(self, nodes, senders, receivers, edges):
+        return self.decode(self.embed(nodes, senders, receivers, edges)).squeeze(1)
+
+
+class Policy(nn.Module):
+    """Logits of ground actions in a state: the schema (one-hot) and the embeddings of the
+    arguments (zeros past the schema's arity) through an MLP."""
+
+    def __init__(self, vocabulary: Vocabulary):
+        super().__init__()
+        self.schemas, self.arity = len(vocabulary.actions), max(vocabulary.arities, default=0)
+        self.graph = Scorer(vocabulary.node_features, vocabulary.edge_features)
+        self.score = _mlp(self.schemas + self.arity * HIDDEN, 1)
+
+    def forward(self, graph_inputs, schemas, arguments):
+        """`schemas`: each option's schema index; `arguments`: its argument node indexes, -1
+        past its arity."""
+        h = self.graph.embed(*graph_inputs)
+        padded = torch.cat([h, torch.zeros(1, HIDDEN)])  # index -1: the zero row
+        picked = padded[arguments].reshape(len(schemas), self.arity * HIDDEN)
+        kinds = nn.functional.one_hot(schemas, self.schemas).float()
+        return self.score(torch.cat([kinds, picked], dim=1)).squeeze(1)
+
+
+def option_tensors(options: list[tuple[int, list[int]]], arity: int):
+    """(schema indexes, argument indexes padded with -1) of (schema, arguments) options."""
+    schemas = torch.tensor([schema for schema, _ in options], dtype=torch.long)
+    arguments = torch.tensor([args + [-1] * (arity - len(args)) for _, args in options], dtype=torch.long)
+    return schemas, arguments.reshape(len(options), arity)
 
 
 def tensors(graph: Graph):
@@ -71,11 +105,28 @@ class Example:
 
 
 @dataclass
+class Choice:
+    """A state of a teacher's plan: the state's graph, the applicable actions as (schema,
+    argument node indexes), and which of them the teacher took."""
+
+    graph: Graph
+    options: list[tuple[int, list[int]]]
+    taken: int
+
+
+@dataclass
 class Model:
     vocabulary: Vocabulary
     objects: Scorer
     rooms: Scorer
     room_type: str | None
+    policy: Policy | None = None
+
+    def action_scores(self, graph: Graph, options: list[tuple[int, list[int]]]) -> list[float]:
+        """The policy's logits of `options` in the state `graph` shows."""
+        self.policy.eval()
+        with torch.no_grad():
+            return self.policy(tensors(graph), *option_tensors(options, self.policy.arity)).tolist()
 
     def scores(self, graph: Graph, which: str = "objects") -> dict[str, float]:
         scorer = self.objects if which == "objects" else self.rooms
@@ -91,6 +142,7 @@ class Model:
                 "room_type": self.room_type,
                 "objects": self.objects.state_dict(),
                 "rooms": self.rooms.state_dict(),
+                **({"policy": self.policy.state_dict()} if self.policy is not None else {}),
             },
             path,
         )
@@ -105,29 +157,52 @@ class Model:
                 scorer = Scorer(vocabulary.node_features, vocabulary.edge_features)
                 scorer.load_state_dict(saved[key])
                 scorers.append(scorer)
+            policy = None
+            if "policy" in saved:
+                policy = Policy(vocabulary)
+                policy.load_state_dict(saved["policy"])
         except FileNotFoundError:
             raise TgcError(f"no model file {path}", hint="train one with `tgc train`") from None
         except Exception as error:  # a file of another kind, or of another vocabulary
             raise TgcError(f"{path}: not a model written by `tgc train` ({error})") from None
-        return cls(vocabulary, *scorers, saved["room_type"])
+        return cls(vocabulary, *scorers, saved["room_type"], policy)
 
 
-def fit(scorer: Scorer, train: list[Example], validation: list[Example], epochs: int, seed: int, on_epoch):
-    """Adam on weighted BCE; the state of the epoch with the lowest validation loss is kept.
-    `on_epoch(train loss, validation loss)` after each epoch; returns the losses per epoch."""
-    torch.manual_seed(seed)
-    order = random.Random(seed)
-    optimiser = torch.optim.Adam(scorer.parameters(), lr=1e-3)
+def scorer_loss(scorer: Scorer, examples: list[Example]):
+    """Weighted BCE of the scorer on each example's counted objects."""
     loss_of = nn.BCEWithLogitsLoss(pos_weight=torch.tensor(POSITIVE_WEIGHT), reduction="none")
-    prepared = {id(x): (tensors(x.graph), torch.tensor(x.labels), torch.tensor(x.mask)) for x in train + validation}
+    prepared = {id(x): (tensors(x.graph), torch.tensor(x.labels), torch.tensor(x.mask)) for x in examples}
 
     def loss(example: Example):
         inputs, labels, mask = prepared[id(example)]
         return (loss_of(scorer(*inputs), labels) * mask).sum() / mask.sum().clamp(min=1)
 
+    return loss
+
+
+def policy_loss(policy: Policy, examples: list[Choice]):
+    """Cross-entropy of the policy's logits over each state's options, the teacher's the target."""
+    prepared = {
+        id(x): (tensors(x.graph), option_tensors(x.options, policy.arity), torch.tensor([x.taken])) for x in examples
+    }
+
+    def loss(example: Choice):
+        graph, options, taken = prepared[id(example)]
+        return nn.functional.cross_entropy(policy(graph, *options).unsqueeze(0), taken)
+
+    return loss
+
+
+def fit(module: nn.Module, loss, train: list, validation: list, epochs: int, seed: int, on_epoch):
+    """Adam on `loss(example)` (scorer_loss, policy_loss); the state of the epoch with the lowest
+    validation loss is kept. `on_epoch(train loss, validation loss)` after each epoch; returns
+    the losses per epoch."""
+    torch.manual_seed(seed)
+    order = random.Random(seed)
+    optimiser = torch.optim.Adam(module.parameters(), lr=1e-3)
     best, best_state, history = float("inf"), None, []
     for _ in range(epochs):
-        scorer.train()
+        module.train()
         batch = list(train)
         order.shuffle(batch)
         total = 0.0
@@ -137,14 +212,14 @@ def fit(scorer: Scorer, train: list[Example], validation: list[Example], epochs:
             value.backward()
             optimiser.step()
             total += value.item()
-        scorer.eval()
+        module.eval()
         with torch.no_grad():
             held = [loss(x).item() for x in validation] or [total / max(len(train), 1)]
         validation_loss = sum(held) / len(held)
         history.append((total / max(len(train), 1), validation_loss))
         if validation_loss < best:
-            best, best_state = validation_loss, {k: v.clone() for k, v in scorer.state_dict().items()}
+            best, best_state = validation_loss, {k: v.clone() for k, v in module.state_dict().items()}
         on_epoch(*history[-1])
     if best_state is not None:
-        scorer.load_state_dict(best_state)
+        module.load_state_dict(best_state)
     return history

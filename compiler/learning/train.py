@@ -1,12 +1,14 @@
 """`tgc train`: label the training problems with a teacher planner's plans, fit the object and
-room scorers, keep the best checkpoint of each (lowest validation loss)."""
+room scorers (and with `policy`, the relational policy on the choices the plans make, state by
+state, on the SCRUBbed problem the teacher planned), keep the best checkpoint of each (lowest
+validation loss)."""
 
 from __future__ import annotations
 
 import random
 from dataclasses import dataclass
 
-from tgc.errors import TgcError
+from tgc.errors import Source, TgcError
 from tgc.progress import progress_bar
 
 
@@ -17,10 +19,12 @@ class Training:
     losses: dict[str, list[tuple[float, float]]]
 
 
-def train(suite_ref: str, teacher: str, epochs: int, seed: int, out, limit=None, timeout=30.0, quiet=False):
+def train(
+    suite_ref: str, teacher: str, epochs: int, seed: int, out, limit=None, timeout=30.0, quiet=False, policy=False
+):
     from tgc.bench import resolve_suite
     from tgc.learning.graphs import Vocabulary, goal_objects, problem_graph
-    from tgc.learning.model import Example, Model, Scorer, fit
+    from tgc.learning.model import Example, Model, Policy, Scorer, fit, policy_loss, scorer_loss
     from tgc.loading import load_domain, load_problem
     from tgc.planning import plan
 
@@ -30,7 +34,7 @@ def train(suite_ref: str, teacher: str, epochs: int, seed: int, out, limit=None,
     room_type = None
     if domain.relations and domain.relations.connectivity:
         room_type = domain.predicate(domain.relations.connectivity[0]).parameters[0].type
-    examples: dict[str, list] = {"objects": [], "rooms": []}
+    examples: dict[str, list] = {"objects": [], "rooms": [], **({"policy": []} if policy else {})}
     problems = suite.problems[:limit]
     for _, path in progress_bar(len(problems), "problem", quiet, iterable=problems, desc=f"{teacher} plans"):
         problem = load_problem(path, domain)
@@ -43,6 +47,8 @@ def train(suite_ref: str, teacher: str, epochs: int, seed: int, out, limit=None,
         types = {o.name: o.type for o in problem.objects}
         examples["objects"].append(Example(graph, labels, [1.0] * len(labels)))
         examples["rooms"].append(Example(graph, labels, [float(types[n] == room_type) for n in graph.objects]))
+        if policy:
+            examples["policy"].append(_choices(domain, problem, report, vocabulary))
     if len(examples["objects"]) < 2:
         raise TgcError(
             f"{teacher} solved {len(examples['objects'])} of {len(problems)} training problems of {suite.name}: "
@@ -54,17 +60,37 @@ def train(suite_ref: str, teacher: str, epochs: int, seed: int, out, limit=None,
     held = max(1, len(order) // 5)
     scorers, losses = {}, {}
     for which, items in examples.items():
-        scorer = Scorer(vocabulary.node_features, vocabulary.edge_features)
-        bar = progress_bar(epochs, "epoch", quiet, desc=f"{which} scorer")
+        module = Policy(vocabulary) if which == "policy" else Scorer(vocabulary.node_features, vocabulary.edge_features)
+        bar = progress_bar(epochs, "epoch", quiet, desc=f"{which} scorer" if which != "policy" else which)
 
         def step(train_loss, validation_loss, bar=bar):
             bar.set_postfix(train=f"{train_loss:.3f}", validation=f"{validation_loss:.3f}")
             bar.update()
 
-        training = [items[i] for i in order[held:]]
-        validation = [items[i] for i in order[:held]]
-        losses[which] = fit(scorer, training, validation, epochs, seed, step)
+        # split by problem, so no state of a held-out plan is trained on
+        training = _flat([items[i] for i in order[held:]], which)
+        validation = _flat([items[i] for i in order[:held]], which)
+        loss = (policy_loss if which == "policy" else scorer_loss)(module, training + validation)
+        losses[which] = fit(module, loss, training, validation, epochs, seed, step)
         bar.close()
-        scorers[which] = scorer
-    Model(vocabulary, scorers["objects"], scorers["rooms"], room_type).save(out)
+        scorers[which] = module
+    Model(vocabulary, scorers["objects"], scorers["rooms"], room_type, scorers.get("policy")).save(out)
     return Training(len(problems), len(examples["objects"]), losses)
+
+
+def _flat(items: list, which: str) -> list:
+    return [choice for plan in items for choice in plan] if which == "policy" else items
+
+
+def _choices(domain, problem, report, vocabulary) -> list:
+    """The teacher's choices in each state of its plan, on the SCRUBbed problem it planned."""
+    from tgc.learning.model import Choice
+    from tgc.learning.policy import StateView, choices
+    from tgc.passes.ground import ground
+    from tgc.passes.scrub import scrub
+    from tgc.validate import parse_plan
+
+    target = scrub(domain, problem, report.scrub) if report.scrub else problem
+    view = StateView(domain, target, ground(domain, target), vocabulary)
+    steps = [(s.action, s.args) for s in parse_plan(Source("plan", "\n".join(report.plan)))]
+    return [Choice(*choice) for choice in choices(view, steps)]

@@ -511,6 +511,18 @@ def _push_not(f: ir.Formula) -> ir.Formula:
     raise TypeError(f"not a formula: {f!r}")
 
 
+def successor(action: GroundAction, state: frozenset[int]) -> frozenset[int] | None:
+    """The state after `action`, or None where it is not applicable."""
+    if not state.issuperset(action.pre) or state.intersection(action.pre_false):
+        return None
+    adds, deletes = set(action.add), set(action.delete)
+    for c in action.conditional:
+        if state.issuperset(c.when) and not state.intersection(c.when_false):
+            adds |= set(c.add)
+            deletes |= set(c.delete)
+    return frozenset((state - (deletes - adds)) | adds)
+
+
 def ground(domain: ir.Domain, problem: ir.Problem) -> GroundProblem:
     """The reachable ground actions and fluents of `problem` (see the module docstring)."""
     return _Grounder(domain, problem).ground()
