@@ -273,6 +273,14 @@ def cmd_bench(args: argparse.Namespace) -> int:
     statuses = ", ".join(f"{n} {s}" for s, n in sorted(summary.statuses.items())) or "nothing new"
     elsewhere = f", {summary.elsewhere} running in another runner" if summary.elsewhere else ""
     print(f"{summary.total} jobs: {summary.skipped} already in {args.db}, {summary.done} run ({statuses}){elsewhere}")
+    errors = summary.statuses.get("error", 0)
+    if errors:  # a planner that crashed or gave up, or a job that could not run: not a result to trust
+        print(
+            f"{errors} of {summary.done} jobs ended in an error: their messages are in {args.db} "
+            f"(`tgc report`); rerun them with --retry error",
+            file=sys.stderr,
+        )
+        return EXIT_FAILED
     return EXIT_OK
 
 

@@ -7,15 +7,24 @@ import tempfile
 from pathlib import Path
 
 
+def _mode() -> int:
+    """What an ordinary open() would give a new file: 0666 less the umask (mkstemp's 0600 would
+    hide a user's outputs from the group the umask shares them with)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
+
+
 def write_files(out_dir: Path, files: dict[str, str]) -> None:
     """Write all files (names may hold subfolders) or none of them: each goes to a temporary
     file beside its destination first, and all are renamed into place at the end."""
-    staged = []
+    staged, mode = [], _mode()
     try:
         for name, text in files.items():
             final = out_dir / name
             final.parent.mkdir(parents=True, exist_ok=True)
             fd, tmp = tempfile.mkstemp(dir=final.parent, prefix=f".{final.name}.", suffix=".tmp")
+            os.fchmod(fd, mode)
             with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
                 f.write(text)
             staged.append((tmp, final))

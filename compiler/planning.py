@@ -4,92 +4,19 @@ status and the time of each stage."""
 
 from __future__ import annotations
 
-import tempfile
-import threading
 import time
-from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from tgc import ir
-from tgc.errors import Source, TgcError
-from tgc.validate import parse_plan, validate_plan
+from tgc.attempt import PlanReport, attempt
+from tgc.errors import TgcError
+from tgc.validate import validate_plan
 
-# with a budget: what an anytime planner leaves for improvement, and for validation, at most
-IMPROVE_RESERVE, IMPROVE_SHARE, VALIDATE_RESERVE = 0.4, 0.25, 0.03
-# how long a plan is improved at most without a budget (with one: to its end, with restarts),
-# and how deep the neighbourhood searches go (deeper ones rarely help after reordering)
-IMPROVE_SECONDS, IMPROVE_DEPTH = 1.0, 2
+# with a budget: what an anytime planner leaves for improvement and validation, at most
+IMPROVE_RESERVE, IMPROVE_SHARE = 0.4, 0.25
 # the planner that looks for the first plan: by default, and in place of an anytime one where it
 # has none within a budget; its limit there where --timeout sets none
 FIRST_PLANNER, FIRST_PLAN_TIMEOUT = "fd-lama-first", 30.0
-
-
-@dataclass
-class PlanReport:
-    status: str
-    planner: str
-    plan: list[str] = field(default_factory=list)
-    length: int | None = None
-    cost: int | None = None  # the plan's total cost where the problem minimises it, else its length
-    compile_seconds: float = 0.0
-    planner_seconds: float = 0.0
-    improve_seconds: float = 0.0  # plan improvement (tgc.improve)
-    validate_seconds: float = 0.0
-    expansions: int | None = None
-    scrub: str | None = None  # the SCRUB mode of the problem the plan came from
-    scrub_fallback: bool = False  # the instance mode failed and the complete SCRUB planned
-    objects_kept: int | None = None
-    objects_total: int | None = None
-    facts_kept: int | None = None
-    facts_total: int | None = None
-    stats: dict | None = None  # with --stats: the full and the planned problem's sizes (Fig. 4)
-    replanning_steps: int | None = None  # learned planners: planner calls of the incremental loop
-    objects_used: int | None = None  # learned planners: objects of the last attempt
-    message: str = ""
-    first_length: int | None = None  # where it was improved: the planner's own plan's length
-
-    def plan_objects(self) -> set[str]:
-        """The objects the plan's steps name."""
-        return {arg for step in self.plan for arg in step.strip("()").split()[1:]}
-
-    @property
-    def wall_seconds(self) -> float:
-        return self.compile_seconds + self.planner_seconds + self.improve_seconds + self.validate_seconds
-
-    def as_json(self) -> dict:
-        return {**asdict(self), "wall_seconds": round(self.wall_seconds, 4)}
-
-
-class _Grounding(threading.Thread):
-    """The target's ground task, made while the planner runs (its process has a core of its own),
-    for improving the plan it returns. What it runs is imported first, here: a thread that
-    holds a module's import lock when the planner is forked would leave the child waiting on it."""
-
-    def __init__(self, domain: ir.Domain, target: ir.Problem):
-        from tgc import improve  # noqa: F401 - imported before the fork, as the grounder is
-        from tgc.passes.ground import ground
-
-        super().__init__(daemon=True)  # a run that ends without a plan does not wait for it
-        self.domain, self.target, self.grounded, self.ground = domain, target, None, ground
-        self.start()
-
-    def run(self) -> None:
-        try:
-            self.grounded = self.ground(self.domain, self.target)
-        except TgcError:
-            pass  # the grounder declines the problem: the plan stays as it is
-
-    def improved(self, steps: list, until: float, restarts: bool) -> list:
-        """`steps` (a plan of the target) improved until `until` (tgc.improve); as they are
-        where the grounding is not done by then or declined the problem."""
-        from tgc.improve import improve
-        from tgc.validate import Step
-
-        self.join(max(0.0, until - time.perf_counter()))
-        if self.grounded is None or time.perf_counter() >= until:
-            return steps
-        better = improve(self.grounded, [(s.action, s.args) for s in steps], until, IMPROVE_DEPTH, restarts)
-        return steps if better is None else [Step(name, args) for name, args in better]
 
 
 def scrubbed_targets(domain: ir.Domain, problem: ir.Problem, mode: str | None) -> list[tuple[str | None, ir.Problem]]:
@@ -124,7 +51,7 @@ def plan(
     and validate the plan on the full problem. The planner works in `workdir` where one is
     given (a caller that watches an anytime planner's plans), else in a temporary folder.
     With `improve`, a satisficing planner's plan is improved (tgc.improve) for up to
-    IMPROVE_SECONDS. With a `budget` (seconds of wall from `started`), it is improved until the
+    tgc.attempt.IMPROVE_SECONDS. With a `budget` (seconds of wall from `started`), it is improved until the
     budget's end, less the time to validate it; an anytime planner stops in time for that, and
     where it has no plan by then, FIRST_PLANNER looks for the first one until `timeout`
     (FIRST_PLAN_TIMEOUT where none is given): the budget bounds the search for a better plan,
@@ -181,58 +108,3 @@ def plan(
         if target is not problem:
             report.stats["planned"] = problem_stats(domain, target)
     return report
-
-
-def run_engine(engine, domain, target, work: Path, timeout, memory_mb, ready=None):
-    """`engine` on `target` in the folder `work`, handed what its costs rule and `prepare` make
-    of it (IR or PDDL, as it takes); `ready()` is called as the planner starts. Its Result and
-    the note on costs."""
-    from tgc.passes.costs import for_planner
-
-    costed_domain, costed_problem, note = for_planner(engine, domain, target)
-    handed_domain, handed_problem = engine.prepare(costed_domain, costed_problem)
-    if engine.translates_ir:
-        ready and ready()
-        return engine.solve_ir(handed_domain, handed_problem, work, timeout, memory_mb), note
-    from tgc.backends.pddl import write_pddl
-
-    files = write_pddl(handed_domain, handed_problem, work)
-    ready and ready()
-    return engine.solve(*files, work, timeout, memory_mb), note
-
-
-def attempt(
-    report, engine, domain, problem, target, timeout, memory_mb, start, workdir=None, improving=False, deadline=None
-):
-    """One planner run on `target`, its times added to `report`, its plan improved where
-    `improving` (until `deadline`, less the time to validate, where one is given) and validated
-    on `problem`. The ground task for improving is made while the planner runs (started as it
-    starts, so that it does not slow the writing of what the planner reads)."""
-
-    grounding = None
-
-    def ready():
-        nonlocal grounding
-        report.compile_seconds += time.perf_counter() - start
-        grounding = _Grounding(domain, target) if improving else None
-
-    with tempfile.TemporaryDirectory(prefix="tgc-plan-") as tmp:
-        result, note = run_engine(engine, domain, target, workdir or Path(tmp), timeout, memory_mb, ready)
-    report.status, report.expansions = result.status, result.expansions
-    report.message = "\n".join(filter(None, (note, result.message)))
-    report.planner_seconds += result.wall
-    report.plan, report.length, report.cost = [], None, None
-    if result.plan is not None:
-        steps = parse_plan(Source("plan", result.plan))
-        if grounding is not None:
-            before = time.perf_counter()
-            until = before + IMPROVE_SECONDS if deadline is None else deadline - VALIDATE_RESERVE
-            steps, report.first_length = grounding.improved(steps, until, restarts=deadline is not None), len(steps)
-            report.improve_seconds += time.perf_counter() - before
-        before = time.perf_counter()
-        verdict = validate_plan(domain, problem, steps)
-        report.validate_seconds += time.perf_counter() - before
-        report.plan = [str(s) for s in steps]
-        report.length, report.cost = len(steps), verdict.cost
-        if not verdict:
-            report.status, report.message = "invalid", verdict.message

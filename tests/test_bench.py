@@ -182,3 +182,15 @@ def test_improved_and_budget_rows_stand_apart_from_the_planners(tmp_path):
     assert lengths.keys() == {"fd-lama-first", "fd-lama-first+improve", "fd-lama-first@2s"}
     assert lengths["fd-lama-first@2s"] <= lengths["fd-lama-first+improve"] <= lengths["fd-lama-first"]
     assert "| fd-lama-first+improve +scrub |" in run_tgc("report", "--db", db).stdout
+
+
+@needs_official
+def test_jobs_that_end_in_errors_make_bench_fail(tmp_path):
+    """A model file that is not one: every job errors, and bench says so and exits 1."""
+    (tmp_path / "junk.pt").write_text("junk")
+    result = run_tgc(
+        "bench", "--suite", SUITE, "--planners", "relational-policy", "--model", tmp_path / "junk.pt",
+        "--limit", "2", "--db", tmp_path / "r.sqlite",
+    )  # fmt: skip
+    assert result.returncode == 1 and "2 of 2 jobs ended in an error" in result.stderr
+    assert "2 error" in result.stdout

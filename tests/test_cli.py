@@ -69,3 +69,18 @@ def test_pddl_commands_do_not_import_unified_planning(tmp_path):
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip().splitlines()[-1] == "False"
+
+
+def test_written_files_follow_the_umask(tmp_path):
+    """Files are staged with mkstemp (mode 0600) and renamed into place: they get what an
+    ordinary open() would, 0666 less the umask."""
+    import os
+    import subprocess
+    import sys
+
+    for umask, mode in ((0o022, 0o644), (0o077, 0o600), (0o002, 0o664)):
+        out = tmp_path / f"{umask:o}"
+        code = f"import os, sys; os.umask({umask}); from tgc.cli import main; sys.exit(main())"
+        args = [sys.executable, "-c", code, "compile", "rearrangement", "--out", str(out)]
+        subprocess.run(args, check=True, capture_output=True)
+        assert os.stat(out / "domain.pddl").st_mode & 0o777 == mode

@@ -10,11 +10,12 @@ import sys
 import pytest
 
 from conftest import OFFICIAL_PDDL, ROOT, needs_official, run_tgc
+from tgc.attempt import PlanReport
 from tgc.learning.graphs import Vocabulary, problem_graph
 from tgc.learning.incremental import incremental, kept_objects, object_thresholds, room_thresholds
 from tgc.loading import load_domain, load_problem
 from tgc.passes.scrub import ancestors, rooms_by_object
-from tgc.planning import PlanReport, plan
+from tgc.planning import plan
 
 torch = pytest.importorskip("torch")
 TRAIN = OFFICIAL_PDDL / "taskographyv2tiny1"

@@ -34,7 +34,7 @@ class Bfws(Planner):
 
     def unavailable(self) -> str | None:
         if importlib.util.find_spec("lapkt") is None or _command() is None:
-            return "lapkt is not installed (pip install lapkt)"
+            return "lapkt is not installed (pip install 'tgc[bfws]')"
         if shutil.which("gringo") is None:
             return "lapkt's grounder needs the gringo executable (Debian: apt-get install gringo)"
         return None

@@ -31,11 +31,11 @@ class LearnedPlanner(Planner):
 
     def plan_ir(self, domain, problem, timeout, memory_mb, model_path, start):
         """The report of the incremental loop, with its replanning steps and objects used."""
+        from tgc.attempt import PlanReport, attempt
         from tgc.errors import TgcError
         from tgc.learning.graphs import Vocabulary, problem_graph
         from tgc.learning.incremental import incremental, kept_objects, kept_rooms, object_thresholds, room_thresholds
         from tgc.passes.scrub import rooms_by_object
-        from tgc.planning import PlanReport, attempt
 
         if self.scoring == "random":
             rng = random.Random(f"{problem.name}:{self.name}")

@@ -37,9 +37,9 @@ class Portfolio(Planner):
         return None if self.engines() else f"none of {', '.join(self.members)} runs here"
 
     def solve_ir(self, domain, problem, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:
+        from tgc.attempt import run_engine
         from tgc.backends.planners.runner import stop_all
         from tgc.errors import Source, TgcError
-        from tgc.planning import run_engine
         from tgc.validate import parse_plan, validate_plan
 
         results: dict[str, Result] = {}

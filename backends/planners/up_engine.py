@@ -48,7 +48,7 @@ class UpEngine(Planner):
 
     def unavailable(self) -> str | None:
         if importlib.util.find_spec(self.package) is None:
-            return f"{self.package.replace('_', '-')} is not installed (pip install {self.package.replace('_', '-')})"
+            return f"{self.package.replace('_', '-')} is not installed (pip install 'tgc[up-engines]')"
         if self.imports and importlib.util.find_spec(self.imports) is None:
             return (
                 f"{self.package.replace('_', '-')} imports {self.imports}, which this Python lacks "
