@@ -119,6 +119,7 @@ def resolve_suite(ref: str, split: str) -> Suite:
                 hint="give a folder written by `tgc sample`, an official folder, or a name of `tgc suites`",
             )
         path = _sampled(ref)
+    path = path.resolve()  # workers elsewhere (a Dask cluster) have another working directory
     manifest = path / "manifest.json"
     if manifest.is_file():
         from tgc.dsl.sampler import load_sampler
@@ -402,6 +403,7 @@ def _completed(jobs: list[Job], workers: int, cluster: str | None, claimed: Call
     spawned = LocalCluster(n_workers=int(cluster[6:]), threads_per_worker=1, processes=True) if local else None
     try:
         with Client(spawned or cluster, timeout="10s") as client:
+            _check_workers(client, mine)
             futures = client.map(run_job, mine, pure=False)
             by_key = {f.key: job for f, job in zip(futures, mine)}
             for future in dask_completed(futures):
@@ -411,6 +413,30 @@ def _completed(jobs: list[Job], workers: int, cluster: str | None, claimed: Call
     finally:
         if spawned is not None:
             spawned.close()
+
+
+def unreadable(paths: list[str]) -> list[str]:
+    """Run on each Dask worker: the paths of `paths` it cannot read."""
+    return [path for path in paths if not os.access(path, os.R_OK)]
+
+
+def _check_workers(client, jobs: list[Job]) -> None:
+    """Every worker can import tgc and read every job's files, or a clear error before any
+    job is sent (else each job would come back an error row)."""
+    paths = sorted({job.path for job in jobs} | {job.domain for job in jobs if Path(job.domain).suffix})
+    try:
+        answers = client.run(unreadable, paths)
+    except Exception as error:  # the function is tgc's: a worker without tgc cannot unpickle it
+        raise TgcError(
+            f"the Dask workers cannot run tgc: {error}", hint="install tgc (the same version) on every worker"
+        ) from None
+    for worker, missing in sorted(answers.items()):
+        if missing:
+            raise TgcError(
+                f"Dask worker {worker} cannot read {missing[0]} "
+                f"({len(missing)} of the {len(paths)} files the jobs need)",
+                hint="the workers need the suite at the same absolute paths (a shared file system)",
+            )
 
 
 @dataclass

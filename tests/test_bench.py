@@ -3,6 +3,7 @@ and plots."""
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import signal
 import sqlite3
@@ -194,3 +195,21 @@ def test_jobs_that_end_in_errors_make_bench_fail(tmp_path):
     )  # fmt: skip
     assert result.returncode == 1 and "2 of 2 jobs ended in an error" in result.stderr
     assert "2 error" in result.stdout
+
+
+@needs_official
+def test_dask_workers_are_checked_before_any_job_is_sent(tmp_path):
+    """Suite paths are absolute (a worker elsewhere has another working directory), and a file
+    a worker cannot read is a clear error before the jobs go out, not an error row per job."""
+    pytest.importorskip("dask.distributed")
+    from tgc.bench import bench as run_bench
+    from tgc.bench import jobs_for, resolve_suite
+    from tgc.errors import TgcError
+
+    suite = resolve_suite(os.path.relpath(SUITE), "test")
+    jobs = jobs_for([suite], ["fd-lama-first"], "off", 30, None, 1)
+    assert os.path.isabs(jobs[0].path)
+    lost = [dataclasses.replace(jobs[0], path=str(tmp_path / "gone.pddl"))]
+    with pytest.raises(TgcError, match="cannot read .*gone.pddl .1 of the 1 files"):
+        list(run_bench(lost, tmp_path / "r.sqlite", 1, "local:1", True, frozenset()))
+    assert rows(tmp_path / "r.sqlite") == []
