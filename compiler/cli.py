@@ -270,10 +270,23 @@ def cmd_bench(args: argparse.Namespace) -> int:
             hint="retry any of " + ", ".join(s for s in STATUSES if s != "solved"),
         )
     summary = bench(jobs, args.db, args.workers, args.cluster, args.quiet, retry)
-    statuses = ", ".join(f"{n} {s}" for s, n in sorted(summary.statuses.items())) or "nothing new"
-    elsewhere = f", {summary.elsewhere} running in another runner" if summary.elsewhere else ""
-    print(f"{summary.total} jobs: {summary.skipped} already in {args.db}, {summary.done} run ({statuses}){elsewhere}")
     errors = summary.statuses.get("error", 0)
+    if args.json:
+        _print_json(
+            {
+                "db": str(args.db),
+                "jobs": summary.total,
+                "skipped": summary.skipped,
+                "run": summary.done,
+                "statuses": dict(sorted(summary.statuses.items())),
+                "elsewhere": summary.elsewhere,
+            }
+        )
+    else:
+        statuses = ", ".join(f"{n} {s}" for s, n in sorted(summary.statuses.items())) or "nothing new"
+        elsewhere = f", {summary.elsewhere} running in another runner" if summary.elsewhere else ""
+        run = f"{summary.done} run ({statuses}){elsewhere}"
+        print(f"{summary.total} jobs: {summary.skipped} already in {args.db}, {run}")
     if errors:  # a planner that crashed or gave up, or a job that could not run: not a result to trust
         print(
             f"{errors} of {summary.done} jobs ended in an error: their messages are in {args.db} "
@@ -487,11 +500,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--model", metavar="MODEL.pt", help="a model of `tgc train` (ploi, hier, their +seek, relational-policy)"
     )
     plan_.add_argument("--out", metavar="PLAN", help="write the plan to this file")
-    plan_.add_argument("--json", action="store_true", help="print one JSON object with the summary and the plan")
+    _add_json(plan_, "the summary (status, times, sizes, SCRUB, messages) and the plan")
     plan_.set_defaults(run=cmd_plan)
     validate = commands.add_parser("validate", help="check a plan against a domain and problem")
     _add_domain_and_problem(validate, DOMAIN_HELP)
     validate.add_argument("plan", metavar="PLAN", help="a plan: one (action arg ...) per line, ';' comments")
+    _add_json(validate, "the verdict, the plan's length and cost, the failed step")
     validate.set_defaults(run=cmd_validate)
     scrub = commands.add_parser(
         "scrub",
@@ -520,8 +534,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="print objects, initial facts, ground operators and state variables before and after "
         "(the last two from Fast Downward's translator)",
     )
+    _add_json(scrub, "the file written, the mode and --stats's sizes")
     scrub.set_defaults(run=cmd_scrub)
     planners = commands.add_parser("planners", help="list the planners, their kind and whether they run here")
+    _add_json(planners, "each planner (name, kind, accepts, engine, why it does not run here) and UP's engines")
     planners.set_defaults(run=cmd_planners)
     sat = commands.add_parser("sat", help="SAT tools: decode a solver's model of `tgc compile --to sat` output")
     sat_commands = sat.add_subparsers(dest="sat_command", metavar="SUBCOMMAND", required=True)
@@ -576,6 +592,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="STATUS[,...]",
         help="run again the jobs whose rows have these statuses (e.g. error,timeout), keeping the others",
     )
+    _add_json(bench, "the database, jobs, skipped, run, the count per status, running elsewhere")
     bench.set_defaults(run=cmd_bench)
     train = commands.add_parser(
         "train",
@@ -604,6 +621,7 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("--plot", metavar="OUT.png", help="also draw time/length, failures and SCRUB plots")
     report.set_defaults(run=cmd_report)
     listing = commands.add_parser("suites", help="list the benchmark suites")
+    _add_json(listing, "each suite: name, sampler, params, split, train and test counts")
     listing.set_defaults(run=cmd_suites)
     return parser
 
@@ -618,18 +636,30 @@ def cmd_scene_info(args: argparse.Namespace) -> int:
 
     loaded = load_scene(args.file, args.voxel)
     scene = loaded.scene
-    rooms = scene.room_graph()
-    print(f"scene '{scene.name}' from {args.file} ({detect(Path(args.file))})")
-    for kind, count in scene.counts().items():
+    info = {
+        "scene": scene.name,
+        "file": str(args.file),
+        "format": detect(Path(args.file)),
+        "counts": dict(scene.counts()),
+        "floors": [
+            {"label": scene.attrs(floor)["label"], "rooms": len(scene.children(floor))}
+            for floor in scene.children(scene.name)
+        ],
+        "doors": scene.room_graph().number_of_edges(),
+        "start": loaded.start,
+        "bag_slots": loaded.params.get("bag_slots"),
+    }
+    if args.json:
+        return _print_json(info)
+    print(f"scene '{info['scene']}' from {info['file']} ({info['format']})")
+    for kind, count in info["counts"].items():
         print(f"  {kind + 's':12s} {count}")
-    for floor in scene.children(scene.name):
-        print(f"  floor {scene.attrs(floor)['label']}: {len(scene.children(floor))} rooms")
-    print(f"  doors        {rooms.number_of_edges()} (rooms connected: {'yes' if rooms.number_of_edges() else 'n/a'})")
-    if loaded.start:
-        print(
-            f"  task: agent starts at {loaded.start}"
-            + (f", {loaded.params['bag_slots']} bag slots" if "bag_slots" in loaded.params else "")
-        )
+    for floor in info["floors"]:
+        print(f"  floor {floor['label']}: {floor['rooms']} rooms")
+    print(f"  doors        {info['doors']} (rooms connected: {'yes' if info['doors'] else 'n/a'})")
+    if info["start"]:
+        slots = f", {info['bag_slots']} bag slots" if info["bag_slots"] is not None else ""
+        print(f"  task: agent starts at {info['start']}{slots}")
     return EXIT_OK
 
 
@@ -691,7 +721,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         kind = "general cost" if ir.judged_by_cost(domain, problem) else "unit cost"
         write_files(out.parent, {out.name: "\n".join(report.plan) + f"\n; cost = {report.cost} ({kind})\n"})
     if args.json:
-        print(json.dumps(report.as_json(), indent=1))
+        _print_json(report.as_json())
     else:
         for step in report.plan:
             print(step)
@@ -725,25 +755,45 @@ def cmd_validate(args: argparse.Namespace) -> int:
     from tgc.validate import parse_plan, validate_plan
 
     domain, problem = _domain_and_problem(args)
-    verdict = validate_plan(domain, problem, parse_plan(read_source(args.plan)))
-    print(verdict.message if verdict else f"invalid: {verdict.message}")
+    steps = parse_plan(read_source(args.plan))
+    verdict = validate_plan(domain, problem, steps)
+    if args.json:
+        _print_json(
+            {
+                "valid": verdict.valid,
+                "message": verdict.message,
+                "length": len(steps),
+                "cost": verdict.cost,
+                "failed_step": verdict.failed_step,
+            }
+        )
+    else:
+        print(verdict.message if verdict else f"invalid: {verdict.message}")
     return EXIT_OK if verdict else EXIT_FAILED
 
 
 def cmd_planners(args: argparse.Namespace) -> int:
     from tgc.backends.planners import PLANNERS
 
-    width = max(len(p.engine) for p in PLANNERS.values())
-    accepts = max(len(p.accepts) for p in PLANNERS.values())
-    print(f"{'planner':22s} {'kind':12s} {'accepts':{accepts}s} {'engine':{width}s} runs here")
-    for p in PLANNERS.values():
-        reason = p.unavailable()
-        runs = "yes" if reason is None else "no: " + reason
-        print(f"{p.name:22s} {p.kind:12s} {p.accepts:{accepts}s} {p.engine:{width}s} {runs}")
+    listed = [
+        {"name": p.name, "kind": p.kind, "accepts": p.accepts, "engine": p.engine, "unavailable": p.unavailable()}
+        for p in PLANNERS.values()
+    ]
+    up_engines = None
     if importlib.util.find_spec("unified_planning") is not None:
         from tgc.backends.planners.up_engine import installed_engines
 
-        print("unified-planning's planners, as --planner up:NAME: " + ", ".join(sorted(installed_engines())))
+        up_engines = sorted(installed_engines())
+    if args.json:
+        return _print_json({"planners": listed, "up_engines": up_engines})
+    width = max(len(p["engine"]) for p in listed)
+    accepts = max(len(p["accepts"]) for p in listed)
+    print(f"{'planner':22s} {'kind':12s} {'accepts':{accepts}s} {'engine':{width}s} runs here")
+    for p in listed:
+        runs = "yes" if p["unavailable"] is None else "no: " + p["unavailable"]
+        print(f"{p['name']:22s} {p['kind']:12s} {p['accepts']:{accepts}s} {p['engine']:{width}s} {runs}")
+    if up_engines is not None:
+        print("unified-planning's planners, as --planner up:NAME: " + ", ".join(up_engines))
     return EXIT_OK
 
 
@@ -759,11 +809,16 @@ def cmd_scrub(args: argparse.Namespace) -> int:
     small = scrub(domain, problem, args.mode)
     out = Path(args.out)
     write_files(out.parent, {out.name: render_problem(small)})
-    print(out)
+    stats = None
     if args.stats:
         from tgc.stats import problem_stats
 
-        _print_stats({"full": problem_stats(domain, problem), "scrubbed": problem_stats(domain, small)})
+        stats = {"full": problem_stats(domain, problem), "scrubbed": problem_stats(domain, small)}
+    if args.json:
+        return _print_json({"out": str(out), "mode": args.mode, "stats": stats})
+    print(out)
+    if stats:
+        _print_stats(stats)
     return EXIT_OK
 
 
@@ -787,6 +842,16 @@ def _scrub_check(args: argparse.Namespace) -> int:
     bad = [c for c in checked if c.verdict != "ok" and not c.verdict.startswith("undecided")]
     print(f"{len(checked) - len(bad)} of {len(checked)} problems keep their optimal plans ({args.mode} mode)")
     return EXIT_FAILED if bad else EXIT_OK
+
+
+def _add_json(parser: argparse.ArgumentParser, what: str) -> None:
+    parser.add_argument("--json", action="store_true", help=f"print one JSON object: {what}")
+
+
+def _print_json(data: dict) -> int:
+    """A command's `--json` output: one object (its schema in the README's table)."""
+    print(json.dumps(data, indent=1))
+    return EXIT_OK
 
 
 def _print_stats(stats: dict[str, dict], prefix: str = "") -> None:
@@ -832,14 +897,28 @@ def cmd_suites(args: argparse.Namespace) -> int:
     from tgc.dsl.sampler import load_sampler
     from tgc.suites import split_plan, suites
 
-    print(f"{'suite':40s} {'sampler':22s} {'params':18s} {'split':7s} train test")
+    listed = []
     for suite in suites().values():
         sampler = load_sampler(suite.sampler, {k: str(v) for k, v in suite.params.items()})
         plan = split_plan(suite.split, sampler.split)["lists"]
-        params = " ".join(f"{k}={v}" for k, v in suite.params.items())
+        listed.append(
+            {
+                "name": suite.name,
+                "sampler": suite.sampler,
+                "params": dict(suite.params),
+                "split": suite.split,
+                "train": plan["train"]["problems"],
+                "test": plan["test"]["problems"],
+            }
+        )
+    if args.json:
+        return _print_json({"suites": listed})
+    print(f"{'suite':40s} {'sampler':22s} {'params':18s} {'split':7s} train test")
+    for suite in listed:
+        params = " ".join(f"{k}={v}" for k, v in suite["params"].items())
         print(
-            f"{suite.name:40s} {suite.sampler:22s} {params:18s} {suite.split:7s} {plan['train']['problems']:5d} "
-            f"{plan['test']['problems']:4d}"
+            f"{suite['name']:40s} {suite['sampler']:22s} {params:18s} {suite['split']:7s} {suite['train']:5d} "
+            f"{suite['test']:4d}"
         )
     return EXIT_OK
 
@@ -855,6 +934,7 @@ def _scene_commands(commands) -> None:
     info = sub.add_parser("info", help="counts per level, floors and connectivity of a scene")
     info.add_argument("file", metavar="FILE", help=f"a scene: {SCENE_KINDS}")
     info.add_argument("--voxel", type=float, metavar="M", help=VOXEL_HELP)
+    _add_json(info, "counts per kind, floors, doors, the task's start and bag slots")
     info.set_defaults(run=cmd_scene_info)
     convert = sub.add_parser("convert", help="write a scene as a tgc scene file (full form, lossless)")
     convert.add_argument("file", metavar="FILE", help=f"a scene: {SCENE_KINDS}")

@@ -4,6 +4,7 @@ and plots."""
 from __future__ import annotations
 
 import dataclasses
+import json
 import os
 import signal
 import sqlite3
@@ -191,10 +192,11 @@ def test_jobs_that_end_in_errors_make_bench_fail(tmp_path):
     (tmp_path / "junk.pt").write_text("junk")
     result = run_tgc(
         "bench", "--suite", SUITE, "--planners", "relational-policy", "--model", tmp_path / "junk.pt",
-        "--limit", "2", "--db", tmp_path / "r.sqlite",
+        "--limit", "2", "--db", tmp_path / "r.sqlite", "--json",
     )  # fmt: skip
     assert result.returncode == 1 and "2 of 2 jobs ended in an error" in result.stderr
-    assert "2 error" in result.stdout
+    summary = json.loads(result.stdout)
+    assert summary["jobs"] == summary["run"] == 2 and summary["statuses"] == {"error": 2} and summary["skipped"] == 0
 
 
 @needs_official

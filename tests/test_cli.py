@@ -84,3 +84,35 @@ def test_written_files_follow_the_umask(tmp_path):
         args = [sys.executable, "-c", code, "compile", "rearrangement", "--out", str(out)]
         subprocess.run(args, check=True, capture_output=True)
         assert os.stat(out / "domain.pddl").st_mode & 0o777 == mode
+
+
+def test_every_result_command_prints_json(tmp_path):
+    """--json on each command that prints results: one object, the keys the README documents,
+    and the same facts as the text output."""
+    import json
+
+    from conftest import ROOT, run_tgc
+
+    def as_json(*args):
+        result = run_tgc(*args, "--json")
+        assert result.returncode in (0, 1), result.stderr
+        return json.loads(result.stdout)
+
+    planners = as_json("planners")
+    assert set(planners) == {"planners", "up_engines"}
+    assert {"name", "kind", "accepts", "engine", "unavailable"} == set(planners["planners"][0])
+    assert "fd-lama-first" in {p["name"] for p in planners["planners"]}
+    suites = as_json("suites")["suites"]
+    assert {"name", "sampler", "params", "split", "train", "test"} == set(suites[0])
+    assert ("taskographyv2tiny1", 40) in {(s["name"], s["train"]) for s in suites}
+    scene = as_json("scene", "info", ROOT / "examples" / "scenes" / "flat.yaml")
+    assert scene["counts"]["room"] == 3 and scene["doors"] == 2 and scene["floors"] == [{"label": "a", "rooms": 3}]
+    apartment = ROOT / "examples" / "apartment" / "problem.pddl"
+    plan = tmp_path / "plan"
+    assert run_tgc("plan", "rearrangement", apartment, "--out", plan).returncode == 0
+    verdict = as_json("validate", "rearrangement", apartment, plan)
+    assert verdict["valid"] and verdict["length"] == verdict["cost"] > 0 and verdict["failed_step"] is None
+    plan.write_text("(gotolocation nobody)\n")
+    assert as_json("validate", "rearrangement", apartment, plan)["valid"] is False
+    scrubbed = as_json("scrub", "rearrangement", apartment, "--out", tmp_path / "s.pddl", "--stats")
+    assert scrubbed["out"] == str(tmp_path / "s.pddl") and set(scrubbed["stats"]) == {"full", "scrubbed"}
