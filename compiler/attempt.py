@@ -5,6 +5,7 @@ plan one subproblem after another with it."""
 
 from __future__ import annotations
 
+import logging
 import tempfile
 import threading
 import time
@@ -14,6 +15,8 @@ from pathlib import Path
 from tgc import ir
 from tgc.errors import Source, TgcError
 from tgc.validate import parse_plan, validate_plan
+
+log = logging.getLogger(__name__)
 
 # how long a plan is improved at most without a budget (with one: to its end, with restarts),
 # and how deep the neighbourhood searches go (deeper ones rarely help after reordering)
@@ -125,6 +128,9 @@ def attempt(
     with tempfile.TemporaryDirectory(prefix="tgc-plan-") as tmp:
         result, note = run_engine(engine, domain, target, workdir or Path(tmp), timeout, memory_mb, ready)
     report.status, report.expansions = result.status, result.expansions
+    log.info(
+        "%s on %s (%d objects): %s in %.2f s", engine.name, target.name, len(target.objects), result.status, result.wall
+    )
     report.message = "\n".join(filter(None, (note, result.message)))
     report.planner_seconds += result.wall
     report.plan, report.length, report.cost = [], None, None
@@ -135,6 +141,9 @@ def attempt(
             until = before + IMPROVE_SECONDS if deadline is None else deadline - VALIDATE_RESERVE
             steps, report.first_length = grounding.improved(steps, until, restarts=deadline is not None), len(steps)
             report.improve_seconds += time.perf_counter() - before
+            log.info(
+                "improved the plan: %d steps to %d in %.2f s", report.first_length, len(steps), report.improve_seconds
+            )
         before = time.perf_counter()
         verdict = validate_plan(domain, problem, steps)
         report.validate_seconds += time.perf_counter() - before

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import json
+import logging
 import os
 import re
 import sys
@@ -343,6 +344,12 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"tgc {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
     commands.required = True
+    _commands(commands)
+    _add_verbosity(parser)
+    return parser
+
+
+def _commands(commands) -> None:
 
     compile_ = commands.add_parser(
         "compile",
@@ -623,7 +630,6 @@ def build_parser() -> argparse.ArgumentParser:
     listing = commands.add_parser("suites", help="list the benchmark suites")
     _add_json(listing, "each suite: name, sampler, params, split, train and test counts")
     listing.set_defaults(run=cmd_suites)
-    return parser
 
 
 DOMAIN_HELP = "a built-in domain, a YAML spec or a PDDL domain file"
@@ -959,8 +965,31 @@ def _scene_commands(commands) -> None:
     generate.set_defaults(run=cmd_scene_generate)
 
 
+def _add_verbosity(parser: argparse.ArgumentParser) -> None:
+    """-v/--verbose on every command (argparse has no public walk of its subparsers)."""
+    subcommands = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    for action in subcommands:
+        for sub in action.choices.values():
+            _add_verbosity(sub)
+    if not subcommands:
+        parser.add_argument(
+            "-v", "--verbose", action="count", default=0, help="say on stderr what tgc does (-vv: also what it runs)"
+        )
+
+
+def _logging(verbosity: int) -> None:
+    """tgc's log on stderr: warnings only by default, -v what it does, -vv the commands it runs."""
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("tgc: %(message)s"))
+    root = logging.getLogger("tgc")
+    root.handlers[:] = [handler]
+    root.setLevel({0: logging.WARNING, 1: logging.INFO}.get(verbosity, logging.DEBUG))
+    root.propagate = False
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    _logging(getattr(args, "verbose", 0))
     try:
         return args.run(args)
     except TgcError as exc:

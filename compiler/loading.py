@@ -7,7 +7,7 @@ PDDL file checked against that domain and renamed to point at it.
 from __future__ import annotations
 
 import dataclasses
-import sys
+import logging
 from functools import lru_cache
 from pathlib import Path
 
@@ -16,6 +16,8 @@ from tgc.errors import TgcError, did_you_mean, read_source
 from tgc.ir import Domain, Problem
 from tgc.pddl.reader import parse_domain, parse_problem
 from tgc.resources import builtin_domains
+
+log = logging.getLogger(__name__)
 
 
 def _looks_like_pddl(text: str) -> bool:
@@ -75,10 +77,8 @@ def with_builtin_sections(domain: Domain) -> Domain:
         return domain
     if domain.span and domain.span.source.name not in _told:
         _told.add(domain.span.source.name)
-        print(
-            f"note: {domain.span.source.name} is the built-in domain '{twin}': "
-            "its scene binding and SCRUB relations apply",
-            file=sys.stderr,
+        log.info(
+            "%s is the built-in domain '%s': its scene binding and SCRUB relations apply", domain.span.source.name, twin
         )
     builtin = load_domain(twin)
     return dataclasses.replace(domain, scene=builtin.scene, relations=builtin.relations)

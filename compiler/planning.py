@@ -4,6 +4,7 @@ status and the time of each stage."""
 
 from __future__ import annotations
 
+import logging
 import time
 from pathlib import Path
 
@@ -11,6 +12,8 @@ from tgc import ir
 from tgc.attempt import PlanReport, attempt
 from tgc.errors import TgcError
 from tgc.validate import validate_plan
+
+log = logging.getLogger(__name__)
 
 # with a budget: what an anytime planner leaves for improvement and validation, at most
 IMPROVE_RESERVE, IMPROVE_SHARE = 0.4, 0.25
@@ -86,6 +89,8 @@ def plan(
             reserve = min(IMPROVE_RESERVE, IMPROVE_SHARE * budget)
             left = min(left or FIRST_PLAN_TIMEOUT, deadline - time.perf_counter() - reserve)
         report.scrub, report.scrub_fallback = mode, number > 0
+        if mode is not None:
+            log.info("SCRUB (%s) kept %d of %d objects", mode, len(target.objects), len(problem.objects))
         report.objects_kept, report.facts_kept = len(target.objects), len(target.init)
         if left is None or left > 0:
             attempt(report, engine, domain, problem, target, left, memory_mb, start, workdir, improving, deadline)

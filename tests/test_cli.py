@@ -116,3 +116,19 @@ def test_every_result_command_prints_json(tmp_path):
     assert as_json("validate", "rearrangement", apartment, plan)["valid"] is False
     scrubbed = as_json("scrub", "rearrangement", apartment, "--out", tmp_path / "s.pddl", "--stats")
     assert scrubbed["out"] == str(tmp_path / "s.pddl") and set(scrubbed["stats"]) == {"full", "scrubbed"}
+
+
+def test_quiet_by_default_and_verbose_says_what_it_does():
+    """tgc's log goes to stderr: nothing but warnings by default, what it does with -v, the
+    commands it runs with -vv."""
+    from conftest import OFFICIAL_PDDL, ROOT, run_tgc
+
+    domain = OFFICIAL_PDDL / "taskographyv2tiny1.pddl"
+    domain = domain if domain.is_file() else "rearrangement"
+    problem = ROOT / "examples" / "apartment" / "problem.pddl"
+    quiet = run_tgc("plan", domain, problem, "--scrub")
+    assert quiet.returncode == 0 and quiet.stderr == ""
+    verbose = run_tgc("plan", domain, problem, "--scrub", "-v")
+    assert "tgc: SCRUB (instances) kept" in verbose.stderr and "tgc: fd-lama-first on" in verbose.stderr
+    assert "tgc: running" not in verbose.stderr
+    assert "tgc: running" in run_tgc("plan", domain, problem, "-vv").stderr

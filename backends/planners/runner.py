@@ -19,6 +19,7 @@ which gets the cap itself.
 from __future__ import annotations
 
 import ctypes
+import logging
 import math
 import os
 import resource
@@ -30,6 +31,8 @@ import traceback
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
+
+log = logging.getLogger(__name__)
 
 PREPARE_FAILED = 125  # the child's exit code when `prepare` raised (its message is on stderr)
 NOT_FOUND = 127
@@ -64,6 +67,13 @@ def run_limited(
     """Run `command` (or the (command, stdin file) that `command()` returns in the child) under
     the limits and a supervisor, collecting its output."""
     start = time.perf_counter()
+    log.debug(
+        "running %s in %s (limit %s s, %s MB)",
+        command if isinstance(command, list) else "a prepared command",
+        cwd,
+        timeout,
+        memory_mb,
+    )
     out_read, out_write = os.pipe()
     err_read, err_write = os.pipe()
     parent = os.getpid()
