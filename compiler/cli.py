@@ -330,7 +330,10 @@ def cmd_report(args: argparse.Namespace) -> int:
     if args.format == "md" and (learned := learned_table(rows)):
         print("\nLearned planners (the paper's Table 3):\n\n" + learned, end="")
     if args.plot:
-        plot(rows, args.plot)
+        compare = tuple(args.compare.split(",")) if args.compare else None
+        if compare is not None and len(compare) != 2:
+            raise TgcError(f"--compare {args.compare}: name two planners, A,B", hint="e.g. --compare ff,ff +scrub")
+        plot(rows, args.plot, compare)
         print(args.plot, file=sys.stderr)
     return EXIT_OK
 
@@ -625,7 +628,15 @@ def _commands(commands) -> None:
     report = commands.add_parser("report", help="paper-style tables and plots from a results database")
     report.add_argument("--db", default="results.sqlite", help="the results database (default: results.sqlite)")
     report.add_argument("--format", choices=["md", "latex", "csv"], default="md", help="table format (default: md)")
-    report.add_argument("--plot", metavar="OUT.png", help="also draw time/length, failures and SCRUB plots")
+    report.add_argument(
+        "--plot",
+        metavar="OUT.png",
+        help="also draw coverage against time, time against length, failures, two planners per problem and "
+        "SCRUB's share of objects",
+    )
+    report.add_argument(
+        "--compare", metavar="A,B", help="--plot: the two planners compared per problem (default: those sharing most)"
+    )
     report.set_defaults(run=cmd_report)
     listing = commands.add_parser("suites", help="list the benchmark suites")
     _add_json(listing, "each suite: name, sampler, params, split, train and test counts")

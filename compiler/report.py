@@ -143,9 +143,11 @@ def _number(value: float | None) -> str:
     return "" if value is None else f"{value:.3f}"
 
 
-def plot(rows: list[dict], out: str | Path) -> None:
-    """Three panels: time against plan length per planner, failure rate per planner and suite,
-    and the share of objects SCRUB kept per suite."""
+def plot(rows: list[dict], out: str | Path, compare: tuple[str, str] | None = None) -> list[str]:
+    """The panels the results have something for, in one figure: coverage against time (a
+    cactus plot), time against plan length, failures per planner and suite, two planners per
+    problem (time and length; those of `compare`, else the two that share the most problems) and
+    the share of objects SCRUB kept. Their titles, in order."""
     try:
         import matplotlib
 
@@ -154,23 +156,135 @@ def plot(rows: list[dict], out: str | Path) -> None:
     except ImportError:
         raise TgcError("--plot needs matplotlib", hint="pip install 'tgc[draw]'") from None
     planners, suites, table = cells(rows)
-    figure, (scatter, bars, kept) = plt.subplots(1, 3, figsize=(18, 5))
-    for p in planners:
-        solved = [r for r in rows if label(r) == p and r["status"] == "solved"]
-        scatter.scatter([r["length"] for r in solved], [r["planner_seconds"] for r in solved], label=p, s=12)
-    scatter.set(xlabel="plan length", ylabel="planner time (s)", yscale="log", title="time against plan length")
-    scatter.legend(fontsize=7)
-    width = 0.8 / max(len(planners), 1)
-    for i, p in enumerate(planners):
-        xs = [j + i * width for j in range(len(suites))]
-        bars.bar(xs, [table[(p, s)].fail if (p, s) in table else 0 for s in suites], width, label=p)
-    bars.set_xticks([j + 0.4 - width / 2 for j in range(len(suites))], suites, rotation=30, ha="right", fontsize=7)
-    bars.set(ylabel="failure rate", ylim=(0, 1), title="failures per planner and suite")
-    scrubbed = [r for r in rows if r["scrub"] and r["objects_total"]]
-    shares = [[r["objects_kept"] / r["objects_total"] for r in scrubbed if r["suite"] == s] for s in suites]
-    kept.boxplot([x or [0] for x in shares], tick_labels=suites)
-    kept.tick_params(axis="x", rotation=30, labelsize=7)
-    kept.set(ylabel="objects kept / total", ylim=(0, 1), title="objects SCRUB kept")
+    solved = {p: [r for r in rows if label(r) == p and r["status"] == "solved"] for p in planners}
+    panels = [_cactus, _time_and_length, _failures]
+    pair = _pair(rows, planners, compare)
+    if pair:
+        panels += [_versus_time, _versus_length]
+    if any(r["scrub"] and r["objects_total"] for r in rows):
+        panels.append(_scrub_kept)
+    columns = min(3, len(panels))
+    lines = -(-len(panels) // columns)
+    figure, axes = plt.subplots(lines, columns, figsize=(6 * columns, 5 * lines), squeeze=False)
+    titles = []
+    for ax, panel in zip(axes.flat, panels):
+        titles.append(panel(ax, rows=rows, planners=planners, suites=suites, table=table, solved=solved, pair=pair))
+    for ax in list(axes.flat)[len(panels) :]:
+        ax.set_visible(False)
     figure.tight_layout()
     figure.savefig(out, dpi=120)
     plt.close(figure)
+    return titles
+
+
+def _legend(ax) -> None:
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7)
+
+
+def _cactus(ax, planners, solved, **_) -> str:
+    for p in planners:
+        times = sorted(r["planner_seconds"] for r in solved[p])
+        if times:
+            ax.plot(times, range(1, len(times) + 1), drawstyle="steps-post", marker=".", label=p)
+    ax.set(xscale="log", xlabel="planner time (s)", ylabel="problems solved within it", title="coverage against time")
+    ax.set_ylim(bottom=0)
+    ax.yaxis.get_major_locator().set_params(integer=True)
+    _legend(ax)
+    return ax.get_title()
+
+
+def _time_and_length(ax, planners, solved, **_) -> str:
+    for p in planners:
+        if solved[p]:
+            ax.scatter([r["length"] for r in solved[p]], [r["planner_seconds"] for r in solved[p]], label=p, s=12)
+    ax.set(xlabel="plan length", ylabel="planner time (s)", yscale="log", title="time against plan length")
+    _legend(ax)
+    return ax.get_title()
+
+
+def _failures(ax, planners, suites, table, **_) -> str:
+    """Bars of the failure rate; a rate of 0 is written on the axis, a pair that never ran has
+    no bar and says so."""
+    width = 0.8 / max(len(planners), 1)
+    for i, p in enumerate(planners):
+        xs = [j + i * width for j, s in enumerate(suites) if (p, s) in table]
+        rates = [table[(p, s)].fail for s in suites if (p, s) in table]
+        bars = ax.bar(xs, rates, width, label=p)
+        for x, rate, bar in zip(xs, rates, bars):
+            if rate == 0:
+                ax.text(x, 0.01, "0", ha="center", va="bottom", fontsize=7, color=bar.get_facecolor())
+        for j, s in enumerate(suites):
+            if (p, s) not in table:
+                ax.text(j + i * width, 0.01, "n/a", ha="center", va="bottom", fontsize=6, rotation=90, color="grey")
+    ax.set_xticks([j + 0.4 - width / 2 for j in range(len(suites))], suites, rotation=30, ha="right", fontsize=7)
+    ax.set(ylabel="failure rate", ylim=(0, 1), title="failures per planner and suite")
+    _legend(ax)
+    return ax.get_title()
+
+
+def _pair(rows: list[dict], planners: list[str], compare: tuple[str, str] | None) -> tuple[str, str] | None:
+    """The two planners to compare per problem: `compare`, else the two that ran the most
+    problems in common (None where fewer than two planners share one)."""
+    if compare is not None:
+        for name in compare:
+            if name not in planners:
+                from tgc.errors import did_you_mean
+
+                raise TgcError(f"--compare: no planner '{name}' in the results", hint=did_you_mean(name, planners))
+        return compare
+    problems = {p: {(r["suite"], r["problem"]) for r in rows if label(r) == p} for p in planners}
+    pairs = [(len(problems[a] & problems[b]), a, b) for i, a in enumerate(planners) for b in planners[i + 1 :]]
+    shared, a, b = max(pairs, default=(0, None, None))
+    return (a, b) if shared else None
+
+
+def _per_problem(rows: list[dict], pair: tuple[str, str]) -> list[tuple[dict, dict]]:
+    by = {p: {(r["suite"], r["problem"]): r for r in rows if label(r) == p} for p in pair}
+    return [(by[pair[0]][key], by[pair[1]][key]) for key in sorted(by[pair[0]].keys() & by[pair[1]].keys())]
+
+
+def _versus_time(ax, rows, pair, **_) -> str:
+    """Time of one planner against the other's per problem, log-log; a problem one did not
+    solve sits on the 'not solved' line above every time."""
+    both = _per_problem(rows, pair)
+    times = [r["planner_seconds"] for a, b in both for r in (a, b) if r["status"] == "solved"] or [1.0]
+    low, ceiling = min(times) / 2, max(times) * 4
+    time = lambda r: r["planner_seconds"] if r["status"] == "solved" else ceiling
+    ax.scatter([time(a) for a, _ in both], [time(b) for _, b in both], s=14)
+    ax.plot([low, ceiling], [low, ceiling], color="grey", linewidth=0.8)
+    for line in (ax.axhline, ax.axvline):
+        line(ceiling, color="red", linewidth=0.6, linestyle="--")
+    ax.text(low, ceiling, "not solved", color="red", fontsize=7, va="bottom")
+    ax.set(xscale="log", yscale="log", xlabel=f"{pair[0]}: time (s)", ylabel=f"{pair[1]}: time (s)")
+    ax.set(title="time per problem")
+    return ax.get_title()
+
+
+def _versus_length(ax, rows, pair, **_) -> str:
+    both = [(a, b) for a, b in _per_problem(rows, pair) if a["status"] == b["status"] == "solved"]
+    xs, ys = [a["length"] for a, _ in both], [b["length"] for _, b in both]
+    ax.scatter(xs, ys, s=14)
+    if both:
+        top = max(xs + ys) * 1.05
+        ax.plot([0, top], [0, top], color="grey", linewidth=0.8)
+    else:
+        ax.text(0.5, 0.5, "no problem both solved", ha="center", va="center", transform=ax.transAxes, color="grey")
+    ax.set(xlabel=f"{pair[0]}: plan length", ylabel=f"{pair[1]}: plan length", title="plan length per problem")
+    return ax.get_title()
+
+
+def _scrub_kept(ax, rows, suites, **_) -> str:
+    shares = {
+        s: [
+            r["objects_kept"] / r["objects_total"]
+            for r in rows
+            if r["scrub"] and r["objects_total"] and r["suite"] == s
+        ]
+        for s in suites
+    }
+    shown = [s for s in suites if shares[s]]
+    ax.boxplot([shares[s] for s in shown], tick_labels=shown)
+    ax.tick_params(axis="x", rotation=30, labelsize=7)
+    ax.set(ylabel="objects kept / total", ylim=(0, 1), title="objects SCRUB kept")
+    return ax.get_title()

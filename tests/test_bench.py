@@ -215,3 +215,54 @@ def test_dask_workers_are_checked_before_any_job_is_sent(tmp_path):
     with pytest.raises(TgcError, match="cannot read .*gone.pddl .1 of the 1 files"):
         list(run_bench(lost, tmp_path / "r.sqlite", 1, "local:1", True, frozenset()))
     assert rows(tmp_path / "r.sqlite") == []
+
+
+def result_row(planner, problem, status, seconds=None, length=None, scrub=0, suite="s1", kept=None):
+    return {
+        "suite": suite, "problem": problem, "planner": planner, "scrub": scrub, "status": status,
+        "planner_seconds": seconds, "length": length, "objects_kept": kept, "objects_total": 10 if kept else None,
+    }  # fmt: skip
+
+
+def test_plots_draw_the_panels_the_results_have(tmp_path):
+    """Coverage, time/length and failures always; A-vs-B per problem where two planners share
+    problems; SCRUB's share only with SCRUB jobs; a legend only of planners with points."""
+    pytest.importorskip("matplotlib")
+    from tgc.errors import TgcError
+    from tgc.report import plot
+
+    rows = [result_row("a", f"p{i}", "solved", 0.1 * (i + 1), 10 + i) for i in range(4)]
+    rows += [result_row("b", f"p{i}", "solved" if i % 2 else "timeout", 0.2 * (i + 1), 9 + i) for i in range(4)]
+    rows += [result_row("c", "p0", "timeout")]  # never solves: no points, no legend entry
+    titles = plot(rows, tmp_path / "p.png")
+    assert titles == [
+        "coverage against time",
+        "time against plan length",
+        "failures per planner and suite",
+        "time per problem",
+        "plan length per problem",
+    ]
+    assert (tmp_path / "p.png").read_bytes()[:4] == b"\x89PNG"
+    scrubbed = rows + [result_row("a", "p0", "solved", 0.05, 10, scrub=1, kept=3)]
+    assert plot(scrubbed, tmp_path / "q.png", ("a", "a +scrub"))[-1] == "objects SCRUB kept"
+    assert plot(rows[:4], tmp_path / "r.png") == titles[:3]  # one planner: nothing to compare
+    with pytest.raises(TgcError, match="no planner 'z'"):
+        plot(rows, tmp_path / "s.png", ("a", "z"))
+
+
+def test_a_legend_lists_only_planners_with_points(tmp_path):
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from tgc.report import _cactus, _time_and_length
+
+    rows = [result_row("a", "p0", "solved", 0.1, 10), result_row("c", "p0", "timeout")]
+    solved = {"a": rows[:1], "c": []}
+    for panel in (_cactus, _time_and_length):
+        figure, ax = plt.subplots()
+        panel(ax, planners=["a", "c"], solved=solved)
+        assert [t.get_text() for t in ax.get_legend().get_texts()] == ["a"]
+        plt.close(figure)
