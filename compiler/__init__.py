@@ -1,3 +1,28 @@
-"""tgc, the Taskography compiler: planning domains in YAML and PDDL, compiled through one IR."""
+"""tgc, the Taskography compiler: planning domains in YAML and PDDL, compiled through one IR.
+
+The Python API (tgc.api), imported on first use so that `import tgc` stays cheap:
+`load_domain`, `load_problem`, `load_scene`, `to_pddl`, `scrub`, `plan`, `validate_plan`, and
+`TgcError`, the error bad input raises."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 __version__ = "0.1.0"
+__all__ = ["TgcError", "load_domain", "load_problem", "load_scene", "plan", "scrub", "to_pddl", "validate_plan"]
+
+if TYPE_CHECKING:
+    from tgc.api import load_domain, load_problem, load_scene, plan, scrub, to_pddl, validate_plan
+    from tgc.errors import TgcError
+
+
+def __getattr__(name: str):
+    if name == "TgcError":
+        from tgc.errors import TgcError
+
+        return TgcError
+    if name in __all__:
+        from tgc import api
+
+        return getattr(api, name)
+    raise AttributeError(f"module 'tgc' has no attribute {name!r}")

@@ -50,6 +50,7 @@ def test_wheel_holds_specs_templates_and_grammars(wheel):
         "tgc/pddl/pddl.lark",
         "tgc/backends/pddl.py",
         "tgc/cli.py",
+        "tgc/py.typed",
     } <= names
 
 

@@ -68,3 +68,14 @@ def test_apartment_example_plans(tmp_path):
     (tmp_path / "p.pddl").write_text(render_problem(problem))
     steps = parse_plan(Source("plan", solve_lama_first(tmp_path / "d.pddl", tmp_path / "p.pddl", tmp_path / "fd")))
     assert validate_plan(domain, problem, steps)
+
+
+def test_readme_python_api_runs():
+    readme = (ROOT / "README.md").read_text()
+    block = re.search(r"<!-- python-api:.*?-->\n```python\n(.*?)```", readme, re.S)
+    assert block, "the README lost its Python example"
+    result = subprocess.run(
+        [sys.executable, "-c", block.group(1)], cwd=ROOT, capture_output=True, text=True, timeout=120
+    )
+    assert result.returncode == 0, result.stderr
+    assert "steps;" in result.stdout and "objects after SCRUB" in result.stdout

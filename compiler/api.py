@@ -1,0 +1,91 @@
+"""tgc's Python API: the handful of entry points a program needs, typed, each a thin front
+over the pass or backend that does the work (the CLI calls the same ones). Errors in the input
+raise `tgc.TgcError`, whose `render()` is the CLI's located message."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from tgc import ir
+from tgc.attempt import PlanReport
+from tgc.errors import Source
+from tgc.scenes.load import LoadedScene
+from tgc.validate import Validation
+
+
+def load_domain(ref: str | Path, params: dict[str, str] | None = None) -> ir.Domain:
+    """A built-in domain by name (`rearrangement`, `courier`, ...), a YAML spec or a PDDL
+    domain file; `params` set a spec family's parameters (`{"max_item_slots": "4"}`)."""
+    from tgc.loading import load_domain as load
+
+    return load(str(ref), params)
+
+
+def load_problem(path: str | Path, domain: ir.Domain) -> ir.Problem:
+    """A PDDL problem, checked against `domain` (an official Taskography problem reads against
+    the built-in domain of its version)."""
+    from tgc.loading import load_problem as load
+
+    return load(path, domain)
+
+
+def load_scene(path: str | Path) -> LoadedScene:
+    """A 3D scene graph: Gibson `.npz`, Hydra/Spark-DSG JSON, a tgc scene file, or an official
+    problem's scene; `.scene` is the SceneGraph, `.start` the task's start where it has one."""
+    from tgc.scenes.load import load_scene as load
+
+    return load(path)
+
+
+def to_pddl(domain: ir.Domain, problem: ir.Problem | None = None) -> tuple[str, str | None]:
+    """The PDDL text of the domain and of the problem (None without one), as `tgc compile`
+    writes them."""
+    from tgc.backends.pddl import render_domain, render_problem
+
+    return render_domain(domain), render_problem(problem) if problem is not None else None
+
+
+def scrub(domain: ir.Domain, problem: ir.Problem, mode: str = "paths") -> ir.Problem:
+    """The problem sparsified for its goal by SCRUB (`authors`, `paths` or `instances`)."""
+    from tgc.passes.scrub import scrub as sparsify
+
+    return sparsify(domain, problem, mode)
+
+
+def plan(
+    domain: ir.Domain,
+    problem: ir.Problem,
+    planner: str | None = None,
+    timeout: float | None = None,
+    scrub: str | None = None,
+    budget: float | None = None,
+    improve: bool | None = None,
+    model: str | Path | None = None,
+) -> PlanReport:
+    """Plan as `tgc plan` does: with `planner` (default fd-lama-first, its plan improved unless
+    `improve=False`), on the SCRUBbed problem where `scrub` names a mode, the best plan within
+    `budget` seconds where one is given; the plan is validated on the full problem. The
+    report's `status` says how it ended ('solved', 'timeout', 'unsolvable', ...)."""
+    from tgc.planning import FIRST_PLANNER
+    from tgc.planning import plan as run
+
+    return run(
+        domain,
+        problem,
+        planner or FIRST_PLANNER,
+        timeout,
+        scrub=scrub,
+        budget=budget,
+        improve=planner is None if improve is None else improve,
+        model=str(model) if model is not None else None,
+    )
+
+
+def validate_plan(domain: ir.Domain, problem: ir.Problem, plan: str | list[str]) -> Validation:
+    """Whether `plan` (the planners' text format, or its `(action arg ...)` lines) solves the
+    full problem; the verdict's `message` says where it fails and why, `cost` what it costs."""
+    from tgc.validate import parse_plan
+    from tgc.validate import validate_plan as run
+
+    text = plan if isinstance(plan, str) else "\n".join(plan)
+    return run(domain, problem, parse_plan(Source("plan", text)))

@@ -1,0 +1,44 @@
+"""The Python API: `import tgc` is cheap, and its entry points do what the CLI does."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+import tgc
+from conftest import ROOT
+
+APARTMENT = ROOT / "examples" / "apartment" / "problem.pddl"
+
+
+def test_import_tgc_loads_no_pass_until_used():
+    code = "import sys, tgc; print(sorted(m for m in sys.modules if m.startswith('tgc')))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "['tgc']"
+
+
+def test_entry_points_plan_validate_scrub_and_write_pddl():
+    domain = tgc.load_domain("rearrangement")
+    problem = tgc.load_problem(APARTMENT, domain)
+    report = tgc.plan(domain, problem, scrub="instances")
+    assert report.status == "solved" and report.planner == "fd-lama-first" and report.first_length >= report.length
+    verdict = tgc.validate_plan(domain, problem, report.plan)
+    assert verdict and verdict.cost == report.length
+    assert not tgc.validate_plan(domain, problem, "(gotoroom robot nowhere)")
+    raw = tgc.plan(domain, problem, planner="fd-lama-first", timeout=30)
+    assert raw.first_length is None
+    small = tgc.scrub(domain, problem)
+    domain_text, problem_text = tgc.to_pddl(domain, small)
+    assert domain_text.startswith("(define (domain rearrangement)") and "(:objects" in problem_text
+    assert tgc.to_pddl(domain)[1] is None
+    assert tgc.load_scene(ROOT / "examples" / "scenes" / "flat.yaml").scene.name == "small_flat"
+
+
+def test_bad_input_raises_the_located_error():
+    with pytest.raises(tgc.TgcError) as raised:
+        tgc.load_domain("rearangement")
+    assert "did you mean rearrangement" in raised.value.render()
+    with pytest.raises(AttributeError):
+        tgc.no_such_thing  # noqa: B018
