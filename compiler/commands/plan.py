@@ -1,0 +1,128 @@
+"""`tgc plan`: compile, plan, improve and validate, as tgc.planning does."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from tgc.commands.common import (
+    DOMAIN_HELP,
+    EXIT_FAILED,
+    EXIT_OK,
+    MEGABYTES,
+    SECONDS,
+    STARTED,
+    add_domain_and_problem,
+    add_json,
+    add_scrub,
+    load_domain_and_problem,
+    print_json,
+    print_stats,
+)
+from tgc.files import write_files
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    from tgc import ir
+    from tgc.planning import plan
+
+    started = STARTED
+    domain, problem = load_domain_and_problem(args)
+    from tgc.planning import FIRST_PLANNER
+
+    planner = args.planner or FIRST_PLANNER
+    report = plan(
+        domain,
+        problem,
+        planner,
+        args.timeout,
+        args.memory,
+        args.scrub,
+        started,
+        args.stats,
+        args.model,
+        budget=args.budget,
+        improve=args.planner is None if args.improve is None else args.improve,
+    )
+    if args.out and report.plan:
+        out = Path(args.out)
+        kind = "general cost" if ir.judged_by_cost(domain, problem) else "unit cost"
+        write_files(out.parent, {out.name: "\n".join(report.plan) + f"\n; cost = {report.cost} ({kind})\n"})
+    if args.json:
+        print_json(report.as_json())
+    else:
+        for step in report.plan:
+            print(step)
+        length = f", length {report.length}" if report.length is not None else ""
+        if report.cost is not None and ir.judged_by_cost(domain, problem):
+            length += f", cost {report.cost}"
+        if report.first_length is not None and report.first_length != report.length:
+            length += f" (the planner's plan: {report.first_length})"
+        print(f"; status: {report.status}{length}")
+        print(
+            f"; wall {report.wall_seconds:.2f} s: compile {report.compile_seconds:.2f}, planner "
+            f"{report.planner_seconds:.2f}, "
+            + (f"improve {report.improve_seconds:.2f}, " if report.first_length is not None else "")
+            + f"validate {report.validate_seconds:.2f}"
+            + (f"; {report.expansions} expansions" if report.expansions is not None else "")
+        )
+        if args.scrub:
+            fallback = " after the instance mode failed" if report.scrub_fallback else ""
+            print(f"; SCRUB ({report.scrub}{fallback}) kept {report.objects_kept} of {report.objects_total} objects")
+        if report.stats:
+            print_stats(report.stats, "; ")
+        if report.replanning_steps is not None:
+            print(f"; {report.replanning_steps} planner call(s), the last on {report.objects_used} objects")
+        if report.message:
+            print("; " + report.message.replace("\n", "\n; "))
+    return EXIT_OK if report.status == "solved" else EXIT_FAILED
+
+
+def register(commands) -> None:
+    plan_ = commands.add_parser(
+        "plan",
+        help="solve a problem with a planner and validate the plan on the full problem",
+        description="Exit code 0 when solved, 1 when not (timeout, memout, unsolvable, error, invalid), "
+        "2 on bad input.",
+    )
+    add_domain_and_problem(plan_, DOMAIN_HELP)
+    plan_.add_argument(
+        "--planner",
+        default=None,
+        help="a planner of `tgc planners`, which says what each accepts: Fast Downward's, SymK and the "
+        "learned ones take ADL and action costs; pyperplan's, SAT, regression and MCTS plan on tgc's ground "
+        "task (no disjunction over fluents) and ignore costs (the optimal ones refuse problems judged by cost); "
+        "up:NAME is an engine of unified-planning's factory (default: fd-lama-first, its plan improved)",
+    )
+    plan_.add_argument(
+        "--improve",
+        action=argparse.BooleanOptionalAction,
+        help="improve a satisficing planner's plan for up to 1 s: its work reordered where the routes between "
+        "cost least, then plan-neighbourhood search and action elimination (default: without --planner)",
+    )
+    plan_.add_argument(
+        "--budget",
+        type=SECONDS,
+        metavar="S",
+        help="the best plan within S seconds of wall (the whole process): the plan is improved until then, "
+        "with restarts, and validated (an anytime planner stops in time for that)",
+    )
+    plan_.add_argument("--timeout", type=SECONDS, metavar="S", help="wall-clock limit in seconds for the planner")
+    plan_.add_argument("--memory", type=MEGABYTES, metavar="MB", help="memory limit in MB for the planner")
+    add_scrub(
+        plan_,
+        "instances",
+        "plan on the SCRUBbed problem, validated on the full one; the default mode, instances, "
+        "falls back to the complete paths mode when its plan fails",
+    )
+    plan_.add_argument(
+        "--stats",
+        action="store_true",
+        help="add objects, facts, ground operators and state variables of the full and the planned problem",
+    )
+    plan_.add_argument(
+        "--model", metavar="MODEL.pt", help="a model of `tgc train` (ploi, hier, their +seek, relational-policy)"
+    )
+    plan_.add_argument("--out", metavar="PLAN", help="write the plan to this file")
+    add_json(plan_, "the summary (status, times, sizes, SCRUB, messages) and the plan")
+    plan_.set_defaults(run=cmd_plan)

@@ -1,0 +1,45 @@
+"""`tgc report`: paper-style tables and plots from a results database."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from tgc.commands.common import (
+    EXIT_OK,
+)
+from tgc.errors import TgcError
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    from tgc.report import learned_table, plot, read_rows, render
+
+    rows = read_rows(args.db)
+    if not rows:
+        raise TgcError(f"{args.db} holds no results yet", hint="run `tgc bench` first")
+    print(render(rows, args.format), end="")
+    if args.format == "md" and (learned := learned_table(rows)):
+        print("\nLearned planners (the paper's Table 3):\n\n" + learned, end="")
+    if args.plot:
+        compare = tuple(args.compare.split(",")) if args.compare else None
+        if compare is not None and len(compare) != 2:
+            raise TgcError(f"--compare {args.compare}: name two planners, A,B", hint="e.g. --compare ff,ff +scrub")
+        plot(rows, args.plot, compare)
+        print(args.plot, file=sys.stderr)
+    return EXIT_OK
+
+
+def register(commands) -> None:
+    report = commands.add_parser("report", help="paper-style tables and plots from a results database")
+    report.add_argument("--db", default="results.sqlite", help="the results database (default: results.sqlite)")
+    report.add_argument("--format", choices=["md", "latex", "csv"], default="md", help="table format (default: md)")
+    report.add_argument(
+        "--plot",
+        metavar="OUT.png",
+        help="also draw coverage against time, time against length, failures, two planners per problem and "
+        "SCRUB's share of objects",
+    )
+    report.add_argument(
+        "--compare", metavar="A,B", help="--plot: the two planners compared per problem (default: those sharing most)"
+    )
+    report.set_defaults(run=cmd_report)
