@@ -142,7 +142,7 @@ def test_work_that_returns_to_a_state_it_left_is_cut():
     """Parcel a dropped on the way (c3) and picked up again: the drop and the pick undo each
     other, so both go, and the routes around them are re-planned."""
     domain, problem = delivery()
-    detour = steps(
+    parked = steps(
         """
 move c0 c1
 pick a c1
@@ -154,14 +154,9 @@ move c4 c3
 pick a c3
 move c3 c2
 drop a c2
-move c2 c3
-move c3 c4
-move c4 c5
-pick b c5
-move c5 c6
-drop b c6
 """
     )
+    detour = parked + SHORTEST[4:]  # then b as in the shortest plan
     assert validate_plan(domain, problem, [Step(*s) for s in detour])
     assert improve(ground(domain, problem), detour, time.perf_counter() + 10, depth=0) == SHORTEST
 
