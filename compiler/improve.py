@@ -5,8 +5,10 @@ only move the agent, so the plan is cut into its *moves* (the steps of the effec
 that holds most of the plan: fluents that only those actions change) and its *work* (every
 other step), and blocks of work are moved to other places in the sequence, every stretch of moves
 between two work steps re-planned as a cheapest route (Dijkstra over the moving fluents, the
-rest of the state fixed, as the moves cannot change it). Then two classical post-processing
-steps, repeated while they help and time is left:
+rest of the state fixed, as the moves cannot change it), and a stretch of work that comes back to
+a state it left (but for the position: an item put down and picked up again) cut out; with
+restarts, iterated local search goes on kicking the best order and descending again until the
+deadline. Then two classical post-processing steps, repeated while they help and time is left:
 - plan-neighbourhood graph search (Nakhost & Müller, ICAPS 2010): a cheapest-path search from the
   initial state over the states the plan visits and every state within `depth` steps of them,
   so detours, cycles and roundabout routes the first search took are cut wherever a shortcut
@@ -381,7 +383,7 @@ class _Reorderer:
     def __init__(self, task: _Task, moving: int, moves: list[_Op], deadline: float):
         self.task, self.routes = task, _Routes(task, moving, moves, deadline)
 
-    def schedule(self, work: list[_Op], bound: float = float("inf")) -> _Schedule | None:
+    def schedule(self, work: list[_Op], bound: float) -> _Schedule | None:
         return _realize(self.task, self.routes, work, None, 0, bound)
 
     def descend(self, best: _Schedule) -> _Schedule:

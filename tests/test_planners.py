@@ -26,9 +26,9 @@ def test_planners_solve_small_official_problems(path):
     domain = load_domain("rearrangement")
     problem = load_problem(path, domain)
     # pyperplan (~7 s a problem) is tested below; the UP engines time out on these domains (README);
-    # the learned planners need a model (tests/test_learning.py)
+    # the learned planners and the relational policy need a model (tests/test_learning.py)
     slow = (Pyperplan, UpEngine, LearnedPlanner)
-    fast = [n for n, p in PLANNERS.items() if not isinstance(p, slow) and p.unavailable() is None]
+    fast = [n for n, p in PLANNERS.items() if not isinstance(p, slow) and not p.needs_model and p.unavailable() is None]
     reports = {name: plan(domain, problem, name, timeout=60) for name in fast}
     for name, report in reports.items():
         assert report.status == "solved", (name, report.message)

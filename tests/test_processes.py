@@ -21,12 +21,20 @@ SIGNALS = [signal.SIGTERM, signal.SIGINT, signal.SIGHUP, signal.SIGKILL]
 SURVIVAL = 2.0  # seconds a planner may outlive its tgc parent
 
 
+def _default_signals() -> None:
+    """In the child: the ending signals as a terminal session has them, whatever this suite
+    inherited (`nohup` ignores SIGHUP, a shell's background job SIGINT, and children inherit it)."""
+    for sig in (signal.SIGHUP, signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, signal.SIG_DFL)
+
+
 def start_tgc(*args) -> subprocess.Popen:
     return subprocess.Popen(
         [sys.executable, "-m", "tgc", *map(str, args)],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
         start_new_session=True,  # the signal goes to tgc alone, not to this test's group
+        preexec_fn=_default_signals,
     )
 
 
