@@ -179,3 +179,25 @@ def test_the_core_runs_without_torch():
         "None",
         "pip install 'tgc[learn]' (CPU build: torch)",
     ]
+
+
+def test_the_relational_policy_learns_a_users_domain(tmp_path):
+    """Not Taskography's: the wipe example, its sampler's quick suite (2 training problems, 4
+    test ones on generated scenes), a policy trained on the teacher's 2 plans, and valid plans
+    of scrubbed test problems it never saw."""
+    wipe = ROOT / "examples" / "wipe"
+    suite = tmp_path / "suite"
+    assert run_tgc("sample", wipe / "wipe-sampler.yaml", "--generate", "tiny", "--out", suite).returncode == 0
+    model = tmp_path / "wipe.pt"
+    trained = run_tgc("train", suite, "--policy", "--epochs", "10", "--quiet", "--out", model)
+    assert trained.returncode == 0 and "relational policy: best validation loss" in trained.stdout, trained.stderr
+    statuses = []
+    for problem in sorted((suite / "test").glob("*.pddl")):
+        result = run_tgc(
+            "plan", wipe / "wipe.yaml", problem, "--planner", "relational-policy", "--model", model,
+            "--scrub", "--json", "--timeout", "60",
+        )  # fmt: skip
+        report = json.loads(result.stdout)
+        assert report["status"] in ("solved", "error"), report["message"]  # solved: validated on the full problem
+        statuses.append(report["status"])
+    assert len(statuses) == 4 and statuses.count("solved") >= 1
