@@ -66,19 +66,10 @@ def plan(
     `improve=False`), on the SCRUBbed problem where `scrub` names a mode, the best plan within
     `budget` seconds where one is given; the plan is validated on the full problem. The
     report's `status` says how it ended ('solved', 'timeout', 'unsolvable', ...)."""
-    from tgc.planning import FIRST_PLANNER
     from tgc.planning import plan as run
 
-    return run(
-        domain,
-        problem,
-        planner or FIRST_PLANNER,
-        timeout,
-        scrub=scrub,
-        budget=budget,
-        improve=planner is None if improve is None else improve,
-        model=str(model) if model is not None else None,
-    )
+    model = str(model) if model is not None else None
+    return run(domain, problem, planner, timeout, scrub=scrub, budget=budget, improve=improve, model=model)
 
 
 def validate_plan(domain: ir.Domain, problem: ir.Problem, plan: str | list[str]) -> Validation:

@@ -140,10 +140,9 @@ def attempt(
             before = time.perf_counter()
             until = before + IMPROVE_SECONDS if deadline is None else deadline - VALIDATE_RESERVE
             steps, report.first_length = grounding.improved(steps, until, restarts=deadline is not None), len(steps)
-            report.improve_seconds += time.perf_counter() - before
-            log.info(
-                "improved the plan: %d steps to %d in %.2f s", report.first_length, len(steps), report.improve_seconds
-            )
+            seconds = time.perf_counter() - before
+            report.improve_seconds += seconds
+            log.info("improved the plan: %d steps to %d in %.2f s", report.first_length, len(steps), seconds)
         before = time.perf_counter()
         verdict = validate_plan(domain, problem, steps)
         report.validate_seconds += time.perf_counter() - before

@@ -9,7 +9,15 @@ from pathlib import Path
 
 def _mode() -> int:
     """What an ordinary open() would give a new file: 0666 less the umask (mkstemp's 0600 would
-    hide a user's outputs from the group the umask shares them with)."""
+    hide a user's outputs from the group the umask shares them with). The umask is read from
+    /proc where Linux shows it: setting it to read it back would hand a thread that creates a
+    file meanwhile (the planners' forks) a umask of 0."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return 0o666 & ~int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
     umask = os.umask(0)
     os.umask(umask)
     return 0o666 & ~umask

@@ -79,11 +79,29 @@ def _reads(op: _Op) -> int:
     return mask
 
 
+class _Index:
+    """Actions by their lowest positive precondition fluent, so a state's successors come from
+    the lists of the fluents it holds (and those with no positive precondition)."""
+
+    def __init__(self, ops):
+        self.by_fact: dict[int, list[_Op]] = defaultdict(list)
+        self.free: list[_Op] = []
+        for op in ops:
+            (self.by_fact[(op.pre & -op.pre).bit_length() - 1] if op.pre else self.free).append(op)
+
+    def successors(self, task: _Task, state: int):
+        for fluent in _bits(state):
+            for op in self.by_fact.get(fluent, ()):
+                if task.applies(op, state):
+                    yield op, task.apply(op, state)
+        for op in self.free:
+            if task.applies(op, state):
+                yield op, task.apply(op, state)
+
+
 class _Task:
     def __init__(self, grounded: GroundProblem):
         self.ops: dict[tuple, _Op] = {}
-        self.by_fact: dict[int, list[_Op]] = defaultdict(list)  # by the lowest precondition fluent
-        self.free: list[_Op] = []  # no positive precondition
         for a in grounded.actions:
             add = _mask(a.add)
             conditional = tuple(
@@ -93,37 +111,28 @@ class _Task:
             cost = a.cost if grounded.metric else 1
             op = _Op(a, _mask(a.pre), _mask(a.pre_false), add, _mask(a.delete) & ~add, conditional, cost)
             self.ops[(a.name, a.args)] = op
-            (self.by_fact[min(a.pre)] if a.pre else self.free).append(op)
+        self.index = _Index(self.ops.values())
         self.init = _mask(grounded.init)
         self.goal, self.goal_false = _mask(grounded.goal), _mask(grounded.goal_false)
-
-    def applies(self, op: _Op, state: int) -> bool:
-        return state & op.pre == op.pre and not state & op.pre_false
-
-    def apply(self, op: _Op, state: int) -> int:
-        add, delete = op.add, op.delete
-        for when, when_false, c_add, c_delete in op.conditional:
-            if state & when == when and not state & when_false:
-                add, delete = add | c_add, delete | c_delete
-        return (state & ~(delete & ~add)) | add
 
     def holds(self, state: int, need: int, need_false: int) -> bool:
         return state & need == need and not state & need_false
 
+    def applies(self, op: _Op, state: int) -> bool:
+        return self.holds(state, op.pre, op.pre_false)
+
+    def apply(self, op: _Op, state: int) -> int:
+        add, delete = op.add, op.delete
+        for when, when_false, c_add, c_delete in op.conditional:
+            if self.holds(state, when, when_false):
+                add, delete = add | c_add, delete | c_delete
+        return (state & ~(delete & ~add)) | add
+
     def is_goal(self, state: int) -> bool:
-        return state & self.goal == self.goal and not state & self.goal_false
+        return self.holds(state, self.goal, self.goal_false)
 
     def successors(self, state: int):
-        rest = state
-        while rest:
-            low = rest & -rest
-            for op in self.by_fact.get(low.bit_length() - 1, ()):
-                if self.applies(op, state):
-                    yield op, self.apply(op, state)
-            rest ^= low
-        for op in self.free:
-            if self.applies(op, state):
-                yield op, self.apply(op, state)
+        return self.index.successors(self, state)
 
     def run(self, plan: list[_Op]) -> list[int] | None:
         """The states the plan visits, or None where a step does not apply."""
@@ -285,23 +294,16 @@ class _Routes:
 
     def __init__(self, task: _Task, moving: int, moves: list[_Op], deadline: float):
         self.task, self.moving, self.deadline = task, moving, deadline
-        self.by_fact: dict[int, list[_Op]] = defaultdict(list)
-        self.free: list[_Op] = []
+        self.index = _Index(moves)
         self.relevant = moving
         for op in moves:
             self.relevant |= _reads(op)
-            (self.by_fact[(op.pre & -op.pre).bit_length() - 1] if op.pre else self.free).append(op)
         self.searches: dict[int, _Search] = {}
         self.answers: dict[tuple[int, int, int], tuple | None] = {}
 
     def successors(self, state: int):
-        for fluent in _bits(state & self.relevant):
-            for op in self.by_fact.get(fluent, ()):
-                if self.task.applies(op, state):
-                    yield op, self.task.apply(op, state)
-        for op in self.free:
-            if self.task.applies(op, state):
-                yield op, self.task.apply(op, state)
+        """Of a state the searches hold: the relevant fluents only, which are all moves read."""
+        return self.index.successors(self.task, state)
 
     def route(self, state: int, need: int, need_false: int) -> tuple[int, int, tuple[_Op, ...]] | None:
         """The cheapest route from `state` to a state where `need` holds and `need_false` does
@@ -441,14 +443,17 @@ class _Reorderer:
         return schedule
 
 
-def _reorder(task: _Task, plan: list[_Op], deadline: float, restarts: bool) -> list[_Op]:
+def _reorderer(task: _Task, plan: list[_Op], deadline: float) -> _Reorderer | None:
+    """The reorderer of the plan's moves and work, or None where the plan has no moves."""
+    moving, moves = _moving_part(task, plan)
+    return _Reorderer(task, moving, moves, deadline) if moving else None
+
+
+def _reorder(reorderer: _Reorderer, plan: list[_Op], restarts: bool) -> list[_Op]:
     """The plan with blocks of its work moved where the routes between them cost least: a
     descent, and with `restarts` iterated local search (kick the best order, descend again,
     keep what is cheaper) until the deadline."""
-    moving, moves = _moving_part(task, plan)
-    if not moving:
-        return plan
-    reorderer = _Reorderer(task, moving, moves, deadline)
+    moving = reorderer.routes.moving
     work = [op for op in plan if _changes(op) and not _changes(op) & moving]
     try:
         first = reorderer.schedule(work, _cost(plan) + 1)
@@ -458,7 +463,7 @@ def _reorder(task: _Task, plan: list[_Op], deadline: float, restarts: bool) -> l
         return plan
     best = reorderer.descend(first)
     rng = random.Random(0)
-    while restarts and time.perf_counter() < deadline:
+    while restarts and time.perf_counter() < reorderer.routes.deadline:
         found = reorderer.descend(reorderer.kick(best, rng))
         if found.cost() <= best.cost():
             best = found
@@ -482,7 +487,10 @@ def improve(
     states = task.run(plan)
     if states is None or not task.is_goal(states[-1]):
         return None
-    plan = _eliminate(task, _shorter(plan, _reorder(task, plan, deadline, restarts=False)))
+    reorderer = _reorderer(task, plan, deadline)
+    if reorderer is not None:
+        plan = _shorter(plan, _reorder(reorderer, plan, restarts=False))
+    plan = _eliminate(task, plan)
     states, level = task.run(plan), 1
     while level <= depth and time.perf_counter() < deadline:
         found = _neighbourhood(task, states, level, deadline)
@@ -493,8 +501,8 @@ def improve(
             plan, states = found, task.run(found)
         else:
             level += 1
-    if restarts:
-        plan = _eliminate(task, _shorter(plan, _reorder(task, plan, deadline, restarts=True)))
+    if restarts and reorderer is not None:
+        plan = _eliminate(task, _shorter(plan, _reorder(reorderer, plan, restarts=True)))
     return [(op.action.name, op.action.args) for op in plan]
 
 

@@ -39,7 +39,7 @@ def scrubbed_targets(domain: ir.Domain, problem: ir.Problem, mode: str | None) -
 def plan(
     domain: ir.Domain,
     problem: ir.Problem,
-    planner_name: str,
+    planner_name: str | None = None,
     timeout: float | None = None,
     memory_mb: int | None = None,
     scrub: str | None = None,
@@ -48,19 +48,23 @@ def plan(
     model: str | None = None,
     workdir: Path | None = None,
     budget: float | None = None,
-    improve: bool = False,
+    improve: bool | None = None,
 ) -> PlanReport:
     """Solve `problem` (SCRUBbed first in mode `scrub`, falling back as scrubbed_targets says)
     and validate the plan on the full problem. The planner works in `workdir` where one is
     given (a caller that watches an anytime planner's plans), else in a temporary folder.
-    With `improve`, a satisficing planner's plan is improved (tgc.improve) for up to
-    tgc.attempt.IMPROVE_SECONDS. With a `budget` (seconds of wall from `started`), it is improved until the
-    budget's end, less the time to validate it; an anytime planner stops in time for that, and
+    Without `planner_name`, FIRST_PLANNER plans. With `improve` (by default: where no planner is
+    named), a satisficing planner's plan is improved (tgc.improve) for up to
+    tgc.attempt.IMPROVE_SECONDS. With a `budget` (seconds of wall from `started`), it is improved
+    until the budget's end, less the time to validate it; an anytime planner stops in time for that, and
     where it has no plan by then, FIRST_PLANNER looks for the first one until `timeout`
     (FIRST_PLAN_TIMEOUT where none is given): the budget bounds the search for a better plan,
     never the chance of having one."""
     from tgc.backends.planners import planner
 
+    if improve is None:
+        improve = planner_name is None
+    planner_name = planner_name or FIRST_PLANNER
     engine = planner(planner_name)
     if engine.needs_model:
         engine = engine.with_model(domain, model)

@@ -46,11 +46,7 @@ def bounded(kind: type, low, high):
 
 
 SECONDS = bounded(float, 0.001, 1e7)
-
-
 MEGABYTES = bounded(int, 1, 10**7)
-
-
 COUNT = bounded(int, 1, 10**9)
 
 

@@ -26,23 +26,19 @@ def cmd_plan(args: argparse.Namespace) -> int:
     from tgc import ir
     from tgc.planning import plan
 
-    started = STARTED
     domain, problem = load_domain_and_problem(args)
-    from tgc.planning import FIRST_PLANNER
-
-    planner = args.planner or FIRST_PLANNER
     report = plan(
         domain,
         problem,
-        planner,
+        args.planner,
         args.timeout,
         args.memory,
         args.scrub,
-        started,
+        STARTED,
         args.stats,
         args.model,
         budget=args.budget,
-        improve=args.planner is None if args.improve is None else args.improve,
+        improve=args.improve,
     )
     if args.out and report.plan:
         out = Path(args.out)

@@ -18,6 +18,7 @@ from dataclasses import asdict, dataclass
 
 from tgc.errors import TgcError
 from tgc.learning.graphs import Graph, Vocabulary
+from tgc.learning.policy import Choice
 
 try:
     import torch
@@ -102,16 +103,6 @@ class Example:
     graph: Graph
     labels: list[float]  # 1 where the teacher's plan uses the object
     mask: list[float]  # 1 where the object counts for this scorer
-
-
-@dataclass
-class Choice:
-    """A state of a teacher's plan: the state's graph, the applicable actions as (schema,
-    argument node indexes), and which of them the teacher took."""
-
-    graph: Graph
-    options: list[tuple[int, list[int]]]
-    taken: int
 
 
 @dataclass

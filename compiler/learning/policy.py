@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 import sys
 from collections import Counter
+from dataclasses import dataclass
 
 from tgc import ir
 from tgc.learning.graphs import Graph, Vocabulary, problem_graph
@@ -16,6 +17,16 @@ from tgc.passes.ground import GroundAction, GroundProblem, successor
 
 STEP_SLACK, MIN_STEPS = 4, 100  # the step bound: 4× the goal's h_add estimate, at least 100
 FAILED_EXIT = 1  # the child's exit where the policy reached no goal (it proves nothing)
+
+
+@dataclass
+class Choice:
+    """A state of a teacher's plan: the state's graph, the applicable actions as (schema,
+    argument node indexes), and which of them the teacher took."""
+
+    graph: Graph
+    options: list[tuple[int, list[int]]]
+    taken: int
 
 
 class StateView:
@@ -43,8 +54,8 @@ class StateView:
         return state.issuperset(self.grounded.goal) and not state.intersection(self.grounded.goal_false)
 
 
-def choices(view: StateView, steps: list[tuple[str, tuple[str, ...]]]) -> list[tuple[Graph, list, int]]:
-    """(state graph, options, the teacher's option) for each state of the teacher's plan; a step
+def choices(view: StateView, steps: list[tuple[str, tuple[str, ...]]]) -> list[Choice]:
+    """The teacher's choice in each state of its plan; a step
     that changes nothing (no ground action) is passed over, and the choices end where a step
     does not apply."""
     state, found = frozenset(view.grounded.init), []
@@ -55,7 +66,7 @@ def choices(view: StateView, steps: list[tuple[str, tuple[str, ...]]]) -> list[t
             if any(a.name == name and a.args == args for a in view.grounded.actions):
                 break  # not applicable here: not a plan of this ground task
             continue
-        found.append((view.graph(state), [view.option(a) for a, _ in options], taken))
+        found.append(Choice(view.graph(state), [view.option(a) for a, _ in options], taken))
         state = options[taken][1]
     return found
 

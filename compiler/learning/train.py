@@ -84,7 +84,6 @@ def _flat(items: list, which: str) -> list:
 
 def _choices(domain, problem, report, vocabulary) -> list:
     """The teacher's choices in each state of its plan, on the SCRUBbed problem it planned."""
-    from tgc.learning.model import Choice
     from tgc.learning.policy import StateView, choices
     from tgc.passes.ground import ground
     from tgc.passes.scrub import scrub
@@ -93,4 +92,4 @@ def _choices(domain, problem, report, vocabulary) -> list:
     target = scrub(domain, problem, report.scrub) if report.scrub else problem
     view = StateView(domain, target, ground(domain, target), vocabulary)
     steps = [(s.action, s.args) for s in parse_plan(Source("plan", "\n".join(report.plan)))]
-    return [Choice(*choice) for choice in choices(view, steps)]
+    return choices(view, steps)

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections import Counter, defaultdict, deque
+from functools import cache
 
 from tgc import ir
 from tgc.errors import TgcError, did_you_mean
@@ -253,18 +254,17 @@ def _nearest_instances(links: _Links, literals: list[list[str]], start: set[str]
     nearest to the one before it, a different instance per literal while the class has enough)
     the fewest room hops reach, and the tour goes on from its last instance. Nearest to the
     agent alone would pair an item with a receptacle on another floor."""
-    rooms_of = {}
-    distances: dict[frozenset, dict[str, int]] = {}
 
+    @cache
     def rooms(instance: str) -> frozenset:
-        if instance not in rooms_of:
-            rooms_of[instance] = frozenset(links.close({instance}, [instance]) & links.rooms.keys())
-        return rooms_of[instance]
+        return frozenset(links.close({instance}, [instance]) & links.rooms.keys())
+
+    @cache
+    def distances(here: frozenset) -> dict[str, int]:
+        return links.room_distances(set(here))
 
     def hops(here: frozenset, instance: str) -> tuple[int, str]:
-        if here not in distances:
-            distances[here] = links.room_distances(set(here))
-        reached = distances[here]
+        reached = distances(here)
         return (min((reached[r] for r in rooms(instance) if r in reached), default=len(links.rooms) + 1), instance)
 
     taken: dict[str, set[str]] = defaultdict(set)
