@@ -1,7 +1,7 @@
 """tgc, the Taskography compiler: planning domains in YAML and PDDL, compiled through one IR.
 
 The Python API (tgc.api), imported on first use so that `import tgc` stays cheap:
-`load_domain`, `load_problem`, `load_scene`, `to_pddl`, `scrub`, `plan`, `validate_plan`, and
+`load_domain`, `load_problem`, `load_scene`, `bind_scene`, `to_pddl`, `to_up`, `scrub`, `plan`, `validate_plan`, and
 `TgcError`, the error bad input raises."""
 
 from __future__ import annotations
@@ -9,10 +9,21 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 __version__ = "0.1.0"
-__all__ = ["TgcError", "load_domain", "load_problem", "load_scene", "plan", "scrub", "to_pddl", "validate_plan"]
+__all__ = [
+    "TgcError",
+    "bind_scene",
+    "load_domain",
+    "load_problem",
+    "load_scene",
+    "plan",
+    "scrub",
+    "to_pddl",
+    "to_up",
+    "validate_plan",
+]
 
 if TYPE_CHECKING:
-    from tgc.api import load_domain, load_problem, load_scene, plan, scrub, to_pddl, validate_plan
+    from tgc.api import bind_scene, load_domain, load_problem, load_scene, plan, scrub, to_pddl, to_up, validate_plan
     from tgc.errors import TgcError
 
 

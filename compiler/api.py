@@ -37,12 +37,39 @@ def load_scene(path: str | Path) -> LoadedScene:
     return load(path)
 
 
+def bind_scene(
+    domain: ir.Domain, scene: LoadedScene, goal: str | None = None, inputs: dict[str, str] | None = None
+) -> ir.Problem:
+    """A problem over the scene's objects and initial facts, bound as the domain spec's `scene:`
+    section says (`tgc compile --scene`). `goal` is a formula in tgc's expression language over the
+    problem's objects (default: the scene file's own goal); `inputs` choose the spec's inputs
+    (`{"start": "place0_door_room1_kitchen"}`; default: the scene's own start, else the first
+    that fits). A scene read from an official problem sets the domain's `bag_slots`: load the
+    domain with `params=scene.params` to keep them."""
+    from tgc.loading import parse_goal
+    from tgc.passes.bind import Task, bind
+
+    declared = {i.name for i in domain.scene.inputs} if domain.scene else set()
+    chosen = {"start": scene.start} if scene.start and "start" in declared else {}
+    chosen.update(inputs or {})
+    formula = parse_goal(goal, domain) if goal is not None else scene.goal
+    return bind(domain, scene.scene, Task(chosen, formula, scene.problem.name if scene.problem else None))
+
+
 def to_pddl(domain: ir.Domain, problem: ir.Problem | None = None) -> tuple[str, str | None]:
     """The PDDL text of the domain and of the problem (None without one), as `tgc compile`
     writes them."""
     from tgc.backends.pddl import render_domain, render_problem
 
     return render_domain(domain), render_problem(problem) if problem is not None else None
+
+
+def to_up(domain: ir.Domain, problem: ir.Problem):
+    """The unified-planning `Problem` of the domain and problem, built from the IR (derived
+    predicates inlined, as UP has no axioms)."""
+    from tgc.backends.up import to_up as build
+
+    return build(domain, problem)
 
 
 def scrub(domain: ir.Domain, problem: ir.Problem, mode: str = "paths") -> ir.Problem:

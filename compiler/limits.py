@@ -3,7 +3,7 @@
 Each is sized far above any real input (the deepest formula of the Taskography domains nests 6
 levels, the largest Gibson 3DSG archive inflates to a few MB) and far below what would exhaust
 Python's stack or the machine's memory, so hostile input ends fast with exit 2 and a message
-naming the limit. The README lists them.
+naming the limit. docs/input.md lists them.
 """
 
 from __future__ import annotations

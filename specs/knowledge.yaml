@@ -31,7 +31,7 @@ items:
 
 # Labels other sources use (Hydra / Spark-DSG labelspaces, ADE20k- and Matterport-style names) for a
 # class of the vocabulary. A Spark-DSG label that is neither a class nor a synonym becomes a class
-# of its own (see the README's "Scenes").
+# of its own (see docs/scenes.md).
 synonyms:
   table: dining_table
   desk: dining_table

@@ -7,7 +7,7 @@ wrong types, names that are PDDL). An outcome is `ok` (exit 0), `bad input` (exi
 located message) or `other`: a traceback, an internal error, a hang past the deadline, any
 other exit. The contract is that `other` never happens.
 
-    python tests/fuzzing.py --inputs 10000        # on demand: every reader, the README's figure
+    python tests/fuzzing.py --inputs 10000        # on demand: every reader, docs/input.md's figure
     tests/test_fuzz.py                            # in CI: a bounded run of the same readers
 """
 

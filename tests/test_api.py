@@ -33,7 +33,21 @@ def test_entry_points_plan_validate_scrub_and_write_pddl():
     domain_text, problem_text = tgc.to_pddl(domain, small)
     assert domain_text.startswith("(define (domain rearrangement)") and "(:objects" in problem_text
     assert tgc.to_pddl(domain)[1] is None
-    assert tgc.load_scene(ROOT / "examples" / "scenes" / "flat.yaml").scene.name == "small_flat"
+
+
+def test_a_scene_bound_to_a_domain_plans_and_goes_to_unified_planning():
+    domain = tgc.load_domain("rearrangement")
+    scene = tgc.load_scene(ROOT / "examples" / "scenes" / "flat.yaml")
+    assert scene.scene.name == "small_flat"
+    problem = tgc.bind_scene(domain, scene, goal="inreceptacle(item20_apple_smallitem, receptacle10_refrigerator)")
+    assert {"robot", "item20_apple_smallitem", "receptacle10_refrigerator"} <= {o.name for o in problem.objects}
+    report = tgc.plan(domain, problem)
+    assert report.status == "solved" and tgc.validate_plan(domain, problem, report.plan)
+    up_problem = tgc.to_up(domain, problem)
+    assert len(up_problem.goals) == 1 and up_problem.name
+    with pytest.raises(tgc.TgcError) as raised:
+        tgc.bind_scene(domain, scene, goal="inreceptacle(item20_apple_smallitem, receptacle99)")
+    assert "receptacle99" in raised.value.render()
 
 
 def test_bad_input_raises_the_located_error():

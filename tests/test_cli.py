@@ -86,36 +86,97 @@ def test_written_files_follow_the_umask(tmp_path):
         assert os.stat(out / "domain.pddl").st_mode & 0o777 == mode
 
 
+def documented_json_keys() -> dict[str, tuple[set[str], set[str]]]:
+    """Per command of docs/cli.md's `--json` table: its top-level keys, and the keys of the
+    objects in its list (`[{...}]`), as the table writes them."""
+    import re
+
+    from conftest import ROOT
+
+    table = {}
+    for row in re.findall(r"^\| `(tgc [a-z ]+)` \| (.*) \|$", (ROOT / "docs" / "cli.md").read_text(), re.M):
+        command, keys = row
+        items = re.search(r"\[\{(.*?)\}\]", keys)
+        top = re.sub(r"\[\{.*?\}\]|\([^()]*\)", "", keys)
+        table[command] = (set(re.findall(r"`(\w+)`", top)), set(re.findall(r"`(\w+)`", items[1])) if items else set())
+    return table
+
+
 def test_every_result_command_prints_json(tmp_path):
-    """--json on each command that prints results: one object, the keys the README documents,
-    and the same facts as the text output."""
+    """--json on each command that prints results: one object, with exactly the keys docs/cli.md
+    documents, and the same facts as the text output."""
     import json
 
     from conftest import ROOT, run_tgc
 
+    documented = documented_json_keys()
+    assert set(documented) == {
+        "tgc plan",
+        "tgc validate",
+        "tgc planners",
+        "tgc suites",
+        "tgc scene info",
+        "tgc scrub",
+        "tgc bench",
+    }
+
     def as_json(*args):
         result = run_tgc(*args, "--json")
         assert result.returncode in (0, 1), result.stderr
-        return json.loads(result.stdout)
+        printed = json.loads(result.stdout)
+        command = "tgc " + " ".join(str(a) for a in args[: 2 if args[0] == "scene" else 1])
+        top, items = documented[command]
+        assert set(printed) == top, f"{command} --json: {sorted(set(printed) ^ top)} differ from docs/cli.md"
+        listed = [
+            value for value in printed.values() if isinstance(value, list) and value and isinstance(value[0], dict)
+        ]
+        assert all(set(value[0]) == items for value in listed), f"{command} --json: list items differ from docs/cli.md"
+        return printed
 
     planners = as_json("planners")
-    assert set(planners) == {"planners", "up_engines"}
-    assert {"name", "kind", "accepts", "engine", "unavailable"} == set(planners["planners"][0])
     assert "fd-lama-first" in {p["name"] for p in planners["planners"]}
     suites = as_json("suites")["suites"]
-    assert {"name", "sampler", "params", "split", "train", "test"} == set(suites[0])
     assert ("taskographyv2tiny1", 40) in {(s["name"], s["train"]) for s in suites}
     scene = as_json("scene", "info", ROOT / "examples" / "scenes" / "flat.yaml")
     assert scene["counts"]["room"] == 3 and scene["doors"] == 2 and scene["floors"] == [{"label": "a", "rooms": 3}]
     apartment = ROOT / "examples" / "apartment" / "problem.pddl"
     plan = tmp_path / "plan"
-    assert run_tgc("plan", "rearrangement", apartment, "--out", plan).returncode == 0
+    assert as_json("plan", "rearrangement", apartment, "--out", plan)["status"] == "solved"
     verdict = as_json("validate", "rearrangement", apartment, plan)
     assert verdict["valid"] and verdict["length"] == verdict["cost"] > 0 and verdict["failed_step"] is None
     plan.write_text("(gotolocation nobody)\n")
     assert as_json("validate", "rearrangement", apartment, plan)["valid"] is False
     scrubbed = as_json("scrub", "rearrangement", apartment, "--out", tmp_path / "s.pddl", "--stats")
     assert scrubbed["out"] == str(tmp_path / "s.pddl") and set(scrubbed["stats"]) == {"full", "scrubbed"}
+    suite = tmp_path / "suite"
+    assert (
+        run_tgc(
+            "sample",
+            "taskographyv2tiny1",
+            "--generate",
+            "tiny",
+            "--train-problems",
+            "1",
+            "--test-problems",
+            "1",
+            "--out",
+            suite,
+        ).returncode
+        == 0
+    )
+    bench = as_json(
+        "bench",
+        "--suite",
+        suite,
+        "--planners",
+        "fd-lama-first",
+        "--scrub",
+        "on",
+        "--db",
+        tmp_path / "r.sqlite",
+        "--quiet",
+    )
+    assert bench["jobs"] == 1 and bench["statuses"] == {"solved": 1}
 
 
 def test_quiet_by_default_and_verbose_says_what_it_does():

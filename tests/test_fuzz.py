@@ -1,4 +1,4 @@
-"""Every reader of untrusted input, fuzzed by tests/fuzzing.py (a bounded run here; the README's
+"""Every reader of untrusted input, fuzzed by tests/fuzzing.py (a bounded run here; docs/input.md's
 figure comes from `python tests/fuzzing.py --inputs 10000`): each mutated input compiles or gets
 one located error, exit 2; never a traceback, an internal error or a hang."""
 

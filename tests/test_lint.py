@@ -9,7 +9,7 @@ from pathlib import Path
 
 from conftest import ROOT
 
-FOLDERS = ["compiler", "backends", "tests", "benchmarks"]
+FOLDERS = ["compiler", "backends", "tests", "benchmarks", "docs"]
 
 
 def _ruff() -> list[str]:

@@ -25,7 +25,7 @@ FULL = OFFICIAL_PDDL / "taskographyv2tiny1_test" / "problem40.pddl"
 def test_planners_solve_small_official_problems(path):
     domain = load_domain("rearrangement")
     problem = load_problem(path, domain)
-    # pyperplan (~7 s a problem) is tested below; the UP engines time out on these domains (README);
+    # pyperplan (~7 s a problem) is tested below; the UP engines time out on these domains (docs/planners.md);
     # the learned planners and the relational policy need a model (tests/test_learning.py)
     slow = (Pyperplan, UpEngine, LearnedPlanner)
     fast = [n for n, p in PLANNERS.items() if not isinstance(p, slow) and not p.needs_model and p.unavailable() is None]

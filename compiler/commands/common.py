@@ -111,7 +111,7 @@ def add_json(parser: argparse.ArgumentParser, what: str) -> None:
 
 
 def print_json(data: dict) -> int:
-    """A command's `--json` output: one object (its schema in the README's table)."""
+    """A command's `--json` output: one object (its schema in docs/cli.md's table)."""
     print(json.dumps(data, indent=1))
     return EXIT_OK
 
@@ -134,15 +134,10 @@ SCENE_KINDS = "a Gibson .npz, a Spark-DSG JSON, a Taskography PDDL problem or a 
 def scene_problem(args: argparse.Namespace, params: dict[str, str]):
     """The domain and the problem bound from --scene (its own start, bag slots and goal where
     the scene is a PDDL problem, overridden by --input, --param and --goal)."""
-    from tgc.loading import load_domain, parse_goal
-    from tgc.passes.bind import Task, bind
+    from tgc.api import bind_scene
+    from tgc.loading import load_domain
     from tgc.scenes.load import load_scene
 
     loaded = load_scene(args.scene, args.voxel)
     domain = load_domain(args.domain, {**loaded.params, **params}, args.relations)
-    declared = {i.name for i in domain.scene.inputs} if domain.scene else set()
-    inputs = {"start": loaded.start} if loaded.start and "start" in declared else {}
-    inputs.update(parse_params(args.input, "--input"))
-    goal = parse_goal(args.goal, domain) if args.goal else loaded.goal
-    name = loaded.problem.name if loaded.problem else None
-    return domain, bind(domain, loaded.scene, Task(inputs, goal, name))
+    return domain, bind_scene(domain, loaded, args.goal, parse_params(args.input, "--input"))

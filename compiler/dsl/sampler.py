@@ -3,7 +3,7 @@
 A sampler names the domain its tasks are for, its parameters (k, n, ...), how the agent's
 start is drawn and a goal template: `count` literals `literal(v1, ...)` whose variables are
 chosen among scene entities (or the classes present) that satisfy `where`, each `distinct`
-variable at most once, with an optional `weight`. See the README, "Task samplers".
+variable at most once, with an optional `weight`. See docs/samplers.md.
 """
 
 from __future__ import annotations

@@ -94,7 +94,10 @@ def read_relations(source: Source, domain: ir.Domain) -> ir.Domain:
     root = Located(source, compose(source))
     top = fields(root, "a relations file (scene: and scrub: sections)", RELATIONS_KEYS)
     if not top:
-        raise root.error("a relations file needs a 'scene:' or a 'scrub:' section", "see the README's 'Scene binding'")
+        raise root.error(
+            "a relations file needs a 'scene:' or a 'scrub:' section",
+            "see docs/scenes.md, 'Binding a scene to a domain'",
+        )
     sections = {section: _section_entries(top, section) for section in SECTIONS}
     bare = dataclasses.replace(domain, scene=None, relations=None)
     with_sections = _with_sections(bare, sections, _SpecReader({}))

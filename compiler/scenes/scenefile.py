@@ -61,7 +61,7 @@ def _validate(source: Source, root: Located, data: Any) -> None:
         raise TgcError(
             f"scene file ({form} form), at {where}: {error.message}",
             node.span,
-            "see specs/scene.schema.json and the README's 'Scene files'",
+            "see specs/scene.schema.json and docs/scenes.md, 'Scene files'",
         )
 
 

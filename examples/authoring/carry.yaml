@@ -1,5 +1,5 @@
 # A robot with `hands` hands carries things between rooms whose doors it must open first,
-# and charges the tools lying at its base. A complete tgc domain spec (see the README).
+# and charges the tools lying at its base. A complete tgc domain spec (see docs/language.md).
 domain: carry
 parameters:
   hands: {default: 2, min: 1, doc: how many things the robot holds at once}

@@ -1,5 +1,5 @@
 # A robot wipes the dirty tables of a building with a sponge it must wet at a sink first: a domain
-# of its own, bound to any scene, with a sampler and SCRUB relations (README: "Your own domain").
+# of its own, bound to any scene, with a sampler and SCRUB relations (docs/own-domain.md).
 domain: wipe
 types:
   room:

@@ -62,7 +62,7 @@ actions:
     precondition: atlocation(a, l) and receptacleatlocation(r, l) and receptacleopeningtype(r) and receptacleopened(r) and holds(a, i)
     effect: *put
 
-# How a scene graph becomes a problem (see the README, "Scenes"): objects from scene entities,
+# How a scene graph becomes a problem (see docs/scenes.md): objects from scene entities,
 # initial facts from rules over the scene's relations. The agent starts at a door place.
 scene:
   inputs:
@@ -83,7 +83,7 @@ scene:
     inanyreceptacle(i): "exists(r: receptacle): supports(r, i)"
     receptacleopeningtype(r): openable(r)
 
-# What SCRUB follows (see the README, "SCRUB"): from a kept object to its ancestors, and back
+# What SCRUB follows (see docs/scrub.md): from a kept object to its ancestors, and back
 # from what an ancestor needs to be entered.
 scrub:
   keep: [agent]

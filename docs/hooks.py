@@ -1,0 +1,33 @@
+"""MkDocs hook: the command reference of docs/cli.md is `tgc COMMAND --help` of every command,
+generated from tgc's own parser at build time, so it cannot drift from the CLI."""
+
+from __future__ import annotations
+
+import argparse
+import os
+
+MARKER = "<!-- every command's --help -->"
+
+
+def _commands(parser: argparse.ArgumentParser, prefix: str):
+    """(name, parser) of each leaf command under `parser`, in the order --help lists them."""
+    groups = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    if not groups:
+        yield prefix, parser
+    for group in groups:
+        for name, sub in group.choices.items():
+            yield from _commands(sub, f"{prefix} {name}")
+
+
+def reference() -> str:
+    os.environ["COLUMNS"] = "100"  # argparse wraps to the terminal; the page is one width
+    from tgc.cli import build_parser
+
+    sections = []
+    for name, parser in _commands(build_parser(), "tgc"):
+        sections.append(f"### `{name}`\n\n```text\n{parser.format_help().rstrip()}\n```\n")
+    return "\n".join(sections)
+
+
+def on_page_markdown(markdown: str, page, config, files) -> str:
+    return markdown.replace(MARKER, reference()) if MARKER in markdown else markdown
