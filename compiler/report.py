@@ -182,12 +182,28 @@ def _legend(ax) -> None:
         ax.legend(fontsize=7)
 
 
+def _seconds(axis, seconds: list[float]) -> None:
+    """A log axis of seconds labelled as plain numbers (0.03, 0.5, 20), as many as fit:
+    matplotlib's own labels are powers of ten, crowded where the range is under a decade."""
+    import math
+
+    from matplotlib import ticker
+
+    positive = [s for s in seconds if s > 0]
+    decades = math.log10(max(positive) / min(positive)) if positive else 0.0
+    subs = (1.0,) if decades > 4 else (1.0, 3.0) if decades > 2 else (1.0, 2.0, 5.0) if decades > 1 else range(1, 10)
+    axis.set_major_locator(ticker.LogLocator(subs=tuple(float(k) for k in subs)))
+    axis.set_major_formatter(ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+    axis.set_minor_formatter(ticker.NullFormatter())
+
+
 def _cactus(ax, planners, solved, **_) -> str:
     for p in planners:
         times = sorted(r["planner_seconds"] for r in solved[p])
         if times:
             ax.plot(times, range(1, len(times) + 1), drawstyle="steps-post", marker=".", label=p)
     ax.set(xscale="log", xlabel="planner time (s)", ylabel="problems solved within it", title="coverage against time")
+    _seconds(ax.xaxis, [r["planner_seconds"] for p in planners for r in solved[p]])
     ax.set_ylim(bottom=0)
     ax.yaxis.get_major_locator().set_params(integer=True)
     _legend(ax)
@@ -199,6 +215,7 @@ def _time_and_length(ax, planners, solved, **_) -> str:
         if solved[p]:
             ax.scatter([r["length"] for r in solved[p]], [r["planner_seconds"] for r in solved[p]], label=p, s=12)
     ax.set(xlabel="plan length", ylabel="planner time (s)", yscale="log", title="time against plan length")
+    _seconds(ax.yaxis, [r["planner_seconds"] for p in planners for r in solved[p]])
     _legend(ax)
     return ax.get_title()
 
@@ -257,6 +274,8 @@ def _versus_time(ax, rows, pair, **_) -> str:
         line(ceiling, color="red", linewidth=0.6, linestyle="--")
     ax.text(low, ceiling, "not solved", color="red", fontsize=7, va="bottom")
     ax.set(xscale="log", yscale="log", xlabel=f"{pair[0]}: time (s)", ylabel=f"{pair[1]}: time (s)")
+    _seconds(ax.xaxis, [low, ceiling])
+    _seconds(ax.yaxis, [low, ceiling])
     ax.set(title="time per problem")
     return ax.get_title()
 

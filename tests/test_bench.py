@@ -224,6 +224,27 @@ def result_row(planner, problem, status, seconds=None, length=None, scrub=0, sui
     }  # fmt: skip
 
 
+@pytest.mark.parametrize(("low", "high"), [(0.031, 0.058), (0.02, 3.0), (0.004, 1200.0)])
+def test_time_axes_are_labelled_in_plain_seconds_that_fit(low, high):
+    """Log time axes say 0.05 or 20, not 5x10^-2, and no more labels than fit, at any range."""
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from tgc.report import _seconds
+
+    figure, ax = plt.subplots(figsize=(6, 5))
+    ax.set(xscale="log", xlim=(low, high))
+    _seconds(ax.xaxis, [low, high])
+    figure.canvas.draw()
+    labels = [t.get_text() for t in ax.get_xticklabels() if t.get_text() and low <= t.get_position()[0] <= high]
+    plt.close(figure)
+    assert 2 <= len(labels) <= 12, labels
+    assert all(float(text) > 0 and "10^" not in text and "$" not in text for text in labels), labels
+
+
 def test_plots_draw_the_panels_the_results_have(tmp_path):
     """Coverage, time/length and failures always; A-vs-B per problem where two planners share
     problems; SCRUB's share only with SCRUB jobs; a legend only of planners with points."""
