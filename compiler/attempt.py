@@ -26,6 +26,10 @@ VALIDATE_RESERVE = 0.03  # with a budget: the time left to validate the improved
 
 @dataclass
 class PlanReport:
+    """How planning one problem ended: the status ('solved', 'timeout', 'memout',
+    'unsolvable', 'error', 'invalid'), the plan validated on the full problem, and where the
+    time went; its fields are the keys of `tgc plan --json` (docs/cli.md)."""
+
     status: str
     planner: str
     plan: list[str] = field(default_factory=list)

@@ -44,6 +44,9 @@ def parse_plan(source: Source) -> list[Step]:
 
 @dataclass
 class Validation:
+    """A plan's verdict: true where the plan is valid; `message` names the failing step and the
+    precondition false there, or the goal literal not reached."""
+
     valid: bool
     message: str
     failed_step: int | None = None  # 0-based index into the plan; None when the plan ran

@@ -276,6 +276,10 @@ class ScrubRelations:
 
 @dataclass(frozen=True)
 class Domain:
+    """A planning domain, from a spec or a PDDL file: its types, constants, predicates, actions
+    and derived predicates, and the spec's `scene:` binding and `scrub:` relations where it has
+    them (outside equality: two domains that plan alike compare equal)."""
+
     name: str
     types: tuple[Type, ...] = ()
     constants: tuple[TypedName, ...] = ()
@@ -310,6 +314,9 @@ class Domain:
 
 @dataclass(frozen=True)
 class Problem:
+    """A problem of a domain: its objects, initial facts (closed world: what is not listed is
+    false) and goal, and whether it minimises total cost."""
+
     name: str
     domain_name: str
     objects: tuple[TypedName, ...] = ()
