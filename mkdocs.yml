@@ -1,6 +1,6 @@
-# The documentation site: `python -m mkdocs serve` (or `build --strict`) from the repository root.
-# `python -m`, not the `mkdocs` script: run as a script, its folder (.venv/bin, which holds the
-# `tgc` script) comes first on the path, and the API pages would look for tgc there.
+# The documentation site: `mkdocs serve` (or `mkdocs build`) from the repository root.
+# docs/hooks.py writes the command reference and keeps the API pages from taking the `tgc`
+# console script for the package.
 site_name: tgc, the Taskography compiler
 site_description: YAML planning domains and 3D scene graphs compiled to PDDL, unified-planning problems and SAT
 docs_dir: docs

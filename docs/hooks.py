@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
+from pathlib import Path
 
 MARKER = "<!-- every command's --help -->"
 
@@ -31,3 +33,10 @@ def reference() -> str:
 
 def on_page_markdown(markdown: str, page, config, files) -> str:
     return markdown.replace(MARKER, reference()) if MARKER in markdown else markdown
+
+
+def on_startup(command, dirty):
+    """Run as the `mkdocs` script, Python puts the script's folder first on the path, and in a
+    virtual environment that folder holds the `tgc` script, which the API pages' loader would
+    take for the package: leave such folders out."""
+    sys.path[:] = [entry for entry in sys.path if not (Path(entry or ".") / "tgc").is_file()]

@@ -113,10 +113,16 @@ def test_every_example_runs(page, tmp_path):
         assert expected in output, f"{page.name}: its examples did not print {expected!r}"
 
 
-def test_site_builds_strictly(tmp_path):
-    """mkdocs in strict mode: a broken link, anchor or API reference fails the build."""
+@pytest.mark.parametrize("launcher", ["module", "script"])
+def test_site_builds_strictly(tmp_path, launcher):
+    """mkdocs in strict mode: a broken link, anchor or API reference fails the build; the same
+    from `python -m mkdocs` and from the `mkdocs` script beside the `tgc` one."""
+    script = Path(sys.executable).parent / "mkdocs"
+    if launcher == "script" and not script.is_file():
+        pytest.skip("no mkdocs script beside this interpreter")
+    mkdocs = [sys.executable, "-m", "mkdocs"] if launcher == "module" else [str(script)]
     result = subprocess.run(
-        [sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir", str(tmp_path / "site")],
+        [*mkdocs, "build", "--strict", "--site-dir", str(tmp_path / "site")],
         cwd=ROOT,
         capture_output=True,
         text=True,
@@ -125,6 +131,8 @@ def test_site_builds_strictly(tmp_path):
     assert result.returncode == 0, result.stderr[-5000:]
     api = (tmp_path / "site" / "api" / "index.html").read_text()
     assert "load_domain" in api and "A built-in domain by name" in api  # generated from the docstrings
+    cli = (tmp_path / "site" / "cli" / "index.html").read_text()
+    assert 'id="tgc-scene-info"' in cli and "--budget" in cli  # every command's help, from the parser
 
 
 def test_every_page_is_in_the_navigation():
