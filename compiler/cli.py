@@ -33,14 +33,21 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def leaf_commands(parser: argparse.ArgumentParser, prefix: str = "tgc"):
+    """(name, parser) of every command that takes no subcommand (`tgc plan`, `tgc scene info`),
+    in the order --help lists them; argparse has no public walk of its subparsers."""
+    groups = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    if not groups:
+        yield prefix, parser
+    for group in groups:
+        for name, sub in group.choices.items():
+            yield from leaf_commands(sub, f"{prefix} {name}")
+
+
 def _add_verbosity(parser: argparse.ArgumentParser) -> None:
-    """-v/--verbose on every command (argparse has no public walk of its subparsers)."""
-    subcommands = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
-    for action in subcommands:
-        for sub in action.choices.values():
-            _add_verbosity(sub)
-    if not subcommands:
-        parser.add_argument(
+    """-v/--verbose on every command."""
+    for _, command in leaf_commands(parser):
+        command.add_argument(
             "-v", "--verbose", action="count", default=0, help="say on stderr what tgc does (-vv: also what it runs)"
         )
 

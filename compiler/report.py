@@ -191,8 +191,8 @@ def _seconds(axis, seconds: list[float]) -> None:
 
     positive = [s for s in seconds if s > 0]
     decades = math.log10(max(positive) / min(positive)) if positive else 0.0
-    subs = (1.0,) if decades > 4 else (1.0, 3.0) if decades > 2 else (1.0, 2.0, 5.0) if decades > 1 else range(1, 10)
-    axis.set_major_locator(ticker.LogLocator(subs=tuple(float(k) for k in subs)))
+    subs = range(1, 10) if decades <= 1 else (1, 2, 5) if decades <= 2 else (1, 3) if decades <= 4 else (1,)
+    axis.set_major_locator(ticker.LogLocator(subs=[float(k) for k in subs]))
     axis.set_major_formatter(ticker.FuncFormatter(lambda v, _: f"{v:g}"))
     axis.set_minor_formatter(ticker.NullFormatter())
 

@@ -3,7 +3,6 @@ generated from tgc's own parser at build time, so it cannot drift from the CLI."
 
 from __future__ import annotations
 
-import argparse
 import os
 import sys
 from pathlib import Path
@@ -11,22 +10,12 @@ from pathlib import Path
 MARKER = "<!-- every command's --help -->"
 
 
-def _commands(parser: argparse.ArgumentParser, prefix: str):
-    """(name, parser) of each leaf command under `parser`, in the order --help lists them."""
-    groups = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
-    if not groups:
-        yield prefix, parser
-    for group in groups:
-        for name, sub in group.choices.items():
-            yield from _commands(sub, f"{prefix} {name}")
-
-
 def reference() -> str:
     os.environ["COLUMNS"] = "100"  # argparse wraps to the terminal; the page is one width
-    from tgc.cli import build_parser
+    from tgc.cli import build_parser, leaf_commands
 
     sections = []
-    for name, parser in _commands(build_parser(), "tgc"):
+    for name, parser in leaf_commands(build_parser()):
         sections.append(f"### `{name}`\n\n```text\n{parser.format_help().rstrip()}\n```\n")
     return "\n".join(sections)
 

@@ -22,7 +22,8 @@ DOCS = ROOT / "docs"
 PAGES = [ROOT / "README.md", *sorted(DOCS.glob("*.md"))]
 RUN = {"sh", "python"}
 FILES = {"yaml", "pddl", "json"}
-NOT_EXAMPLES = {"text"}
+# The markers each kind of block takes: a file block says where it lives, a text block may be output.
+MARKERS = {"run": {None}, "file": {"same as", "excerpt of", "write"}, "text": {None, "output"}}
 BLOCK = re.compile(
     r"(?:<!-- (?P<marker>[a-z ]+)(?:: (?P<path>\S+))? -->\n)?^```(?P<lang>\S*)\n(?P<body>.*?)^```$", re.S | re.M
 )
@@ -82,12 +83,10 @@ def check_file_block(block: Block, work: Path, later: list[Block]) -> None:
         assert block.body == (ROOT / block.path).read_text(), f"{block.where()}: differs from {block.path}"
     elif block.marker == "excerpt of":
         assert block.body in (ROOT / block.path).read_text(), f"{block.where()}: not a part of {block.path}"
-    elif block.marker == "write":
+    else:  # write
         (work / block.path).parent.mkdir(parents=True, exist_ok=True)
         (work / block.path).write_text(block.body)
         assert any(block.path in b.body for b in later if b.lang in RUN), f"{block.where()}: nothing uses {block.path}"
-    else:
-        pytest.fail(f"{block.where()}: a {block.lang} block says where it lives (same as, excerpt of, or write: PATH)")
 
 
 @pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
@@ -97,8 +96,10 @@ def test_every_example_runs(page, tmp_path):
     found = blocks(page)
     printed = []
     for i, block in enumerate(found):
-        assert block.lang in RUN | FILES | NOT_EXAMPLES, (
-            f"{block.where()}: a block is tagged sh, python, a file's language or text"
+        kind = "run" if block.lang in RUN else "file" if block.lang in FILES else block.lang
+        assert kind in MARKERS, f"{block.where()}: a block is tagged sh, python, a file's language or text"
+        assert block.marker in MARKERS[kind], (
+            f"{block.where()}: marker {block.marker!r}; a {block.lang} block takes {sorted(map(str, MARKERS[kind]))}"
         )
         if block.page.name == "README.md" and block.body.startswith("python3 -m venv"):
             continue  # the two commands: tests/test_readme.py and tests/test_packaging.py run them
