@@ -13,7 +13,14 @@ from typing import Iterable
 import jinja2
 
 from tgc import ir
+from tgc.ir.check import RESERVED_TYPES
 from tgc.resources import templates_dir
+
+
+def type_name(name: str) -> str:
+    """A type as PDDL names it: one other readers take as their own (PDDL 2.1's `number`, which
+    Fast Downward refuses as a declared type) gets a trailing '_' (a type never appears in a plan)."""
+    return name + "_" if name.lower() in RESERVED_TYPES else name
 
 
 def term(t: ir.Term) -> str:
@@ -21,7 +28,7 @@ def term(t: ir.Term) -> str:
 
 
 def parameters(params: Iterable[ir.TypedName], lead: str = "") -> str:
-    text = " ".join(f"?{p.name} - {p.type}" for p in params)
+    text = " ".join(f"?{p.name} - {type_name(p.type)}" for p in params)
     return lead + text if text else ""
 
 
@@ -78,38 +85,20 @@ def action_effect(action: ir.Action, indent: int = 2) -> str:
     if action.cost is not None:
         cost = function_term(action.cost) if isinstance(action.cost, ir.FunctionTerm) else str(action.cost)
         parts.append(f"(increase ({ir.TOTAL_COST}) {cost})")
+        if len(parts) == 1:  # Fast Downward's translator takes a bare increase for no effect list
+            return f"(and\n{' ' * indent}{parts[0]})"
     return _conjunction(parts, indent)
 
 
 def requirements(domain: ir.Domain) -> list[str]:
-    """The PDDL requirements the domain's constructs need, in a fixed order."""
-    formulas = [a.precondition for a in domain.actions] + [d.body for d in domain.derived]
-    effects = list(ir.walk_effects(e for a in domain.actions for e in a.effects))
-    formulas += [e.condition for e in effects if isinstance(e, ir.When)]
-    nodes = [n for f in formulas for n in ir.walk(f)]
-    has = lambda *kinds: any(isinstance(n, kinds) for n in nodes)  # noqa: E731
+    """The PDDL requirements the domain's constructs need, as written, in a fixed order."""
+    from tgc.ir.features import conditions, constructs
+
+    formulas, effects = conditions(domain)
     found = [":strips"]
     if domain.types or any(p.type != "object" for a in domain.actions for p in a.parameters):
         found.append(":typing")
-    if any(isinstance(n, ir.Not) and isinstance(n.operand, ir.Atom) for n in nodes):
-        found.append(":negative-preconditions")
-    if has(ir.Or, ir.Imply) or any(
-        isinstance(n, ir.Not) and not isinstance(n.operand, (ir.Atom, ir.Equals)) for n in nodes
-    ):
-        found.append(":disjunctive-preconditions")
-    if has(ir.Equals):
-        found.append(":equality")
-    if has(ir.Exists):
-        found.append(":existential-preconditions")
-    if has(ir.Forall):
-        found.append(":universal-preconditions")
-    if any(isinstance(e, (ir.When, ir.ForallEffect)) for e in effects):
-        found.append(":conditional-effects")
-    if domain.derived:
-        found.append(":derived-predicates")
-    if domain.has_costs:
-        found.append(":action-costs")
-    return found
+    return found + constructs(formulas, effects, bool(domain.derived), domain.has_costs)
 
 
 @lru_cache(maxsize=1)
@@ -126,6 +115,7 @@ def _environment() -> jinja2.Environment:
         pddl_action_effect=action_effect,
         pddl_parameters=parameters,
         pddl_function_term=function_term,
+        pddl_type=type_name,
     )
     return env
 

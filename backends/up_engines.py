@@ -40,6 +40,7 @@ from unified_planning.plans import ActionInstance, SequentialPlan
 
 from tgc import ir
 from tgc.backends.planners import PLANNERS
+from tgc.backends.planners.base import NO_PLAN_AFTER_SCRUB
 from tgc.errors import TgcError
 from tgc.ir.check import PDDL_KEYWORDS
 
@@ -48,6 +49,7 @@ STATUS = {
     "timeout": PlanGenerationResultStatus.TIMEOUT,
     "memout": PlanGenerationResultStatus.MEMOUT,
     "unsolvable": PlanGenerationResultStatus.UNSOLVABLE_PROVEN,
+    NO_PLAN_AFTER_SCRUB: PlanGenerationResultStatus.UNSOLVABLE_INCOMPLETELY,  # nothing proven of the problem
     "error": PlanGenerationResultStatus.INTERNAL_ERROR,
     "invalid": PlanGenerationResultStatus.INTERNAL_ERROR,
 }
@@ -115,6 +117,8 @@ class _FromUp:
         self.names = UpNames()
         self.variables = UpNames(taken=())  # parameters and quantified variables: names of their own
         self.cost_fluents: dict[str, object] = {}
+        self.constants: dict[str, object] = {}  # objects the actions name: the domain's constants
+        self.in_actions = False
 
     def type(self, t) -> str:
         if not t.is_user_type():
@@ -130,7 +134,10 @@ class _FromUp:
         if node.is_variable_exp():
             return ir.Variable(self.variables("variable", node.variable().name))
         if node.is_object_exp():
-            return ir.Constant(self.names("object", node.object().name))
+            name = self.names("object", node.object().name)
+            if self.in_actions:
+                self.constants[name] = node.object()
+            return ir.Constant(name)
         raise _unsupported(f"the term {node}")
 
     def formula(self, node) -> ir.Formula:
@@ -183,7 +190,8 @@ class _FromUp:
             if value < 0:
                 raise _unsupported(f"the negative action cost {value}")
             return value
-        if node.is_fluent_exp() and node.fluent().type.is_int_type():
+        if node.is_fluent_exp() and (node.fluent().type.is_int_type() or node.fluent().type.is_real_type()):
+            # a static fluent (UP's PDDL reader types PDDL's numbers as reals): each value is checked whole
             fluent = node.fluent()
             name = self.names("fluent", fluent.name)
             self.cost_fluents[name] = fluent
@@ -233,8 +241,11 @@ class _FromUp:
                 )
                 if value is None:
                     continue
-                if not value.is_int_constant() or value.constant_value() < 0:
-                    raise _unsupported(f"the cost value {value} of {fluent.name}")
+                whole = value.is_int_constant() or (
+                    value.is_real_constant() and value.constant_value() == int(value.constant_value())
+                )
+                if not whole or value.constant_value() < 0:
+                    raise _unsupported(f"the cost value {value} of {fluent.name} (tgc's costs are whole numbers)")
                 terms = tuple(ir.Constant(self.names("object", o.name)) for o in args)
                 values.append((ir.FunctionTerm(name, terms), int(value.constant_value())))
         return tuple(values)
@@ -251,6 +262,7 @@ class _FromUp:
             elif self.names("fluent", fluent.name) not in self.cost_fluents:
                 raise _unsupported(f"the numeric fluent {fluent.name}")
         actions = []
+        self.in_actions = True
         for action in problem.actions:
             if not isinstance(action, up_model.InstantaneousAction):
                 raise _unsupported(f"the action {action.name}, which is not instantaneous")
@@ -263,13 +275,19 @@ class _FromUp:
                     cost=costs.get(action.name),
                 )
             )
+        self.in_actions = False
         functions = tuple(
             ir.Predicate(name, tuple(self.typed(p.name, p.type) for p in fluent.signature))
             for name, fluent in self.cost_fluents.items()
         )
         domain_name = legal_name(problem.name or "domain")
-        domain = ir.Domain(domain_name, types, (), tuple(predicates), tuple(actions), functions=functions)
-        objects = tuple(ir.TypedName(self.names("object", o.name), self.type(o.type)) for o in problem.all_objects)
+        constants = tuple(ir.TypedName(name, self.type(o.type)) for name, o in self.constants.items())
+        domain = ir.Domain(domain_name, types, constants, tuple(predicates), tuple(actions), functions=functions)
+        objects = tuple(
+            ir.TypedName(name, self.type(o.type))
+            for o in problem.all_objects
+            if (name := self.names("object", o.name)) not in self.constants
+        )
         goal = ir.combine(ir.And, [self.formula(g) for g in problem.goals])
         init = self.initial_state()
         tgc_problem = ir.Problem(
@@ -302,21 +320,31 @@ def from_up(problem) -> tuple[ir.Domain, ir.Problem]:
 # ---------------------------------------------------------------- the engines
 
 
-def _kind(cost_aware: bool, disjunctions: bool) -> ProblemKind:
+def _kind(planner) -> ProblemKind:
+    """The UP problems `planner` solves: every classical one (tgc compiles away for it what it
+    does not read), costs where it reads them; none where it cannot run here, needs a model of
+    `tgc train` (UP passes none) or picks its own objects (UP problems declare no SCRUB
+    relations); flat types only where a UP engine under it takes no others."""
     kind = ProblemKind(version=2)
+    if planner.unavailable() is not None or planner.needs_model or planner.chooses_objects:
+        return kind
     kind.set_problem_class("ACTION_BASED")
-    for feature in ("FLAT_TYPING", "HIERARCHICAL_TYPING"):
-        kind.set_typing(feature)
+    kind.set_typing("FLAT_TYPING")
+    if not planner.flat_types_only:
+        kind.set_typing("HIERARCHICAL_TYPING")
     for feature in CLASSICAL_CONDITIONS:
-        if disjunctions or feature != "DISJUNCTIVE_CONDITIONS":
-            kind.set_conditions_kind(feature)
+        kind.set_conditions_kind(feature)
     for feature in CLASSICAL_EFFECTS:
         kind.set_effects_kind(feature)
     kind.set_quality_metrics("PLAN_LENGTH")
-    if cost_aware:
+    if planner.cost_aware:
         kind.set_quality_metrics("ACTIONS_COST")
         kind.set_actions_cost_kind("STATIC_FLUENTS_IN_ACTIONS_COST")
         kind.set_actions_cost_kind("INT_NUMBERS_IN_ACTIONS_COST")
+        # as UP's PDDL reader makes costs: real-typed static fluents, undefined where no road is
+        # (an undefined cost makes the instance inapplicable); each value must be whole
+        kind.set_actions_cost_kind("REAL_NUMBERS_IN_ACTIONS_COST")
+        kind.set_initial_state("UNDEFINED_INITIAL_NUMERIC")
     return kind
 
 
@@ -336,8 +364,7 @@ class TgcPlanner(Engine, OneshotPlannerMixin):
 
     @classmethod
     def supported_kind(cls) -> ProblemKind:
-        planner = PLANNERS[cls.planner_name]
-        return _kind(planner.cost_aware, not planner.needs_grounding)
+        return _kind(PLANNERS[cls.planner_name])
 
     @classmethod
     def supports(cls, problem_kind: ProblemKind) -> bool:

@@ -98,20 +98,21 @@ class _Grounding(threading.Thread):
 
 def run_engine(engine, domain, target, work: Path, timeout, memory_mb, ready=None):
     """`engine` on `target` in the folder `work`, handed what its costs rule and `prepare` make
-    of it (IR or PDDL, as it takes); `ready()` is called as the planner starts. Its Result and
-    the note on costs."""
+    of it (IR or PDDL, as it takes); `ready()` is called as the planner starts. Its Result, the
+    notes on what it was handed, and the Handed (whose `restore` maps its plan back)."""
     from tgc.passes.costs import for_planner
 
     costed_domain, costed_problem, note = for_planner(engine, domain, target)
-    handed_domain, handed_problem = engine.prepare(costed_domain, costed_problem)
+    handed = engine.prepare(costed_domain, costed_problem)
+    note = "\n".join(filter(None, (note, handed.note and f"{engine.name}: {handed.note}")))
     if engine.translates_ir:
         ready and ready()
-        return engine.solve_ir(handed_domain, handed_problem, work, timeout, memory_mb), note
+        return engine.solve_ir(handed.domain, handed.problem, work, timeout, memory_mb), note, handed
     from tgc.backends.pddl import write_pddl
 
-    files = write_pddl(handed_domain, handed_problem, work)
+    files = write_pddl(handed.domain, handed.problem, work)
     ready and ready()
-    return engine.solve(*files, work, timeout, memory_mb), note
+    return engine.solve(*files, work, timeout, memory_mb), note, handed
 
 
 def attempt(
@@ -130,7 +131,7 @@ def attempt(
         grounding = _Grounding(domain, target) if improving else None
 
     with tempfile.TemporaryDirectory(prefix="tgc-plan-") as tmp:
-        result, note = run_engine(engine, domain, target, workdir or Path(tmp), timeout, memory_mb, ready)
+        result, note, handed = run_engine(engine, domain, target, workdir or Path(tmp), timeout, memory_mb, ready)
     report.status, report.expansions = result.status, result.expansions
     log.info(
         "%s on %s (%d objects): %s in %.2f s", engine.name, target.name, len(target.objects), result.status, result.wall
@@ -139,7 +140,7 @@ def attempt(
     report.planner_seconds += result.wall
     report.plan, report.length, report.cost = [], None, None
     if result.plan is not None:
-        steps = parse_plan(Source("plan", result.plan))
+        steps = handed.restore(parse_plan(Source("plan", result.plan)))
         if grounding is not None:
             before = time.perf_counter()
             until = before + IMPROVE_SECONDS if deadline is None else deadline - VALIDATE_RESERVE

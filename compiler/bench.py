@@ -1,17 +1,23 @@
 """`tgc bench`: run planners over suites, every job in its own process under hard limits, with
 results in SQLite.
 
-A job is (suite, problem, planner, scrub). Each runs as `tgc plan ... --json` in a child
-process of its own (the planner a grandchild with tgc's limits), so a crash, a hang or a leak
-takes nothing else down. Only the runner writes the database, one committed row per finished
-job, keyed by the job: running the same command again skips finished jobs, and a runner
-killed at any moment loses no finished row and duplicates none. Jobs run on a local pool, or
-on a Dask cluster (`--cluster tcp://HOST:PORT`, or `local:N` for a LocalCluster) whose workers
-run the same function.
+A job is a problem, a planner and how it runs: its row is keyed by a digest of everything that
+decides the result (the problem file's content, the domain's, the planner and its options,
+SCRUB, the limits, the budget, the model's content and tgc's version), so a suite sampled with
+other parameters, another seed, or a run with other limits is a new job, never a row reused for
+it; `--reuse` takes a finished row of the same problem, domain, planner and SCRUB whatever its
+limits. Each runs as `tgc plan ... --json` in a child process of its own (the planner a
+grandchild with tgc's limits), so a crash, a hang or a leak takes nothing else down. Only the
+runner writes the database, one committed row per finished job: running the same command again
+skips finished jobs, and a runner killed at any moment loses no finished row and duplicates none.
+Jobs run on a local pool, or on a Dask cluster (`--cluster tcp://HOST:PORT`, or `local:N` for a
+LocalCluster) whose workers run the same function.
 """
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import json
 import os
 import platform
@@ -34,6 +40,11 @@ SATISFICING_TIMEOUT, OPTIMAL_TIMEOUT = 30.0, 600.0  # the paper's limits
 GRACE = 60.0  # beyond the planner's limit, for compiling, SCRUB and validation
 
 COLUMNS = {
+    "job_id": "TEXT NOT NULL",  # the digest of what decides the result
+    "reuse_id": "TEXT",  # the digest of the problem, domain, planner and SCRUB alone (--reuse)
+    "suite_id": "TEXT",  # the digest of the suite's domain and every problem's content
+    "problem_hash": "TEXT",
+    "config": "TEXT",  # JSON: the limits, budget, model, domain and tgc version the job ran with
     "suite": "TEXT NOT NULL",
     "problem": "TEXT NOT NULL",
     "planner": "TEXT NOT NULL",
@@ -55,7 +66,8 @@ COLUMNS = {
     "machine": "TEXT NOT NULL",
     "timestamp": "TEXT NOT NULL",
 }
-KEY = ("suite", "problem", "planner", "scrub")
+KEY = ("job_id",)
+OLD_KEY = ("suite", "problem", "planner", "scrub")  # an older tgc's: its rows are kept, never reused
 
 
 @dataclass(frozen=True)
@@ -64,6 +76,20 @@ class Suite:
     domain: str  # a built-in domain name or a spec / PDDL path, as `tgc plan` takes it
     params: dict[str, str]
     problems: tuple[tuple[str, str], ...]  # (name in the suite, path)
+
+    @functools.cached_property
+    def domain_hash(self) -> str:
+        """The domain as tgc plans it (PDDL, SCRUB relations, parameters applied): a change to
+        any file it comes from that changes it changes this."""
+        from tgc.backends.pddl import render_domain
+        from tgc.loading import load_domain
+
+        domain = load_domain(self.domain, self.params)
+        return digest(render_domain(domain), repr(domain.relations))
+
+    @functools.cached_property
+    def id(self) -> str:
+        return digest(self.domain_hash, sorted((name, file_digest(path)) for name, path in self.problems))
 
 
 @dataclass(frozen=True)
@@ -80,6 +106,9 @@ class Job:
     model: str | None = None
     budget: float | None = None  # `tgc plan --budget`: the best plan within this wall
     improve: bool = False  # `tgc plan --improve`: the planner's plan improved
+    problem_hash: str = ""
+    domain_hash: str = ""
+    suite_id: str = ""
 
     @property
     def label(self) -> str:
@@ -90,11 +119,37 @@ class Job:
         return f"{self.planner}+improve" if self.improve else self.planner
 
     @property
-    def key(self) -> tuple:
-        return (self.suite, self.problem, self.label, int(self.scrub))
+    def reuse_id(self) -> str:
+        """What the result is of: the problem, the domain, the planner as run, SCRUB, the model."""
+        model = file_digest(self.model) if self.model else None
+        return digest(self.problem_hash, self.domain_hash, self.label, self.scrub, model)
+
+    @property
+    def config(self) -> dict:
+        """How it ran, beyond what reuse_id says: the limits and tgc's version (and the digests)."""
+        limits = {"timeout": self.timeout, "memory_mb": self.memory_mb}
+        return {**limits, "budget": self.budget, "domain": self.domain_hash[:12], "tgc_version": __version__}
+
+    @property
+    def key(self) -> str:
+        """The job's identity: what decides its result."""
+        return digest(self.reuse_id, self.config)
 
 
 # ----------------------------------------------------------------- suites
+
+
+def digest(*parts) -> str:
+    return hashlib.sha256(json.dumps(parts, sort_keys=True, default=str).encode()).hexdigest()
+
+
+@functools.lru_cache(maxsize=None)
+def file_digest(path: str) -> str:
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    except OSError as error:
+        raise TgcError(f"cannot read {path}: {error.strerror or error}") from None
+
 
 OFFICIAL_DOMAINS = {
     "1": "flat-rearrangement",
@@ -217,6 +272,9 @@ def jobs_for(
             str(Path(model).resolve()) if model else None,
             budget,
             improve,
+            file_digest(path),
+            suite.domain_hash,
+            suite.id,
         )
         for suite in suites
         for problem, path in suite.problems[:limit]
@@ -253,6 +311,11 @@ def run_job(job: Job) -> dict:
         report = {"status": "error", "message": (err or out).strip()[-2000:]}
     row = {column: report.get(column) for column in COLUMNS}
     row.update(
+        job_id=job.key,
+        reuse_id=job.reuse_id,
+        suite_id=job.suite_id,
+        problem_hash=job.problem_hash,
+        config=json.dumps(job.config, sort_keys=True),
         suite=job.suite,
         problem=job.problem,
         planner=job.label,
@@ -278,7 +341,10 @@ def open_db(path: str | Path) -> sqlite3.Connection:
         columns = ", ".join(f"{name} {kind}" for name, kind in COLUMNS.items())
         db.execute(f"CREATE TABLE IF NOT EXISTS results ({columns}, PRIMARY KEY ({', '.join(KEY)}))")
         db.execute(f"CREATE TABLE IF NOT EXISTS claims ({CLAIM_COLUMNS}, PRIMARY KEY ({', '.join(KEY)}))")
-        key = [row[1] for row in sorted(db.execute("PRAGMA table_info(results)"), key=lambda r: r[5]) if row[5]]
+        key = _primary_key(db)
+        if key == list(OLD_KEY):
+            _migrate(db)
+            key = _primary_key(db)
         if key != list(KEY):
             raise TgcError(
                 f"{path}: its 'results' table is keyed by {', '.join(key) or 'nothing'}, not {', '.join(KEY)}",
@@ -293,6 +359,28 @@ def open_db(path: str | Path) -> sqlite3.Connection:
     return db
 
 
+def _primary_key(db: sqlite3.Connection) -> list[str]:
+    return [row[1] for row in sorted(db.execute("PRAGMA table_info(results)"), key=lambda r: r[5]) if row[5]]
+
+
+def _migrate(db: sqlite3.Connection) -> None:
+    """An older tgc's database, keyed by (suite, problem, planner, scrub): its rows move to the
+    new table with ids of their own (no new job matches one; report shows them apart)."""
+    old = [row[1] for row in db.execute("PRAGMA table_info(results)")]
+    db.execute("BEGIN IMMEDIATE")
+    db.execute("ALTER TABLE results RENAME TO results_before_job_ids")
+    columns = ", ".join(f"{name} {kind}" for name, kind in COLUMNS.items())
+    db.execute(f"CREATE TABLE results ({columns}, PRIMARY KEY ({', '.join(KEY)}))")
+    kept = [c for c in old if c in COLUMNS and c != "job_id"]
+    legacy = "'older tgc: ' || suite || '/' || problem || '/' || planner || '/' || scrub"
+    names = ", ".join(kept)
+    db.execute(f"INSERT INTO results (job_id, {names}) SELECT {legacy}, {names} FROM results_before_job_ids")
+    db.execute("DROP TABLE results_before_job_ids")
+    db.execute("DROP TABLE IF EXISTS claims")
+    db.execute(f"CREATE TABLE claims ({CLAIM_COLUMNS}, PRIMARY KEY ({', '.join(KEY)}))")
+    db.execute("COMMIT")
+
+
 def database_error(path: str | Path, error: sqlite3.Error) -> TgcError:
     return TgcError(
         f"{path}: not a usable tgc results database ({error})",
@@ -300,11 +388,16 @@ def database_error(path: str | Path, error: sqlite3.Error) -> TgcError:
     )
 
 
-def finished(db: sqlite3.Connection, retry: frozenset[str] = frozenset()) -> set[tuple]:
-    """The jobs with a row, but those whose status is to be retried."""
-    return {
-        tuple(row[:-1]) for row in db.execute(f"SELECT {', '.join(KEY)}, status FROM results") if row[-1] not in retry
-    }
+def finished(db: sqlite3.Connection, retry: frozenset[str] = frozenset(), reuse: bool = False) -> set[str]:
+    """The ids of the jobs with a row, but those whose status is to be retried; with `reuse`,
+    the reuse ids of the rows too (a row of the same problem, domain, planner and SCRUB)."""
+    done = set()
+    for job_id, reuse_id, status in db.execute("SELECT job_id, reuse_id, status FROM results"):
+        if status not in retry:
+            done.add(job_id)
+            if reuse and reuse_id:
+                done.add(reuse_id)
+    return done
 
 
 def store(db: sqlite3.Connection, row: dict) -> None:
@@ -324,7 +417,7 @@ def store(db: sqlite3.Connection, row: dict) -> None:
 # split the jobs instead of each running all. A claim is live while its runner is (same
 # machine: the process is there; another machine: until the job's limit and grace have passed).
 
-CLAIM_COLUMNS = "suite TEXT, problem TEXT, planner TEXT, scrub INTEGER, machine TEXT, pid INTEGER, expires REAL"
+CLAIM_COLUMNS = "job_id TEXT, machine TEXT, pid INTEGER, expires REAL"
 _KEY_MATCH = " AND ".join(f"{k} = ?" for k in KEY)
 
 
@@ -345,7 +438,7 @@ def _runner_alive(machine: str, pid: int, expires: float) -> bool:
 def claim(db: sqlite3.Connection, job: Job, retry: frozenset[str]) -> bool:
     """Claim `job` for this runner: False where it has a row meanwhile, or another live runner
     claimed it."""
-    key = list(job.key)
+    key = [job.key]
     db.execute("BEGIN IMMEDIATE")
     try:
         done = db.execute(f"SELECT status FROM results WHERE {_KEY_MATCH}", key).fetchone()
@@ -353,9 +446,7 @@ def claim(db: sqlite3.Connection, job: Job, retry: frozenset[str]) -> bool:
         if (done and done[0] not in retry) or (held and held[1] != os.getpid() and _runner_alive(*held)):
             return False
         expires = time.time() + job.timeout + 2 * GRACE
-        db.execute(
-            "INSERT OR REPLACE INTO claims VALUES (?, ?, ?, ?, ?, ?, ?)", [*key, platform.node(), os.getpid(), expires]
-        )
+        db.execute("INSERT OR REPLACE INTO claims VALUES (?, ?, ?, ?)", [*key, platform.node(), os.getpid(), expires])
         return True
     finally:
         db.execute("COMMIT")
@@ -456,8 +547,10 @@ def bench(
     cluster: str | None,
     quiet: bool = False,
     retry: frozenset[str] = frozenset(),
+    reuse: bool = False,
 ) -> Summary:
-    """Run the jobs the database has no row for (or a row of a status in `retry`)."""
+    """Run the jobs the database has no row for (or a row of a status in `retry`); with
+    `reuse`, a row of the same problem, domain, planner and SCRUB under other limits counts."""
     db = open_db(db_path)
     lock = threading.Lock()  # the claims of the pool's threads go through this one connection
 
@@ -467,8 +560,8 @@ def bench(
 
     bar = progress_bar(len(jobs), "job", quiet)
     try:
-        done_before = finished(db, retry)
-        todo = [job for job in jobs if job.key not in done_before]
+        done_before = finished(db, retry, reuse)
+        todo = [job for job in jobs if job.key not in done_before and not (reuse and job.reuse_id in done_before)]
         summary = Summary(len(jobs), len(jobs) - len(todo))
         bar.update(summary.skipped)
         for _, row in _completed(todo, workers, cluster, claimed):

@@ -13,7 +13,7 @@ from tgc import __version__
 from tgc.commands import bench, plan, planners, report, sample, sat, scene, scrub, suites, train, validate
 from tgc.commands import compile as compile_
 from tgc.commands.common import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_OK
-from tgc.errors import TgcError
+from tgc.errors import STRICT_VARIABLE, TgcError
 
 COMMANDS = (compile_, scene, sample, plan, validate, scrub, planners, sat, bench, train, report, suites)
 
@@ -29,7 +29,7 @@ def build_parser() -> argparse.ArgumentParser:
     commands.required = True
     for command in COMMANDS:
         command.register(commands)
-    _add_verbosity(parser)
+    _add_common_options(parser)
     return parser
 
 
@@ -44,11 +44,14 @@ def leaf_commands(parser: argparse.ArgumentParser, prefix: str = "tgc"):
             yield from leaf_commands(sub, f"{prefix} {name}")
 
 
-def _add_verbosity(parser: argparse.ArgumentParser) -> None:
-    """-v/--verbose on every command."""
+def _add_common_options(parser: argparse.ArgumentParser) -> None:
+    """-v/--verbose and --strict on every command."""
     for _, command in leaf_commands(parser):
         command.add_argument(
             "-v", "--verbose", action="count", default=0, help="say on stderr what tgc does (-vv: also what it runs)"
+        )
+        command.add_argument(
+            "--strict", action="store_true", help="make every warning an error (exit 2): for CI and benchmarks"
         )
 
 
@@ -65,6 +68,8 @@ def _logging(verbosity: int) -> None:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     _logging(getattr(args, "verbose", 0))
+    if getattr(args, "strict", False):
+        os.environ[STRICT_VARIABLE] = "1"  # tgc's own children (bench's jobs) are strict too
     try:
         return args.run(args)
     except TgcError as exc:

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import bisect
 import difflib
+import logging
+import os
 import re
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -77,9 +79,9 @@ class TgcError(Exception):
     def __str__(self) -> str:
         return self.render()
 
-    def render(self) -> str:
+    def render(self, level: str = "error") -> str:
         where = f"{self.span}: " if self.span else f"{self.where}: " if self.where else ""
-        out = [f"{where}error: {self.message}"]
+        out = [f"{where}{level}: {self.message}"]
         if self.span:
             text = self.span.source.line(self.span.line)
             if text:
@@ -103,6 +105,28 @@ def _clipped(line: str, column: int) -> tuple[str, int]:
     head = "..." if start else ""
     tail = "..." if start + SHOWN_LINE < len(line) else ""
     return head + line[start : start + SHOWN_LINE] + tail, column - start + len(head)
+
+
+STRICT_VARIABLE = "TGC_STRICT"  # set by `--strict`; the environment carries it to tgc's own children
+_warned: set[str] = set()
+
+
+def strict() -> bool:
+    """Whether warnings are errors (`--strict`, or TGC_STRICT=1)."""
+    return os.environ.get(STRICT_VARIABLE) == "1"
+
+
+def warn(message: str, span: Span | None = None, hint: str | None = None, where: str | None = None) -> None:
+    """Input tgc can go on with but the user should know about, printed once on stderr at its
+    position; under --strict it is a TgcError instead."""
+    problem = TgcError(message, span, hint, where)
+    if strict():
+        problem.hint = ((hint + "; ") if hint else "") + "an error because of --strict"
+        raise problem
+    text = problem.render("warning")
+    if text not in _warned:
+        _warned.add(text)
+        logging.getLogger("tgc").warning("%s", text)
 
 
 def did_you_mean(name: str, known: Iterable[str]) -> str | None:

@@ -8,11 +8,12 @@ from __future__ import annotations
 
 import dataclasses
 import logging
+import re
 from functools import lru_cache
 from pathlib import Path
 
 from tgc.cache import cached
-from tgc.errors import TgcError, did_you_mean, read_source
+from tgc.errors import Span, TgcError, did_you_mean, read_source, warn
 from tgc.ir import Domain, Problem
 from tgc.pddl.reader import parse_domain, parse_problem
 from tgc.resources import builtin_domains
@@ -98,8 +99,41 @@ def _read_spec(source, params: dict[str, str]) -> Domain:
 
 
 def load_problem(path: str | Path, domain: Domain) -> Problem:
+    """The problem at `path`, checked against `domain` and pointed at it; a problem written for
+    another domain by name is a warning (an error under --strict), as Fast Downward refuses it."""
     problem = parse_problem(read_source(path), domain)
+    if problem.domain_name and problem.domain_name != domain.name.lower() and not _same_builtin(domain, problem):
+        warn(
+            f"the problem is for domain '{problem.domain_name}', not '{domain.name}'",
+            _domain_span(problem),
+            f"tgc plans it with '{domain.name}'; Fast Downward and VAL refuse such a pair: "
+            f"write (:domain {domain.name})",
+        )
     return dataclasses.replace(problem, domain_name=domain.name)
+
+
+def _same_builtin(domain: Domain, problem: Problem) -> bool:
+    """The domain is a built-in (or an official file that is one), and the problem names a
+    domain that is the same built-in: every official file's name, or the built-in's own."""
+    from tgc.ir.compare import signature
+    from tgc.resources import specs_dir
+
+    if domain.span is not None and Path(domain.span.source.name).resolve().is_relative_to(specs_dir().resolve()):
+        return True  # a built-in spec reads the problems of the official domains it restates
+    twin = next((name for name, theirs in _builtin_signatures().items() if theirs == signature(domain)), None)
+    return twin is not None and problem.domain_name == twin
+
+
+def _domain_span(problem: Problem) -> Span | None:
+    """Where a PDDL problem names its domain: `(:domain NAME)`."""
+    if problem.span is None:
+        return None
+    source = problem.span.source
+    found = re.search(r"\(\s*:domain\s+([^\s()]+)", source.text, re.IGNORECASE)
+    if found is None:
+        return problem.span
+    line, column = source.position(found.start(1))
+    return Span(source, line, column, len(found.group(1)))
 
 
 def parse_goal(text: str, domain: Domain):

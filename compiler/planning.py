@@ -10,7 +10,9 @@ from pathlib import Path
 
 from tgc import ir
 from tgc.attempt import PlanReport, attempt
+from tgc.backends.planners.base import NO_PLAN_AFTER_SCRUB
 from tgc.errors import TgcError
+from tgc.passes.scrub import proven_complete
 from tgc.validate import validate_plan
 
 log = logging.getLogger(__name__)
@@ -36,6 +38,21 @@ def scrubbed_targets(domain: ir.Domain, problem: ir.Problem, mode: str | None) -
     return [(mode, first)] if first == complete else [(mode, first), ("paths", complete)]
 
 
+def _after_scrub(report: PlanReport, mode: str) -> None:
+    """The report once SCRUB's `mode` left no plan and the full problem was planned: a plan, a
+    proof, or NO_PLAN_AFTER_SCRUB, never "unsolvable" on SCRUB's word alone."""
+    said = (
+        f"SCRUB ({mode}) left no plan, and the domain's scrub: section does not declare that mode complete, "
+        "so tgc planned the full problem"
+    )
+    if report.status == "solved":
+        said += ": it has a plan, so the scrub: section drops objects plans need (see `tgc scrub --check`)"
+    elif report.status != "unsolvable":
+        said += f", which ended in {report.status}; `tgc scrub --check --problems FILE` says what SCRUB drops"
+        report.status = NO_PLAN_AFTER_SCRUB
+    report.message = "\n".join(filter(None, (said, report.message)))
+
+
 def plan(
     domain: ir.Domain,
     problem: ir.Problem,
@@ -50,7 +67,8 @@ def plan(
     budget: float | None = None,
     improve: bool | None = None,
 ) -> PlanReport:
-    """Solve `problem` (SCRUBbed first in mode `scrub`, falling back as scrubbed_targets says)
+    """Solve `problem` (SCRUBbed first in mode `scrub`, falling back as scrubbed_targets says,
+    then to the full problem where SCRUB left no plan and its mode is not declared complete)
     and validate the plan on the full problem. The planner works in `workdir` where one is
     given (a caller that watches an anytime planner's plans), else in a temporary folder.
     Without `planner_name`, FIRST_PLANNER plans. With `improve` (by default: where no planner is
@@ -78,16 +96,27 @@ def plan(
         if scrub:
             raise TgcError(f"planner '{planner_name}' chooses its own objects", hint="drop --scrub")
         return engine.plan_ir(domain, problem, timeout, memory_mb, model, start)
-    targets = scrubbed_targets(domain, problem, scrub)
     report = PlanReport("error", planner_name, objects_total=len(problem.objects), facts_total=len(problem.init))
     deadline = None if budget is None else start + budget
     anytime = getattr(engine, "anytime", False)
     improving = (improve or budget is not None) and not engine.optimal
-    for number, (mode, target) in enumerate(targets):
+    unproven = None  # the SCRUB mode whose problem had no plan, where that proves nothing
+
+    def targets():
+        nonlocal unproven
+        yield from scrubbed_targets(domain, problem, scrub)
+        if report.status == "unsolvable" and not proven_complete(domain, report.scrub):
+            unproven = report.scrub  # "unsolvable" is a claim about the user's problem: ask it
+            log.info("SCRUB (%s) left no plan, and it is not declared complete: planning the full problem", unproven)
+            yield None, problem
+
+    for number, (mode, target) in enumerate(targets()):
         left = None if timeout is None else timeout - report.planner_seconds
         if deadline is not None and left is None and not anytime:
             left = FIRST_PLAN_TIMEOUT - report.planner_seconds
         if left is not None and left <= 0:
+            if report.status == "unsolvable":  # an earlier problem's proof, which no longer says it all
+                report.status = "timeout"
             break
         if deadline is not None and anytime:
             reserve = min(IMPROVE_RESERVE, IMPROVE_SHARE * budget)
@@ -110,6 +139,8 @@ def plan(
                 start = time.perf_counter()
         if report.status == "solved":
             break
+    if unproven is not None:
+        _after_scrub(report, unproven)
     if stats:
         from tgc.stats import problem_stats
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 import sqlite3
 import statistics
 from dataclasses import dataclass
@@ -29,14 +30,56 @@ class Cell:
 
 
 def read_rows(db_path: str | Path) -> list[dict]:
+    """The database's rows, named apart: suites and planners as `tgc report` shows them."""
     if not Path(db_path).is_file():
         raise TgcError(f"no results database at {db_path}", hint="run `tgc bench ... --db FILE` first")
     try:
         with sqlite3.connect(db_path) as db:
             db.row_factory = sqlite3.Row
-            return [dict(r) for r in db.execute("SELECT * FROM results ORDER BY suite, planner, scrub, problem")]
+            rows = [dict(r) for r in db.execute("SELECT * FROM results ORDER BY suite, planner, scrub, problem")]
     except sqlite3.DatabaseError as error:
         raise TgcError(f"{db_path}: not a tgc results database ({error})") from None
+    return named_apart(rows)
+
+
+def named_apart(rows: list[dict]) -> list[dict]:
+    """Rows whose names say what they are of: two suites of one name with other problems (a
+    sampler's other parameters, another seed) become `NAME#ID` (the suite's digest, first six),
+    and one planner run under other limits or another tgc `NAME (timeout 2 s)`; so no table
+    cell averages rows of different problems or set-ups."""
+    ids: dict[str, set] = {}
+    for r in rows:
+        ids.setdefault(r["suite"], set()).add(r.get("suite_id") or "older")
+    configs: dict[tuple, set] = {}
+    for r in rows:
+        configs.setdefault((r["suite"], r.get("suite_id"), r["planner"]), set()).add(r.get("config") or "{}")
+    out = []
+    for r in rows:
+        differing = configs[(r["suite"], r.get("suite_id"), r["planner"])]
+        r = dict(r)
+        if len(ids[r["suite"]]) > 1:
+            r["suite"] = f"{r['suite']}#{(r.get('suite_id') or 'older')[:6]}"
+        if len(differing) > 1:
+            r["planner"] += f" ({_difference(json.loads(r.get('config') or '{}'), [json.loads(c) for c in differing])})"
+        out.append(r)
+    return out
+
+
+CONFIG_WORDS = {"timeout": ("timeout", " s"), "memory_mb": ("memory", " MB"), "budget": ("budget", " s")}
+
+
+def _difference(config: dict, all_configs: list[dict]) -> str:
+    """What of `config` sets it apart from the others: 'timeout 2 s', 'tgc 0.1.0'."""
+    said = []
+    for key in sorted({k for c in all_configs for k in c}):
+        if len({json.dumps(c.get(key)) for c in all_configs}) > 1:
+            word, unit = CONFIG_WORDS.get(key, (key.replace("tgc_version", "tgc"), ""))
+            value = config.get(key)
+            said.append(
+                f"{word} {'none' if value is None else f'{value:g}' if isinstance(value, float) else value}"
+                + ("" if value is None else unit)
+            )
+    return ", ".join(said) or "an older tgc"
 
 
 def label(row: dict) -> str:
@@ -54,12 +97,19 @@ def cells(rows: list[dict]) -> tuple[list[str], list[str], dict[tuple[str, str],
                 continue
             solved = [r for r in jobs if r["status"] == "solved"]
             table[(p, s)] = Cell(
-                statistics.mean(r["length"] for r in solved) if solved else None,
-                statistics.mean(r["planner_seconds"] for r in solved) if solved else None,
+                _mean(r["length"] for r in solved),
+                _mean(r["planner_seconds"] for r in solved),
                 1 - len(solved) / len(jobs),
                 len(jobs),
             )
     return planners, suites, table
+
+
+def _mean(values) -> float | None:
+    """The mean of the numbers among `values` (a row an older tgc or a hand left without one
+    has none to give), None where there are none."""
+    numbers = [v for v in values if isinstance(v, (int, float)) and not isinstance(v, bool)]
+    return statistics.mean(numbers) if numbers else None
 
 
 def _best(table: dict, suite: str, attribute: str):

@@ -3,6 +3,7 @@ and plots."""
 
 from __future__ import annotations
 
+import csv
 import dataclasses
 import json
 import os
@@ -141,18 +142,83 @@ def test_two_runners_on_one_database_split_the_jobs(tmp_path):
 @needs_official
 def test_retry_runs_failed_jobs_again_and_keeps_the_rest(tmp_path):
     db = tmp_path / "r.sqlite"
-    assert bench(db, limit=1).returncode == 0
-    failed = run_tgc(
-        "bench", "--suite", SUITE, "--planners", "fd-lama-first", "--limit", "3", "--db", db, "--timeout", "0.001"
-    )
-    assert "1 already" in failed.stdout and "2 run (2 timeout)" in failed.stdout, failed.stdout
+    assert bench(db, "--timeout", "30", limit=1).returncode == 0
+    failed = bench(db, "--timeout", "0.001", limit=3)
+    assert "0 already" in failed.stdout and "3 run (3 timeout)" in failed.stdout, (
+        failed.stdout
+    )  # other limits: new jobs
     solved_first = [r for r in rows(db) if r[4] == "solved"]
-    assert "3 already" in bench(db, limit=3).stdout  # failed rows count as done without --retry
-    retried = bench(db, "--retry", "error,timeout", limit=3)
+    assert "3 already" in bench(db, "--timeout", "0.001", limit=3).stdout  # failed rows count as done without --retry
+    retried = bench(db, "--timeout", "30", "--retry", "error,timeout", limit=3)
     assert retried.returncode == 0 and "1 already" in retried.stdout and "2 run (2 solved)" in retried.stdout
-    assert all(r[4] == "solved" for r in rows(db)) and set(solved_first) <= set(rows(db))
+    assert set(solved_first) <= set(rows(db))
     bad = bench(db, "--retry", "solved")
     assert bad.returncode == 2 and "not a failed status" in bad.stderr
+
+
+@needs_official
+def test_a_job_is_what_decides_its_result(tmp_path):
+    """A rerun under other limits runs again (or reuses, with --reuse, on purpose), and the report
+    shows the two set-ups apart instead of averaging a 2 s timeout row into a 100 s one."""
+    db = tmp_path / "r.sqlite"
+    assert "1 run (1 solved)" in bench(db, "--timeout", "100", limit=1).stdout
+    rerun = bench(db, "--timeout", "0.001", limit=1)
+    assert "0 already" in rerun.stdout and "1 run (1 timeout)" in rerun.stdout
+    assert "1 already" in bench(db, "--timeout", "50", "--reuse", limit=1).stdout
+    assert "1 already" in bench(db, "--memory", "3000", "--timeout", "100", "--reuse", limit=1).stdout
+    assert "0 already" in bench(db, "--memory", "3000", "--timeout", "100", limit=1).stdout
+    report = run_tgc("report", "--db", db, "--format", "csv").stdout
+    planners = {row[1] for row in list(csv.reader(report.splitlines()))[1:]}
+    assert "fd-lama-first (memory none, timeout 0.001 s)" in planners, planners
+    assert len(planners) == 3 and not any(p == "fd-lama-first" for p in planners)
+
+
+def test_suites_of_one_name_with_other_problems_are_other_jobs(tmp_path):
+    """Two seeds (and two values of k) of one sampler both call their suite 'rearrangement':
+    the second's jobs run, and `tgc report` keeps the suites apart by their digest."""
+    db = tmp_path / "r.sqlite"
+    suites = []
+    for name, extra in (
+        ("k1", ["--seed", "0"]),
+        ("k1-seed1", ["--seed", "1"]),
+        ("k3", ["--seed", "0", "--param", "k=3"]),
+    ):
+        out = tmp_path / name
+        made = run_tgc(
+            "sample", "rearrangement", "--generate", "tiny", "--train-problems", "1", "--test-problems", "1",
+            "--out", out, *extra,
+        )  # fmt: skip
+        assert made.returncode == 0, made.stderr
+        suites.append(out)
+    for out in suites:
+        result = run_tgc("bench", "--suite", out, "--planners", "fd-lama-first", "--scrub", "on", "--db", db)
+        assert result.returncode == 0 and "0 already" in result.stdout and "1 run (1 solved)" in result.stdout
+    table = run_tgc("report", "--db", db, "--format", "csv").stdout.splitlines()[1:]
+    names = {line.split(",")[0] for line in table}
+    assert len(names) == 3 and all(n.startswith("rearrangement#") for n in names), names
+
+
+def test_an_older_database_keeps_its_rows_and_reuses_none(tmp_path):
+    """A database of an older tgc, keyed by (suite, problem, planner, scrub), is migrated: its
+    rows stay (report shows them), and no new job takes one for its own."""
+    from tgc.bench import OLD_KEY, open_db
+
+    db = tmp_path / "old.sqlite"
+    with sqlite3.connect(db) as connection:
+        connection.execute(
+            "CREATE TABLE results (suite TEXT NOT NULL, problem TEXT NOT NULL, planner TEXT NOT NULL, scrub INTEGER "
+            "NOT NULL, status TEXT NOT NULL, length INTEGER, validated INTEGER NOT NULL, tgc_version TEXT NOT NULL, "
+            f"machine TEXT NOT NULL, timestamp TEXT NOT NULL, PRIMARY KEY ({', '.join(OLD_KEY)}))"
+        )
+        connection.execute(
+            "INSERT INTO results VALUES ('s', 'problem1.pddl', 'fd-lama-first', 0, 'solved', 7, 1, '0.0', 'm', 't')"
+        )
+    open_db(db).close()
+    with sqlite3.connect(db) as connection:
+        assert connection.execute("SELECT job_id, length FROM results").fetchall() == [
+            ("older tgc: s/problem1.pddl/fd-lama-first/0", 7)
+        ]
+    assert "| s Len." in run_tgc("report", "--db", db).stdout
 
 
 @needs_official

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import os
 from pathlib import Path
@@ -256,3 +257,81 @@ def test_instances_follow_a_tour_from_the_agent():
     assert _nearest_instances(links, [["cup", "sink"]], {"r0"}) == {"c1", "s1"}
     # two cups asked for: a different cup (and sink) per literal, the second from where the first ended
     assert _nearest_instances(links, [["cup", "sink"], ["cup", "sink"]], {"r0"}) == {"c1", "s1", "c2", "s0"}
+
+
+LOCKS = Path(__file__).parent / "data" / "locks"
+
+
+def _locks(problem: str):
+    domain = load_domain(str(LOCKS / "locks.yaml"))
+    return domain, load_problem(LOCKS / problem, domain)
+
+
+def test_no_plan_after_a_lossy_scrub_is_not_unsolvable():
+    """The locks domain's section follows nothing to the keys: SCRUB drops the key, and its
+    problem has no plan. The full problem has one, so `plan --scrub` returns it, says why."""
+    domain, problem = _locks("problem.pddl")
+    report = plan(domain, problem, "fd-lama-first", timeout=30, scrub="paths")
+    assert report.status == "solved" and report.scrub is None and report.scrub_fallback
+    assert validate_plan(domain, problem, parse_plan(Source("plan", "\n".join(report.plan))))
+    assert "drops objects plans need" in report.message and "scrub --check" in report.message
+    result = run_tgc("plan", LOCKS / "locks.yaml", LOCKS / "problem.pddl", "--scrub", "--json")
+    assert result.returncode == 0 and '"status": "solved"' in result.stdout
+
+
+def test_unsolvable_after_scrub_only_with_a_proof(monkeypatch):
+    """No key at all: the full problem is proved unsolvable, so the answer is. Where the full
+    problem is not decided, the status is no-plan-after-scrub, never unsolvable; and a domain
+    that declares the mode complete takes SCRUB's proof without planning the full problem."""
+    domain, problem = _locks("nokey.pddl")
+    assert plan(domain, problem, "fd-lama-first", timeout=30, scrub="paths").status == "unsolvable"
+    import tgc.planning
+
+    real = tgc.planning.attempt
+    planned = []
+
+    def full_times_out(report, engine, domain_, problem_, target, *rest, **options):
+        planned.append(len(target.objects))
+        real(report, engine, domain_, problem_, target, *rest, **options)
+        if target is problem_:
+            report.status = "timeout"
+
+    monkeypatch.setattr(tgc.planning, "attempt", full_times_out)
+    lossy, locked = _locks("problem.pddl")
+    report = plan(lossy, locked, "fd-lama-first", timeout=30, scrub="paths")
+    assert report.status == "no-plan-after-scrub" and "scrub --check" in report.message
+    planned.clear()
+    complete = dataclasses.replace(lossy, relations=dataclasses.replace(lossy.relations, complete=("paths",)))
+    assert plan(complete, locked, "fd-lama-first", timeout=30, scrub="paths").status == "unsolvable"
+    assert planned == [5]  # the scrubbed problem only: its proof stands
+
+
+def test_builtin_sections_declare_their_complete_modes():
+    for name in ("flat-rearrangement", "rearrangement", "courier", "lifted-rearrangement", "lifted-courier"):
+        assert load_domain(name).relations.complete == ("authors", "paths")
+
+
+def test_scrub_check_counts_kept_lost_and_undecided_on_given_problems():
+    result = run_tgc("scrub", LOCKS / "locks.yaml", "--check", "--problems", LOCKS, "--timeout", "20")
+    assert result.returncode == 1, result.stderr
+    assert "nokey.pddl" in result.stdout and "ok (no plan either way)" in result.stdout
+    assert "plan lost" in result.stdout and "longer optimum: 4 steps, not 3" in result.stdout
+    assert "dropped but used by the full optimum: key1, shelf" in result.stdout
+    assert "1 of 3 problems keep their optimal plans, 2 lose them, 0 undecided" in result.stdout
+    kept = run_tgc("scrub", LOCKS / "locks.yaml", "--check", "--problems", LOCKS / "nokey.pddl")
+    assert kept.returncode == 0 and "1 of 1 problems keep" in kept.stdout
+
+
+def test_scrub_check_is_no_pass_where_nothing_was_decided():
+    """Full problems that time out are undecided: not passes; all undecided is exit 1, said so."""
+    from tgc.scrub_check import LOST, UNDECIDED, CheckedProblem
+
+    undecided = CheckedProblem("p", "timeout", None, "solved", 5, 3, 9)
+    assert undecided.outcome == UNDECIDED and undecided.verdict == "undecided: the full problem is timeout"
+    assert CheckedProblem("p", "solved", 5, "timeout", None, 3, 9).outcome == UNDECIDED
+    assert CheckedProblem("p", "solved", 5, "unsolvable", None, 3, 9).outcome == LOST
+    result = run_tgc(
+        "scrub", LOCKS / "locks.yaml", "--check", "--problems", LOCKS / "problem.pddl", "--timeout", "0.001"
+    )
+    assert result.returncode == 1 and "0 undecided" not in result.stdout
+    assert "no problem was decided" in result.stderr

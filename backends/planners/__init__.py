@@ -18,7 +18,16 @@ from tgc.backends.planners.regression import Regression
 from tgc.backends.planners.sat import SatPlanner
 from tgc.backends.planners.up_engine import UpEngine
 from tgc.errors import TgcError, did_you_mean
+from tgc.ir.features import ALL, COMPLEX_GOALS, FLUENT_DISJUNCTIONS
 
+LMCUT_TAKES = (
+    ALL
+    - {":conditional-effects", ":universal-preconditions", ":derived-predicates"}
+    - {
+        FLUENT_DISJUNCTIONS,
+        COMPLEX_GOALS,
+    }
+)
 FF_SEARCH = (
     "iterated([ehc(ff(), preferred=[ff()]), lazy_greedy([ff()], preferred=[ff()])], "
     "continue_on_solve=false, pass_bound=false, repeat_last=false)"
@@ -28,7 +37,10 @@ PLANNERS: dict[str, Planner] = {
     for p in (
         FastDownward("fd-lama-first", ["--alias", "lama-first"], optimal=False),
         FastDownward("fd-lama", ["--alias", "lama"], optimal=False, anytime=True),
-        FastDownward("fd-opt-lmcut", ["--alias", "seq-opt-lmcut"], optimal=True),
+        # LM-cut takes no conditional effects, nor the axioms Fast Downward's translator makes of
+        # universal conditions, derived predicates and goals that are not conjunctions where it,
+        # not tgc, translates (tgc's grounder declines disjunctions over fluents)
+        FastDownward("fd-opt-lmcut", ["--alias", "seq-opt-lmcut"], optimal=True, takes=LMCUT_TAKES),
         FastDownward("symk", ["--search", "sym_bd()"], optimal=True, wheel="up-symk"),
         # FF (Hoffmann & Nebel 2001) from Fast Downward's parts: enforced hill-climbing on h_FF with
         # helpful actions, and where it fails, complete greedy best-first search, as FF does
@@ -86,4 +98,22 @@ def _up_planner(up_name: str) -> Planner:
     return UpEngine.from_factory(up_name)
 
 
-__all__ = ["PLANNERS", "STATUSES", "Planner", "Result", "planner"]
+def planners_table() -> str:
+    """docs/planners.md's table of what each planner takes (tests/test_capabilities.py checks
+    the page holds exactly this)."""
+    rows = [
+        "| planner | kind | reads as given | compiled away for it | refused | action costs |",
+        "|---|---|---|---|---|---|",
+    ]
+    for p in PLANNERS.values():
+        if p.unavailable() is not None:
+            rows.append(f"| `{p.name}` | {p.kind} | - | - | - | - (does not run here) |")
+            continue
+        said = p.capabilities()
+        rows.append(
+            f"| `{p.name}` | {p.kind} | {said['given']} | {said['compiled']} | {said['refused']} | {said['costs']} |"
+        )
+    return "\n".join(rows) + "\n"
+
+
+__all__ = ["PLANNERS", "STATUSES", "Planner", "Result", "planner", "planners_table"]

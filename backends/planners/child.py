@@ -11,6 +11,7 @@ from typing import Callable
 
 from tgc.backends.planners.base import Planner, Result, finish, limits_status
 from tgc.backends.planners.runner import run_limited
+from tgc.ir.features import ALL, FLUENT_DISJUNCTIONS
 
 UNSOLVABLE_EXIT = 11  # as Fast Downward's
 
@@ -18,6 +19,7 @@ UNSOLVABLE_EXIT = 11  # as Fast Downward's
 class ChildPlanner(Planner):
     module: str
     needs_grounding = True
+    takes = ALL - {FLUENT_DISJUNCTIONS}  # tgc's grounder folds a disjunction into one case, or declines
     arguments: tuple[str, ...] = ()
     expansions_pattern: str | None = None  # where the child logs its expanded nodes
 

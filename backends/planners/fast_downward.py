@@ -21,6 +21,7 @@ from pathlib import Path
 
 from tgc.backends.planners.base import Planner, Result, finish, limits_status
 from tgc.backends.planners.runner import run_limited
+from tgc.ir.features import ALL
 
 # Fast Downward's exit codes (driver/returncodes.py)
 UNSOLVABLE = {11, 12}
@@ -90,9 +91,16 @@ class FastDownward(Planner):
     cost_aware = True  # every configuration here searches on the operators' costs
 
     def __init__(
-        self, name: str, options: list[str], optimal: bool, anytime: bool = False, wheel: str = "up-fast-downward"
+        self,
+        name: str,
+        options: list[str],
+        optimal: bool,
+        anytime: bool = False,
+        wheel: str = "up-fast-downward",
+        takes: frozenset[str] = ALL,
     ):
         self.name, self.options, self.optimal, self.anytime, self.wheel = name, options, optimal, anytime, wheel
+        self.takes = takes
         self.engine = {"up-fast-downward": "Fast Downward", "up-symk": "SymK"}[wheel] + f" ({wheel})"
 
     def unavailable(self) -> str | None:

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from tgc.backends.planners.base import Planner, Result, finish, limits_status
 from tgc.backends.planners.runner import run_limited
+from tgc.ir.features import ALL, COMPLEX_GOALS, NEGATIVE_GOALS
 
 
 def _command() -> Path | None:
@@ -25,9 +26,15 @@ def _command() -> Path | None:
     return Path(on_path) if on_path else None
 
 
+UNREACHABLE = re.compile(r"ReachabilityLPUnsolvable|GOAL NOT REACHABLE")
+
+
 class Bfws(Planner):
     engine = "LAPKT BFWS (lapkt)"
     optimal = False
+    # tarski reads no axioms; LAPKT skips quantified goals and negative goal literals
+    takes = ALL - {":derived-predicates", COMPLEX_GOALS, NEGATIVE_GOALS}
+    one_namespace = True  # tarski
 
     def __init__(self, name: str, search_type: str):
         self.name, self.search_type = name, search_type
@@ -58,6 +65,8 @@ class Bfws(Planner):
         text = plan.read_text() if plan.is_file() and "PLANNER_EXIT_CODE: SUCCESS" in run.stdout else None
         expanded = re.findall(r"Nodes expanded during search: (\d+)", run.stdout)
         status = limits_status(run, memory_mb)
+        if status is None and text is None and UNREACHABLE.search(run.stdout + run.stderr):
+            status = "unsolvable"  # tarski's grounder or LAPKT: the goal is unreachable even ignoring deletes
         if status is None:
             status = "solved" if text is not None else "error"
         return finish(run, status, text, expanded)

@@ -9,6 +9,7 @@ search to its limit where there is none: bfws on lifted problems without a plan)
 
 from __future__ import annotations
 
+import dataclasses
 import threading
 from pathlib import Path
 
@@ -48,7 +49,11 @@ class Portfolio(Planner):
             folder = workdir / member.name
             folder.mkdir()
             try:
-                results[member.name] = run_engine(member, domain, problem, folder, timeout, memory_mb)[0]
+                result, _, handed = run_engine(member, domain, problem, folder, timeout, memory_mb)
+                if result.plan is not None and (handed.compiled or handed.objects):  # in the problem's own names
+                    steps = handed.restore(parse_plan(Source(member.name, result.plan)))
+                    result = dataclasses.replace(result, plan="".join(f"{s}\n" for s in steps))
+                results[member.name] = result
             except TgcError as refused:  # an optimal member refusing costs, say
                 results[member.name] = Result("error", None, 0.0, message=str(refused))
             if results[member.name].status == "unsolvable":

@@ -16,11 +16,28 @@ import sys
 import warnings
 from pathlib import Path
 
-from tgc.backends.planners.base import Planner, Result, finish, limits_status
+from tgc.backends.planners.base import Handed, Planner, Result, finish, limits_status
 from tgc.backends.planners.runner import run_limited
+from tgc.ir.features import ALL
+
+# what of tgc's features each kind of UP's problem kinds says an engine takes (derived predicates
+# are inlined in the UP problem tgc builds; disjunctions over fluents are disjunctive conditions)
+UP_KINDS = {
+    ":negative-preconditions": ("NEGATIVE_CONDITIONS",),
+    ":disjunctive-preconditions": ("DISJUNCTIVE_CONDITIONS",),
+    ":equality": ("EQUALITIES",),
+    ":existential-preconditions": ("EXISTENTIAL_CONDITIONS",),
+    ":universal-preconditions": ("UNIVERSAL_CONDITIONS",),
+    ":conditional-effects": ("CONDITIONAL_EFFECTS", "FORALL_EFFECTS"),
+}
+
+
+CHECKED_KINDS = {"HIERARCHICAL_TYPING", *(kind for kinds in UP_KINDS.values() for kind in kinds)}
 
 
 class UpEngine(Planner):
+    one_namespace = True  # unified-planning's names
+
     def __init__(
         self,
         name: str,
@@ -46,6 +63,44 @@ class UpEngine(Planner):
         found.cost_aware = "ACTIONS_COST" in engine.supported_kind().features
         return found
 
+    def factory_engine(self):
+        """The engine's class in UP's factory."""
+        return installed_engines()[self.up_name]
+
+    @functools.cached_property
+    def flat_types_only(self) -> bool:
+        return (
+            self.unavailable() is None and "HIERARCHICAL_TYPING" not in self.factory_engine().supported_kind().features
+        )
+
+    @functools.cached_property
+    def takes(self) -> frozenset[str]:
+        """What the engine's `supported_kind` says it takes (nothing where it does not import)."""
+        if self.unavailable() is not None:
+            return frozenset()
+        kind = set(self.factory_engine().supported_kind().features)
+        return ALL - {feature for feature, needed in UP_KINDS.items() if not kind.issuperset(needed)}
+
+    def prepare(self, domain, problem) -> Handed:
+        """As every planner's, then UP's own check: the UP problem's kind is one the engine
+        supports (its typing, say), else a TgcError before the engine's process starts."""
+        from tgc.backends.up import to_up
+        from tgc.errors import TgcError
+
+        handed = super().prepare(domain, problem)
+        kind = to_up(handed.domain, handed.problem).kind
+        engine = self.factory_engine()
+        # engines under-claim how costs may be written (UP's fast-downward-opt solves static real
+        # costs it does not claim): what is checked is the typing, conditions and effects
+        lacking = sorted((set(kind.features) - set(engine.supported_kind().features)) & CHECKED_KINDS)
+        if lacking:
+            raise TgcError(
+                f"planner '{self.name}' does not support this problem: the engine's supported_kind lacks "
+                + ", ".join(lacking),
+                hint="plan with fd-lama-first, or with another engine of `tgc planners`",
+            )
+        return handed
+
     def unavailable(self) -> str | None:
         if importlib.util.find_spec(self.package) is None:
             return f"{self.package.replace('_', '-')} is not installed (pip install 'tgc[up-engines]')"
@@ -56,6 +111,8 @@ class UpEngine(Planner):
             )
         if self.needs and shutil.which(self.needs) is None:
             return f"it needs `{self.needs}` on PATH"
+        if self.up_name not in installed_engines():
+            return f"unified-planning's factory has no engine '{self.up_name}' here"
         return None
 
     def solve(self, domain: Path, problem: Path, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:

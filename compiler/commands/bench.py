@@ -41,7 +41,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
             f"--retry {args.retry}: '{(unknown or ['solved'])[0]}' is not a failed status",
             hint="retry any of " + ", ".join(s for s in STATUSES if s != "solved"),
         )
-    summary = bench(jobs, args.db, args.workers, args.cluster, args.quiet, retry)
+    summary = bench(jobs, args.db, args.workers, args.cluster, args.quiet, retry, args.reuse)
     errors = summary.statuses.get("error", 0)
     if args.json:
         print_json(
@@ -115,6 +115,12 @@ def register(commands) -> None:
         "--retry",
         metavar="STATUS[,...]",
         help="run again the jobs whose rows have these statuses (e.g. error,timeout), keeping the others",
+    )
+    bench.add_argument(
+        "--reuse",
+        action="store_true",
+        help="count a finished row of the same problem, domain, planner and SCRUB as done whatever its limits and "
+        "tgc version (by default a job with other limits runs again)",
     )
     add_json(bench, "the database, jobs, skipped, run, the count per status, running elsewhere")
     bench.set_defaults(run=cmd_bench)

@@ -40,10 +40,11 @@ def cmd_plan(args: argparse.Namespace) -> int:
         budget=args.budget,
         improve=args.improve,
     )
-    if args.out and report.plan:
+    if args.out and report.status == "solved":  # never a plan the validator rejected: it would look like any other
         out = Path(args.out)
         kind = "general cost" if ir.judged_by_cost(domain, problem) else "unit cost"
-        write_files(out.parent, {out.name: "\n".join(report.plan) + f"\n; cost = {report.cost} ({kind})\n"})
+        text = "".join(f"{step}\n" for step in report.plan) + f"; cost = {report.cost} ({kind})\n"
+        write_files(out.parent, {out.name: text})
     if args.json:
         print_json(report.as_json())
     else:
@@ -62,7 +63,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
             + f"validate {report.validate_seconds:.2f}"
             + (f"; {report.expansions} expansions" if report.expansions is not None else "")
         )
-        if args.scrub:
+        if args.scrub and report.scrub is None:
+            print(f"; SCRUB left no plan: planned the full problem ({report.objects_total} objects)")
+        elif args.scrub:
             fallback = " after the instance mode failed" if report.scrub_fallback else ""
             print(f"; SCRUB ({report.scrub}{fallback}) kept {report.objects_kept} of {report.objects_total} objects")
         if report.stats:
@@ -78,8 +81,8 @@ def register(commands) -> None:
     plan_ = commands.add_parser(
         "plan",
         help="solve a problem with a planner and validate the plan on the full problem",
-        description="Exit code 0 when solved, 1 when not (timeout, memout, unsolvable, error, invalid), "
-        "2 on bad input.",
+        description="Exit code 0 when solved, 1 when not (timeout, memout, unsolvable, no-plan-after-scrub, "
+        "error, invalid), 2 on bad input.",
     )
     add_domain_and_problem(plan_, DOMAIN_HELP)
     plan_.add_argument(
@@ -119,6 +122,6 @@ def register(commands) -> None:
     plan_.add_argument(
         "--model", metavar="MODEL.pt", help="a model of `tgc train` (ploi, hier, their +seek, relational-policy)"
     )
-    plan_.add_argument("--out", metavar="PLAN", help="write the plan to this file")
+    plan_.add_argument("--out", metavar="PLAN", help="write the plan to this file (only a plan that validated)")
     add_json(plan_, "the summary (status, times, sizes, SCRUB, messages) and the plan")
     plan_.set_defaults(run=cmd_plan)

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 from tgc.commands.common import (
-    COUNT,
     EXIT_FAILED,
     EXIT_OK,
     SCRUB_MODES,
@@ -49,25 +49,44 @@ def cmd_scrub(args: argparse.Namespace) -> int:
 
 
 def _scrub_check(args: argparse.Namespace) -> int:
-    """tgc scrub --check: plans kept and optimal lengths on sampled problems, or what to declare."""
+    """tgc scrub --check: plans kept and optimal lengths on sampled or given problems, or what to declare."""
     from tgc.loading import load_domain
-    from tgc.scrub_check import check_scrub
+    from tgc.scrub_check import KEPT, LOST, UNDECIDED, check_scrub
 
-    if args.problem is not None or args.sampler is None:
-        raise TgcError("tgc scrub --check takes DOMAIN and --sampler SAMPLER, no problem")
+    if args.problem is not None:
+        raise TgcError("tgc scrub --check takes DOMAIN, and --sampler S or --problems FILE..., no PROBLEM")
+    problems = _problems(args.problems)
+    if isinstance(problems, int) and args.sampler is None:
+        raise TgcError("tgc scrub --check needs --sampler SAMPLER, or --problems FILE|DIR... of your own")
     domain = load_domain(args.domain, parse_params(args.param), args.relations)
-    checked = check_scrub(domain, args.sampler, args.problems, args.planner, args.timeout, args.mode, args.seed)
-    print(f"{'scene':24s} {'objects':>11s} {'full':>6s} {'scrubbed':>9s}  verdict")
+    checked = check_scrub(domain, args.sampler, problems, args.planner, args.timeout, args.mode, args.seed)
+    width = max(24, *(len(c.scene) for c in checked))
+    print(f"{'problem':{width}s} {'objects':>11s} {'full':>6s} {'scrubbed':>9s}  verdict")
     for c in checked:
         full, scrubbed = ("-" if n is None else str(n) for n in (c.full_length, c.scrubbed_length))
-        print(f"{c.scene:24s} {c.kept:5d}/{c.total:<5d} {full:>6s} {scrubbed:>9s}  {c.verdict}")
+        print(f"{c.scene:{width}s} {c.kept:5d}/{c.total:<5d} {full:>6s} {scrubbed:>9s}  {c.verdict}")
         if c.dropped_used:
-            print(f"  dropped but used by the full plan: {', '.join(c.dropped_used)}")
+            print(f"  dropped but used by the full optimum: {', '.join(c.dropped_used)}")
         for suggestion in c.suggestions:
             print(f"  would keep them: {suggestion}")
-    bad = [c for c in checked if c.verdict != "ok" and not c.verdict.startswith("undecided")]
-    print(f"{len(checked) - len(bad)} of {len(checked)} problems keep their optimal plans ({args.mode} mode)")
-    return EXIT_FAILED if bad else EXIT_OK
+    count = {outcome: sum(c.outcome == outcome for c in checked) for outcome in (KEPT, LOST, UNDECIDED)}
+    print(
+        f"{args.mode} mode: {count[KEPT]} of {len(checked)} problems keep their optimal plans, "
+        f"{count[LOST]} lose them, {count[UNDECIDED]} undecided"
+    )
+    if count[UNDECIDED] == len(checked):
+        print("no problem was decided: raise --timeout, or check smaller problems", file=sys.stderr)
+    return EXIT_OK if count[LOST] == 0 and count[UNDECIDED] < len(checked) else EXIT_FAILED
+
+
+def _problems(values: list[str]) -> int | list[str]:
+    """--problems: a count of sampled problems (N), or problem files and folders."""
+    if len(values) == 1 and values[0].isdigit() and not Path(values[0]).exists():
+        count = int(values[0])
+        if count < 1:
+            raise TgcError("--problems N takes a positive count")
+        return count
+    return values
 
 
 def register(commands) -> None:
@@ -75,8 +94,8 @@ def register(commands) -> None:
         "scrub",
         help="sparsify a problem for its goal with SCRUB, or check a domain's SCRUB relations",
         description="tgc scrub DOMAIN PROBLEM --out FILE sparsifies PROBLEM; tgc scrub --check DOMAIN --sampler S "
-        "plans sampled problems optimally, full and scrubbed, and says what the scrub: section misses "
-        "(exit 1 where a plan is lost or an optimum longer).",
+        "(or --problems FILE...) plans problems optimally, full and scrubbed, and says what the scrub: section "
+        "misses (exit 1 where a plan is lost or an optimum longer, or where no problem was decided).",
     )
     scrub.add_argument(
         "domain", metavar="DOMAIN", help="a built-in domain, a YAML spec or a PDDL domain file (see --relations)"
@@ -87,7 +106,13 @@ def register(commands) -> None:
     scrub.add_argument("--out", metavar="FILE", help="the scrubbed problem to write")
     scrub.add_argument("--check", action="store_true", help="check the domain's SCRUB relations on sampled problems")
     scrub.add_argument("--sampler", metavar="SAMPLER", help="--check: a built-in sampler or a sampler file")
-    scrub.add_argument("--problems", type=COUNT, default=6, help="--check: how many problems (default: 6)")
+    scrub.add_argument(
+        "--problems",
+        nargs="+",
+        default=["6"],
+        metavar="N|FILE",
+        help="--check: how many sampled problems (default: 6), or problem files and folders of your own",
+    )
     scrub.add_argument("--planner", default="fd-opt-lmcut", help="--check: an optimal planner (default: fd-opt-lmcut)")
     scrub.add_argument("--timeout", type=SECONDS, default=30.0, help="--check: per plan (default: 30 s)")
     scrub.add_argument("--seed", type=int, default=0, help="--check: the scenes' and tasks' seed (default: 0)")

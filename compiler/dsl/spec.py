@@ -35,7 +35,14 @@ SPEC_KEYS = {
     "scrub": False,
 }
 SCENE_KEYS = {"inputs": False, "objects": False, "facts": False}
-SCRUB_KEYS = {"keep": False, "follow": False, "follow_back": False, "connectivity": False, "instances": False}
+SCRUB_KEYS = {
+    "keep": False,
+    "follow": False,
+    "follow_back": False,
+    "connectivity": False,
+    "instances": False,
+    "complete": False,
+}
 SECTIONS = (
     ("parameters", "types", "constants", "predicates", "derived", "actions")
     + tuple(f"scene.{key}" for key in SCENE_KEYS)

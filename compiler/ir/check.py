@@ -14,6 +14,7 @@ from tgc.errors import Span, TgcError, did_you_mean
 from tgc.ir import nodes as ir
 from tgc.limits import check_nesting
 
+RESERVED_TYPES = frozenset({"number"})  # PDDL 2.1's own type: the PDDL writer renames it
 NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*\Z")  # PDDL's, and so every backend's
 # the words of PDDL itself (pddl.lark's keywords): a name that is one cannot be read back
 PDDL_KEYWORDS = frozenset(
@@ -214,8 +215,16 @@ def _declare(names: Iterable[ir.TypedName], what: str, types: TypeHierarchy, int
 def check_domain(domain: ir.Domain) -> TypeHierarchy:
     """Raise a `TgcError` at the first ill-formed declaration of `domain`."""
     check_name(domain.name, domain.span, "domain")
+    names = {t.name.lower() for t in domain.types}
     for t in domain.types:
         check_name(t.name, t.span, "type")
+        if t.name.lower() in RESERVED_TYPES and t.name.lower() + "_" in names:
+            raise TgcError(
+                f"type '{t.name}' is written '{t.name}_' in PDDL (other readers reserve '{t.name}'), "
+                f"and the domain has a type '{t.name}_' too",
+                t.span,
+                "rename one of them",
+            )
     _check_names(domain.constants, "constant")
     for p in [*domain.predicates, *(d.predicate for d in domain.derived)]:
         check_name(p.name, p.span, "predicate")

@@ -265,13 +265,16 @@ class ScrubRelations:
     types whose objects every plan may need (`keep`); binary predicates p(x, y) along which a
     kept x keeps y, its ancestor (`follow`), or a kept y keeps x, e.g. a room its door place
     (`follow_back`); the room graph's predicates (`connectivity`); and p(instance, class)
-    relations whose classes may stand for one instance each (`instances`, lifted goals)."""
+    relations whose classes may stand for one instance each (`instances`, lifted goals); and the
+    SCRUB modes that keep a plan wherever the full problem has one (`complete`), so that no plan
+    after them proves there is none (otherwise tgc plans the full problem to know)."""
 
     keep: tuple[str, ...] = ()
     follow: tuple[str, ...] = ()
     follow_back: tuple[str, ...] = ()
     connectivity: tuple[str, ...] = ()
     instances: tuple[str, ...] = ()
+    complete: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -384,6 +387,35 @@ def map_leaves(f: Formula, change: Callable[[Formula], Formula]) -> Formula:
         return replace(f, condition=map_leaves(f.condition, change), consequence=map_leaves(f.consequence, change))
     if isinstance(f, (Exists, Forall)):
         return replace(f, body=map_leaves(f.body, change))
+    return f
+
+
+def simplified(f: Formula) -> Formula:
+    """`f` with TRUE and FALSE folded away (`(imply (and) (and))` is TRUE): some readers
+    (LAPKT's) assume a negation or an implication has a compound part. Quantifiers stay (over
+    an empty type, `exists` of TRUE is false)."""
+    if isinstance(f, (Atom, Equals)):
+        return f
+    if isinstance(f, Not):
+        inner = simplified(f.operand)
+        return FALSE if inner == TRUE else TRUE if inner == FALSE else replace(f, operand=inner)
+    if isinstance(f, (And, Or)):
+        unit, zero = (TRUE, FALSE) if isinstance(f, And) else (FALSE, TRUE)
+        parts = [p for p in map(simplified, f.operands) if p != unit]
+        return zero if zero in parts else combine(type(f), parts, f.span)
+    if isinstance(f, Imply):
+        condition, consequence = simplified(f.condition), simplified(f.consequence)
+        if condition == FALSE or consequence == TRUE:
+            return TRUE
+        if condition == TRUE:
+            return consequence
+        return (
+            simplified(Not(condition))
+            if consequence == FALSE
+            else replace(f, condition=condition, consequence=consequence)
+        )
+    if isinstance(f, (Exists, Forall)):
+        return replace(f, body=simplified(f.body))
     return f
 
 

@@ -15,10 +15,10 @@ from functools import partial
 from typing import TYPE_CHECKING, Iterator
 
 from tgc import ir
-from tgc.errors import TgcError, did_you_mean
+from tgc.errors import TgcError, did_you_mean, warn
 from tgc.ir.evaluate import Evaluator
 from tgc.scenes.knowledge import Knowledge, knowledge
-from tgc.scenes.vocabulary import KINDS, SCENE_RELATIONS, class_object, natural_key
+from tgc.scenes.vocabulary import KINDS, RELATION_KINDS, SCENE_RELATIONS, ancestor_kinds, class_object, natural_key
 
 if TYPE_CHECKING:
     from tgc.scenes.model import SceneGraph
@@ -64,6 +64,7 @@ def check_binding(domain: ir.Domain) -> None:
     def has_objects(type_name: str) -> bool:
         return any(types.is_subtype(t, type_name) for t in typed)
 
+    kinds = SceneKinds(types, binding.objects)
     for rule in binding.facts:
         predicate = domain.predicate(rule.head.predicate)
         if predicate is None:
@@ -87,8 +88,80 @@ def check_binding(domain: ir.Domain) -> None:
                     f"add '{param.type}: KIND' (or names) under scene.objects",
                 )
         check_scene_formula(rule.body, types)
+        head = {a.name: p.type for a, p in zip(rule.head.args, predicate.parameters)}
+        check_relation_kinds(rule.body, {v: kinds.of(t) for v, t in head.items()}, kinds, head)
+    inputs = {i.name: {i.kind} for i in binding.inputs}
     for i in binding.inputs:
         check_scene_formula(i.where)  # its quantifiers range over scene kinds, not types
+        check_relation_kinds(i.where, inputs, SceneKinds(None, ()), {i.name: i.kind})
+
+
+class SceneKinds:
+    """The scene kinds the objects of each type are entities of (from `scene.objects`; a type
+    with no rule that is a scene kind ranges over that kind, as a quantifier in a rule does)."""
+
+    def __init__(self, types: ir.TypeHierarchy | None, rules: tuple[ir.ObjectRule, ...]):
+        self.types, self.rules = types, rules
+
+    def of(self, type_name: str) -> set[str]:
+        found = set()
+        for rule in self.rules:
+            if self.types.is_subtype(rule.type, type_name):
+                if rule.kind is not None:
+                    found.add(rule.kind)
+                elif rule.vocabulary is not None:
+                    found.add("iclass" if rule.vocabulary == "items" else "rclass")
+                else:
+                    found.add("fixed")  # names the spec lists (the agent): no scene relation holds of them
+        if not found and type_name in (*KINDS, "iclass", "rclass"):
+            found.add(type_name)
+        return found
+
+
+def check_relation_kinds(f: ir.Formula, known: dict[str, set[str]], kinds: SceneKinds, typed: dict[str, str]) -> None:
+    """A TgcError at a scene relation whose argument is a variable of kinds the relation never
+    holds of (`door(x, p)` with x a room): such a rule would bind nothing, silently."""
+    if isinstance(f, (ir.Exists, ir.Forall)):
+        inner = {**known, **{v.name: kinds.of(v.type) for v in f.variables}}
+        check_relation_kinds(f.body, inner, kinds, {**typed, **{v.name: v.type for v in f.variables}})
+        return
+    if not isinstance(f, ir.Atom):
+        for sub in ir.subformulas(f):
+            check_relation_kinds(sub, known, kinds, typed)
+        return
+    expected = RELATION_KINDS.get(f.predicate)
+    if expected is None:
+        return
+    given = [known.get(a.name) if isinstance(a, ir.Variable) or a.name in known else None for a in f.args]
+    for position, (want, have) in enumerate(zip(expected, given)):
+        if want is None or not have or want == "size":
+            continue
+        wanted = {want} if isinstance(want, str) else set(want)
+        if not have & wanted:
+            _wrong_kind(f, position, "a " + " or ".join(sorted(wanted)), have, typed)
+    if f.predicate in ("parent", "within") and given[0] and given[1]:
+        above = {u for k in given[0] for u in ancestor_kinds(k)[: 1 if f.predicate == "parent" else None]}
+        if not above & given[1]:
+            what = "parent" if f.predicate == "parent" else "ancestor"
+            _wrong_kind(
+                f,
+                1,
+                f"the {what} of a {' or '.join(sorted(given[0]))} (a {' or '.join(sorted(above))})",
+                given[1],
+                typed,
+            )
+
+
+def _wrong_kind(atom: ir.Atom, position: int, wanted: str, have: set[str], typed: dict[str, str]) -> None:
+    name = atom.args[position].name
+    kind = " or ".join(sorted(have))
+    of_type = f" (type {typed[name]})" if name in typed and typed[name] != kind else ""
+    raise TgcError(
+        f"argument {position + 1} of scene relation '{atom.predicate}' must be {wanted}, but '{name}' is a "
+        f"{kind}{of_type}: this rule would bind nothing",
+        atom.span,
+        SCENE_RELATIONS[atom.predicate][1] + " — are the arguments in the wrong order?",
+    )
 
 
 def check_scene_formula(f: ir.Formula, types: ir.TypeHierarchy | None = None) -> None:
@@ -334,12 +407,21 @@ def bind(domain: ir.Domain, scene: SceneGraph, task: Task = Task(), kb: Knowledg
     )
     query = SceneQuery(relations, domains, _inputs(binding, scene, task, domains, relations, resolve))
     init: list[ir.Atom] = []
+    needed = _needed_predicates(domain, task.goal)
     for rule in binding.facts:
         predicate = domain.predicate(rule.head.predicate)
         head_types = {a.name: p.type for a, p in zip(rule.head.args, predicate.parameters)}
         found = set()
         for solution in query.solutions(resolve(rule.body), head_types):
             found.add(tuple(solution[a.name] for a in rule.head.args))
+        asked = {n.predicate for n in ir.walk(rule.body) if isinstance(n, ir.Atom)}
+        if not found and predicate.name in needed and all(relations[r] for r in asked):
+            warn(
+                f"the rule for '{predicate.name}' gives no fact on scene '{scene.name}', whose actions or goal "
+                f"need {predicate.name}: every problem of this scene may be unsolvable",
+                rule.span,
+                "the scene has the relations it asks for, but no binding fits: check its names and argument order",
+            )
         for args in sorted(found, key=lambda t: [natural_key(a) for a in t]):
             init.append(ir.Atom(rule.head.predicate, tuple(ir.Constant(a) for a in args)))
     problem = ir.Problem(
@@ -352,6 +434,20 @@ def bind(domain: ir.Domain, scene: SceneGraph, task: Task = Task(), kb: Knowledg
     )
     ir.check_problem(problem, domain)
     return problem
+
+
+def _needed_predicates(domain: ir.Domain, goal: ir.Formula) -> set[str]:
+    """The predicates a precondition, a condition or the goal asks for as true."""
+    from tgc.ir.features import conditions
+    from tgc.passes.positive import nnf
+
+    formulas, _ = conditions(domain)
+    found = set()
+    for f in [*formulas, goal]:
+        normal = nnf(f)
+        negated = {id(n.operand) for n in ir.walk(normal) if isinstance(n, ir.Not)}
+        found |= {n.predicate for n in ir.walk(normal) if isinstance(n, ir.Atom) and id(n) not in negated}
+    return found
 
 
 def _inputs(binding: ir.SceneBinding, scene: SceneGraph, task: Task, domains, relations, resolve) -> dict[str, str]:

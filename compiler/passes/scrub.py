@@ -32,6 +32,13 @@ from tgc import ir
 from tgc.errors import TgcError, did_you_mean
 
 MODES = ("authors", "paths", "instances")
+COMPLETE_MODES = ("authors", "paths")  # instances keeps one instance a class: never complete
+
+
+def proven_complete(domain: ir.Domain, mode: str | None) -> bool:
+    """Whether the domain's spec declares that SCRUB's `mode` keeps a plan wherever the full
+    problem has one (`scrub: complete:`; the built-in domains do, tgc scrub --check tests it)."""
+    return mode is None or (domain.relations is not None and mode in domain.relations.complete)
 
 
 def check_scrub_relations(domain: ir.Domain, entries) -> None:
@@ -42,6 +49,13 @@ def check_scrub_relations(domain: ir.Domain, entries) -> None:
             name = node.text("a name")
             if key == "keep":
                 types.require(name, node.span)
+                continue
+            if key == "complete":
+                if name not in COMPLETE_MODES:
+                    raise node.error(
+                        f"scrub.complete lists SCRUB modes that keep every plan; '{name}' is not one",
+                        did_you_mean(name, COMPLETE_MODES) or "modes: " + ", ".join(COMPLETE_MODES),
+                    )
                 continue
             predicate = domain.predicate(name)
             if predicate is None:

@@ -21,6 +21,7 @@ from tgc.passes.positive import nnf, positive
 
 MAX_CASES = 256  # actions one action may become, and disjuncts a goal may have (one)
 CASE = "--case"
+GOAL_ACTION, GOAL_FACT = "tgc-reach-goal", "tgc-goal-reached"  # what a disjunctive goal becomes
 
 Literal = ir.Formula  # an atom, an equality, or the negation of one
 
@@ -150,15 +151,41 @@ def _cases(action: ir.Action, objects: _Objects) -> list[tuple[tuple[Literal, ..
 def _constants(f, objects: _Objects) -> None:
     """Note the problem objects `f` names (they become domain constants)."""
     for node in ir.walk(f):
-        if isinstance(node, ir.Atom):
-            named = (a.name for a in node.args if isinstance(a, ir.Constant))
-            objects.used.update(n for n in named if n in objects.problem_names)
+        terms = (
+            node.args if isinstance(node, ir.Atom) else (node.left, node.right) if isinstance(node, ir.Equals) else ()
+        )
+        named = (t.name for t in terms if isinstance(t, ir.Constant))
+        objects.used.update(n for n in named if n in objects.problem_names)
 
 
-def to_strips(domain: ir.Domain, problem: ir.Problem | None = None) -> tuple[ir.Domain, ir.Problem | None]:
-    """The STRIPS (typing, positive preconditions) form of `domain` and `problem`."""
+def to_strips(
+    domain: ir.Domain,
+    problem: ir.Problem | None = None,
+    goal_action: bool = False,
+    keep_literals: bool = False,
+    positive_goal: bool = False,
+) -> tuple[ir.Domain, ir.Problem | None]:
+    """The STRIPS (typing, positive preconditions) form of `domain` and `problem`; with
+    `keep_literals`, negative literals and equalities are kept (for a planner that reads them). A
+    disjunctive goal is an error, or with `goal_action` the precondition of one more action,
+    GOAL_ACTION, whose effect is the new goal GOAL_FACT (a planner's plan then ends in it: drop
+    that step); with `positive_goal` too, so is a goal with a negative literal."""
     domain, problem = inline_derived(domain, problem)
     objects = _Objects(domain, problem)
+    goals = None
+    if problem is not None:
+        goals = _dnf(_expanded(nnf(problem.goal), objects), getattr(problem.goal, "span", None))
+        negative = positive_goal and any(isinstance(x, ir.Not) for case in goals for x in case)
+        if (len(goals) != 1 or negative) and goal_action:  # none: a goal never true, which no action reaches
+            reached = ir.Atom(GOAL_FACT)
+            action = ir.Action(
+                GOAL_ACTION, (), problem.goal, (ir.Literal(reached),), cost=0 if domain.has_costs else None
+            )
+            actions = (action,) if goals else ()
+            domain = dataclasses.replace(
+                domain, predicates=domain.predicates + (ir.Predicate(GOAL_FACT),), actions=domain.actions + actions
+            )
+            goals = [(reached,)]
     actions = []
     for action in domain.actions:
         cases = _cases(action, objects)
@@ -170,8 +197,7 @@ def to_strips(domain: ir.Domain, problem: ir.Problem | None = None) -> tuple[ir.
             actions.append(dataclasses.replace(action, name=name, precondition=precondition, effects=effects))
     domain = dataclasses.replace(domain, actions=tuple(actions))
     if problem is None:
-        return _positive_domain(domain), None
-    goals = _dnf(_expanded(nnf(problem.goal), objects), getattr(problem.goal, "span", None))
+        return (domain if keep_literals else _positive_domain(domain)), None
     if len(goals) != 1:
         raise TgcError(
             "the goal is a disjunction, which STRIPS cannot state" if goals else "the goal is never true",
@@ -183,7 +209,7 @@ def to_strips(domain: ir.Domain, problem: ir.Problem | None = None) -> tuple[ir.
         moved = tuple(o for o in problem.objects if o.name in objects.used)
         domain = dataclasses.replace(domain, constants=domain.constants + moved)
         problem = dataclasses.replace(problem, objects=tuple(o for o in problem.objects if o.name not in objects.used))
-    return positive(domain, problem)
+    return (domain, problem) if keep_literals else positive(domain, problem)
 
 
 def _positive_domain(domain: ir.Domain) -> ir.Domain:

@@ -17,6 +17,31 @@ PARENT_KIND = {
 }
 
 
+# the kinds each scene relation's arguments are entities of (None: any entity; "class": a class
+# object, iclass or rclass; "size": a size name): a rule that puts a variable of another kind there
+# binds nothing, so binding checks it (parent and within also need the two kinds to be a pair)
+RELATION_KINDS = {
+    "parent": (None, None),
+    "within": (None, None),
+    "door": ("place", "room"),
+    "center": ("location", "place"),
+    "connected": ("room", "room"),
+    "supports": ("receptacle", "item"),
+    "openable": ("receptacle",),
+    "sized": ("item", "size"),
+    "classof": (("receptacle", "item"), ("iclass", "rclass")),
+}
+
+
+def ancestor_kinds(kind: str) -> list[str]:
+    """The kinds above `kind` in the hierarchy, nearest first."""
+    out = []
+    while kind in PARENT_KIND:
+        kind = PARENT_KIND[kind]
+        out.append(kind)
+    return out
+
+
 # name → (arity, meaning): what a binding rule's body may ask of a scene
 SCENE_RELATIONS = {
     "parent": (2, "parent(x, y): y is x's parent in the hierarchy"),

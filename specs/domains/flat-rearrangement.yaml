@@ -88,3 +88,6 @@ scene:
 scrub:
   keep: [agent]
   follow: [atlocation, itematlocation, receptacleatlocation, inreceptacle]
+  # items block nothing and receptacles hold any number, so a plan needs no other object than
+  # these: no plan after SCRUB proves there is none (docs/scrub.md)
+  complete: [authors, paths]

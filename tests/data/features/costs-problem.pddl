@@ -1,0 +1,5 @@
+(define (problem costs-1) (:domain costs)
+  (:objects p1 p2 p3 p4 - place)
+  (:init (at p1) (road p1 p2) (road p2 p3) (road p3 p4) (ferry p1 p4) (= (total-cost) 0))
+  (:goal (at p4))
+  (:metric minimize (total-cost)))

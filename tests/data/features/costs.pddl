@@ -1,0 +1,10 @@
+; action costs: the cheap way round is longer than the dear shortcut
+(define (domain costs)
+  (:requirements :strips :typing :action-costs)
+  (:types place)
+  (:predicates (at ?p - place) (road ?a ?b - place) (ferry ?a ?b - place))
+  (:functions (total-cost) - number)
+  (:action drive :parameters (?a ?b - place) :precondition (and (at ?a) (road ?a ?b))
+    :effect (and (at ?b) (not (at ?a)) (increase (total-cost) 1)))
+  (:action sail :parameters (?a ?b - place) :precondition (and (at ?a) (ferry ?a ?b))
+    :effect (and (at ?b) (not (at ?a)) (increase (total-cost) 10))))

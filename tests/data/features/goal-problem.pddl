@@ -1,0 +1,5 @@
+(define (problem goal-1) (:domain goal)
+  (:objects b1 b2 b3 - box)
+  (:init (ready b3) (closed b1))
+  (:goal (and (exists (?b - box) (packed ?b))
+              (forall (?b - box) (or (closed ?b) (packed ?b))))))
