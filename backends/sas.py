@@ -149,6 +149,14 @@ def sas_operator(variables: Variables, action) -> Operator | None:
     return Operator(" ".join((action.name, *action.args)), pre, effects, action.cost) if effects else None
 
 
+def bits(numbers) -> int:
+    """The bit set of `numbers` (which may repeat: a sum would carry into another bit)."""
+    mask = 0
+    for n in numbers:
+        mask |= 1 << n
+    return mask
+
+
 def h2_reachable(state: list[int], operators: list[Operator], goal) -> "PairReachability | None":
     """Which pairs of facts some reachable state may hold together, by forward h² (Haslum and
     Geffner's fixpoint over fact pairs, as in Fast Downward's h² preprocessor): a test
@@ -179,7 +187,7 @@ def h2_reachable(state: list[int], operators: list[Operator], goal) -> "PairReac
     for op in operators:
         pre = [number[fact] for fact in op.pre.items()]
         added = [(number[(var, value)], var) for _, var, value in op.effects if (var, value) in number]
-        pre_mask, added_mask = sum(1 << f for f in pre), sum(1 << f for f, _ in added)
+        pre_mask, added_mask = bits(pre), bits(f for f, _ in added)  # an effect may be written twice
         unconditional = 0
         for condition, var, _ in op.effects:
             if not condition:
@@ -228,7 +236,7 @@ class PairReachability:
         self.tracked = number.keys()
 
     def __call__(self, facts) -> bool:
-        mask = sum(1 << self.number[fact] for fact in facts)
+        mask = bits(self.number[fact] for fact in facts)
         return all(self.together[self.number[fact]] & mask == mask for fact in facts)
 
     def partners(self, fact: tuple[int, int]) -> int:

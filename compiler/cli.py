@@ -68,6 +68,7 @@ def _logging(verbosity: int) -> None:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     _logging(getattr(args, "verbose", 0))
+    was_strict = os.environ.get(STRICT_VARIABLE)
     if getattr(args, "strict", False):
         os.environ[STRICT_VARIABLE] = "1"  # tgc's own children (bench's jobs) are strict too
     try:
@@ -90,3 +91,8 @@ def main(argv: list[str] | None = None) -> int:
             file=sys.stderr,
         )
         return EXIT_INTERNAL
+    finally:  # main called in a process that goes on (tests, a notebook) leaves it as it was
+        if was_strict is None:
+            os.environ.pop(STRICT_VARIABLE, None)
+        else:
+            os.environ[STRICT_VARIABLE] = was_strict

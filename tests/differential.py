@@ -16,24 +16,21 @@ PDDL reader and plan validator), which are independent of tgc:
   validation turns into `invalid`, is counted);
 - tgc's fd-opt-lmcut (handed the problem in what LM-cut takes) finds Fast Downward's optimal cost.
 
-    python tests/differential.py --cases 1000      # on demand (docs/results.md's figures)
-    tests/test_differential.py                     # in CI: a few dozen cases
+    python benchmarks/differential.py --cases 1200   # on demand (docs/results.md's figures)
+    tests/test_differential.py                       # in CI: a few dozen cases
 """
 
 from __future__ import annotations
 
-import argparse
 import random
-import sys
 import tempfile
-import time
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
 TIMEOUT = 10.0  # seconds a planner may take on a case: they are small
 SECOND_PLANNERS = ("sat", "pyperplan-gbfs-hff", "bfws", "regression", "symk", "mcts", "fd-lama", "ff")
+GAVE_UP = "exhausted what it can regress"  # regression's honest non-answer: counted, not a failure
 # planners whose search is not tgc's or Fast Downward's: a plan of theirs that tgc's validation
 # rejects is reported `invalid` (never solved) and counted, not a failure of tgc's
 THIRD_PARTY = ("bfws",)
@@ -326,7 +323,8 @@ def check(seed: int) -> Outcome:
             except TgcError:
                 outcome.notes[f"{name} refused"] += 1
                 continue
-            if report.status == "error" or (report.status == "invalid" and name not in THIRD_PARTY):
+            gave_up = report.status == "error" and GAVE_UP in report.message
+            if (report.status == "error" and not gave_up) or (report.status == "invalid" and name not in THIRD_PARTY):
                 fail(f"{name}: {report.status}: {report.message[-300:]}")
             if report.status == "unsolvable" and fd_status == "solved":
                 fail(f"{name} says unsolvable; Fast Downward solves it")
@@ -345,26 +343,3 @@ def check(seed: int) -> Outcome:
                         fail(f"fd-opt-lmcut's cost {report.cost}, Fast Downward's optimum {cost}")
         outcome.notes[f"Fast Downward {fd_status.split(':')[0]}"] += 1
     return outcome
-
-
-def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--cases", type=int, default=200)
-    parser.add_argument("--seed", type=int, default=0, help="the first case's seed")
-    args = parser.parse_args()
-    sys.path.insert(0, str(ROOT / "tests"))
-    notes, failed, start = Counter(), [], time.perf_counter()
-    for seed in range(args.seed, args.seed + args.cases):
-        outcome = check(seed)
-        notes.update(outcome.notes)
-        failed += [(seed, f) for f in outcome.failures]
-    for seed, failure in failed:
-        print(f"seed {seed}: {failure}")
-    print(f"{args.cases} cases in {time.perf_counter() - start:.0f} s: {len({s for s, _ in failed})} with a failure")
-    for what, count in sorted(notes.items()):
-        print(f"  {what}: {count}")
-    return 1 if failed else 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

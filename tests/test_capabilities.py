@@ -43,6 +43,12 @@ def _outcome(domain, problem, name: str, timeout: float) -> tuple[str, str]:
 
 
 def _problem(case: str):
+    if case == "flat-rearrangement":  # the hand-written flat, bound to the flat domain
+        from tgc.api import bind_scene, load_scene
+
+        domain = load_domain(case)
+        goal = "inreceptacle(item20_apple_smallitem, receptacle10_refrigerator)"
+        return domain, bind_scene(domain, load_scene(ROOT / "examples" / "scenes" / "flat.yaml"), goal=goal)
     if case in EXAMPLES:
         domain_ref, problem_path = EXAMPLES[case]
         domain_ref = domain_ref if "/" not in domain_ref else str(ROOT / domain_ref)
@@ -52,7 +58,9 @@ def _problem(case: str):
     return domain, load_problem(FEATURES / f"{case}-problem.pddl", domain)
 
 
-@pytest.mark.parametrize("case", FEATURE_CASES + sorted(EXAMPLES))
+# the built-in domains: rearrangement on the apartment, flat rearrangement on the flat; the others
+# on official problems, where most of these planners time out, in tests/test_planners.py
+@pytest.mark.parametrize("case", FEATURE_CASES + sorted(EXAMPLES) + ["flat-rearrangement"])
 def test_every_planner_solves_or_refuses(case):
     domain, problem = _problem(case)
     outcomes = {}

@@ -14,6 +14,7 @@ from tgc.backends.planners.runner import run_limited
 from tgc.ir.features import ALL, FLUENT_DISJUNCTIONS
 
 UNSOLVABLE_EXIT = 11  # as Fast Downward's
+DECLINED_EXIT = 4  # tgc's reader or grounder declined the problem: its message is the run's
 
 
 class ChildPlanner(Planner):
@@ -35,21 +36,29 @@ class ChildPlanner(Planner):
         if status is None:
             status = "solved" if text is not None else "unsolvable" if run.returncode == UNSOLVABLE_EXIT else "error"
         expansions = re.findall(self.expansions_pattern, run.stdout) if self.expansions_pattern else []
-        return finish(run, status, text, expansions)
+        result = finish(run, status, text, expansions)
+        if run.returncode == DECLINED_EXIT:  # tgc's own message, from its first line on
+            lines = run.stderr.strip().splitlines()
+            result.message = "\n".join(lines[next((i for i, x in enumerate(lines) if "error:" in x), 0) :])
+        return result
 
 
 def search_main(search: Callable[..., tuple[list[str] | None, int, str]], with_ir: bool = False) -> int:
     """The child's body: DOMAIN PROBLEM ARGS... from the command line, tgc's grounding, then
     `search(grounded, *ARGS)` (`search(grounded, domain, problem, *ARGS)` `with_ir`), which
     gives a plan, or None with the exit code and why."""
-    from tgc.errors import read_source
+    from tgc.errors import TgcError, read_source
     from tgc.passes.ground import ground
     from tgc.pddl.reader import parse_domain, parse_problem
 
     domain_file, problem_file, *arguments = sys.argv[1:]
-    domain = parse_domain(read_source(domain_file))
-    problem = parse_problem(read_source(problem_file), domain)
-    grounded = ground(domain, problem)
+    try:
+        domain = parse_domain(read_source(domain_file))
+        problem = parse_problem(read_source(problem_file), domain)
+        grounded = ground(domain, problem)
+    except TgcError as declined:  # what prepare could not foresee: said in one message, no traceback
+        print(declined.render(), file=sys.stderr)
+        return DECLINED_EXIT
     print(f"grounded: {len(grounded.fluents)} fluents, {len(grounded.actions)} actions", flush=True)
     plan, code, why = search(grounded, *((domain, problem) if with_ir else ()), *arguments)
     if plan is None:

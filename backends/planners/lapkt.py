@@ -29,11 +29,15 @@ def _command() -> Path | None:
 UNREACHABLE = re.compile(r"ReachabilityLPUnsolvable|GOAL NOT REACHABLE")
 
 
+QUANTIFIERS_AND_CONDITIONAL_EFFECTS = {":existential-preconditions", ":universal-preconditions", ":conditional-effects"}
+
+
 class Bfws(Planner):
     engine = "LAPKT BFWS (lapkt)"
     optimal = False
-    # tarski reads no axioms; LAPKT skips quantified goals and negative goal literals
-    takes = ALL - {":derived-predicates", COMPLEX_GOALS, NEGATIVE_GOALS}
+    # tarski reads no axioms; LAPKT skips quantified goals and negative goal literals, and its
+    # reader fails on some quantified conditions and conditional effects (tests/differential.py)
+    takes = ALL - {":derived-predicates", COMPLEX_GOALS, NEGATIVE_GOALS} - QUANTIFIERS_AND_CONDITIONAL_EFFECTS
     one_namespace = True  # tarski
 
     def __init__(self, name: str, search_type: str):
