@@ -21,6 +21,7 @@ import hashlib
 import json
 import os
 import platform
+import signal
 import sqlite3
 import sys
 import threading
@@ -182,6 +183,9 @@ def resolve_suite(ref: str, split: str) -> Suite:
 
         info = _manifest(manifest)
         files = [p["file"] for p in info["problems"] if p["split"] == split]
+        outside = next((f for f in files if not (path / f).resolve().is_relative_to(path)), None)
+        if outside is not None:
+            raise TgcError.in_file(manifest, f"problem file '{outside}' lies outside the suite folder")
         problems = tuple((f, str(path / f)) for f in files)
         if "domain_ref" in info:  # the folder names its own domain: it stands alone
             ref = info["domain_ref"]
@@ -308,7 +312,7 @@ def run_job(job: Job) -> dict:
     except ValueError:  # no report (a crash, a message): the job's row says what it printed
         report = None
     if not isinstance(report, dict):
-        report = {"status": "error", "message": (err or out).strip()[-2000:]}
+        report = {"status": "error", "message": (err or out).strip()[-2000:] or _what_ended(run.returncode)}
     row = {column: report.get(column) for column in COLUMNS}
     row.update(
         job_id=job.key,
@@ -327,6 +331,17 @@ def run_job(job: Job) -> dict:
         timestamp=time.strftime("%Y-%m-%dT%H:%M:%S%z"),
     )
     return row
+
+
+def _what_ended(returncode: int | None) -> str:
+    """What ended a job that printed nothing, for its row's message."""
+    if returncode is not None and returncode < 0:
+        try:
+            name = signal.Signals(-returncode).name
+        except ValueError:
+            name = f"signal {-returncode}"
+        return f"the job's process was killed by {name} and left no report"
+    return f"the job's process exited with code {returncode} and printed nothing"
 
 
 # -------------------------------------------------------------- database
@@ -382,6 +397,11 @@ def _migrate(db: sqlite3.Connection) -> None:
 
 
 def database_error(path: str | Path, error: sqlite3.Error) -> TgcError:
+    if "readonly" in str(error) or "unable to open" in str(error):
+        return TgcError(
+            f"{path}: cannot write the results database ({error})",
+            hint="the file or its folder is read-only: give a --db you can write to",
+        )
     return TgcError(
         f"{path}: not a usable tgc results database ({error})",
         hint="is the file corrupt or truncated? give another --db, or move this one away",

@@ -15,6 +15,12 @@ from tgc.commands import compile as compile_
 from tgc.commands.common import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_OK
 from tgc.errors import STRICT_VARIABLE, TgcError
 
+OUT_OF_MEMORY = (
+    b"tgc: out of memory (exit 3)\nhint: a larger input than this machine (or its ulimit -v) holds; "
+    b"SCRUB the problem, or give tgc more memory\n"
+)
+_RESERVE: bytearray | None = bytearray(1 << 22)  # freed to say so when memory has run out
+
 COMMANDS = (compile_, scene, sample, plan, validate, scrub, planners, sat, bench, train, report, suites)
 
 
@@ -66,7 +72,11 @@ def _logging(verbosity: int) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    try:
+        args = build_parser().parse_args(argv)
+    except TgcError as exc:  # an argument type's own check (an --out tgc cannot write)
+        print(exc.render(), file=sys.stderr)
+        return EXIT_BAD_INPUT
     _logging(getattr(args, "verbose", 0))
     was_strict = os.environ.get(STRICT_VARIABLE)
     if getattr(args, "strict", False):
@@ -79,6 +89,11 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except MemoryError:  # said with memory set aside for it: the handler must not run out too
+        global _RESERVE
+        _RESERVE = None
+        os.write(2, OUT_OF_MEMORY)
+        return EXIT_INTERNAL
     except BrokenPipeError:  # the reader went away (tgc suites | head): not an error
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_OK

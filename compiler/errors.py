@@ -11,6 +11,8 @@ import difflib
 import logging
 import os
 import re
+import stat
+import unicodedata
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -39,13 +41,46 @@ class Source:
 
 
 def read_source(path: str | Path) -> Source:
+    """A text file, read whole once `input_file` allows it."""
+    from tgc.limits import max_input_bytes
+
     path = Path(path)
+    input_file(path)
+    limit = max_input_bytes()
     try:
-        return Source(str(path), path.read_text(encoding="utf-8"))
+        with open(path, "rb") as f:
+            data = f.read(limit + 1)  # a pipe, or a file that grows meanwhile, is read no further
+        if len(data) > limit:
+            raise TgcError(_too_large(path, limit), hint="raise the limit with TGC_MAX_INPUT_MB=N (docs/input.md)")
+        return Source(str(path), data.decode("utf-8"))
+    except OSError as exc:
+        raise TgcError(f"cannot read {path}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise TgcError(f"cannot read {path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+
+
+def input_file(path: Path) -> None:
+    """A TgcError unless `path` is a file (or a pipe: `<(tgc plan ...)`) within tgc's input limit
+    (limits.MAX_INPUT_MB, TGC_MAX_INPUT_MB overrides it): a device such as /dev/zero, or a folder,
+    is refused before a byte is read; a pipe is read no further than the limit."""
+    from tgc.limits import max_input_bytes
+
+    try:
+        found = path.stat()
     except FileNotFoundError:
         raise TgcError(f"no such file: {path}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise TgcError(f"cannot read {path}: {exc}") from None
+    except OSError as exc:
+        raise TgcError(f"cannot read {path}: {exc.strerror or exc}") from None
+    if not (stat.S_ISREG(found.st_mode) or stat.S_ISFIFO(found.st_mode)):
+        kind = "a folder" if stat.S_ISDIR(found.st_mode) else "a device or socket"
+        raise TgcError(f"{path} is {kind}, not a file", hint="give a regular file")
+    limit = max_input_bytes()
+    if found.st_size > limit:
+        raise TgcError(_too_large(path, limit), hint="raise the limit with TGC_MAX_INPUT_MB=N (docs/input.md)")
+
+
+def _too_large(path: Path, limit: int) -> str:
+    return f"{path} is larger than {limit / 2**20:g} MB, the most tgc reads of an input file"
 
 
 @dataclass(frozen=True)
@@ -80,17 +115,35 @@ class TgcError(Exception):
         return self.render()
 
     def render(self, level: str = "error") -> str:
+        """The message, the offending line with a caret, the hint; characters that would change
+        how a terminal shows the text (bidi overrides such as U+202E, other controls) escaped."""
         where = f"{self.span}: " if self.span else f"{self.where}: " if self.where else ""
-        out = [f"{where}{level}: {self.message}"]
+        out = [printable(f"{where}{level}: {self.message}")]
         if self.span:
             text = self.span.source.line(self.span.line)
             if text:
-                shown, column = _clipped(text.expandtabs(1), self.span.column)
+                line, column = _escaped(text.expandtabs(1), self.span.column)
+                shown, column = _clipped(line, column)
                 out.append(f"  {shown}")
                 out.append("  " + " " * (column - 1) + "^" * max(1, min(self.span.length, len(shown) - column + 1)))
         if self.hint:
-            out.append(f"hint: {self.hint}")
+            out.append(printable(f"hint: {self.hint}"))
         return "\n".join(out)
+
+
+def _unsafe(c: str) -> bool:
+    return unicodedata.category(c) in ("Cc", "Cf", "Zl", "Zp") and c != "\n"
+
+
+def printable(text: str) -> str:
+    """`text` with control and format characters (bidi overrides, zero-width ones) as \\uXXXX."""
+    return "".join(f"\\u{ord(c):04x}" if _unsafe(c) else c for c in text)
+
+
+def _escaped(line: str, column: int) -> tuple[str, int]:
+    """`line` made printable, and where `column` lies in it."""
+    shown = printable(line[: column - 1])
+    return shown + printable(line[column - 1 :]), len(shown) + 1
 
 
 SHOWN_LINE = 120  # characters of the offending line an error shows, around the caret

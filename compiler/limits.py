@@ -9,6 +9,7 @@ naming the limit. docs/input.md lists them.
 from __future__ import annotations
 
 import json
+import os
 import re
 from typing import Any, Callable, Iterable, TypeVar
 
@@ -20,6 +21,21 @@ MAX_INFLATED_BYTES = 256 * 1024 * 1024  # what one archive member (a Gibson .npz
 MAX_BUILT_ELEMENTS = 10_000_000  # items one unpickling step may build (a Gibson dict holds ~10^4)
 MAX_HORIZON = 10_000  # steps a SAT encoding may be asked for (the benchmark's plans take at most a few hundred)
 MAX_COORDINATE = 1e6  # metres from the origin a scene position may lie (a building spans ~10^2)
+MAX_INPUT_MB = 2048  # an input file (a 100,000-object scene's problem is ~200 MB); TGC_MAX_INPUT_MB overrides
+MAX_ALIAS_EXPANSIONS = 100_000  # YAML nodes reached again through aliases (a billion laughs expands without bound)
+
+
+def max_input_bytes() -> int:
+    """MAX_INPUT_MB, or TGC_MAX_INPUT_MB where it is set to a positive number."""
+    value = os.environ.get("TGC_MAX_INPUT_MB", "")
+    try:
+        megabytes = float(value) if value else MAX_INPUT_MB
+    except ValueError:
+        raise TgcError(f"TGC_MAX_INPUT_MB={value!r} is not a number of megabytes") from None
+    if not megabytes > 0 or megabytes == float("inf"):
+        raise TgcError(f"TGC_MAX_INPUT_MB={value!r} must be a positive number of megabytes")
+    return int(megabytes * 2**20)
+
 
 Node = TypeVar("Node")
 

@@ -44,7 +44,7 @@ def _load_domain(ref: str, params: dict[str, str]) -> Domain:
     builtins = builtin_domains()
     if ref in builtins:
         key = repr((ref, sorted(params.items())))
-        return cached("domain", key, lambda: _read_spec(read_source(builtins[ref]), params))
+        return cached("domain", key, lambda: _read_spec(read_source(builtins[ref]), params), Domain)
     path = Path(ref)
     if not path.is_file():
         raise TgcError(

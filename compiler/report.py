@@ -18,7 +18,7 @@ import statistics
 from dataclasses import dataclass
 from pathlib import Path
 
-from tgc.errors import TgcError
+from tgc.errors import TgcError, warn
 
 
 @dataclass(frozen=True)
@@ -34,12 +34,38 @@ def read_rows(db_path: str | Path) -> list[dict]:
     if not Path(db_path).is_file():
         raise TgcError(f"no results database at {db_path}", hint="run `tgc bench ... --db FILE` first")
     try:
-        with sqlite3.connect(db_path) as db:
+        with sqlite3.connect(f"file:{Path(db_path).resolve()}?mode=ro", uri=True) as db:  # report writes nothing
             db.row_factory = sqlite3.Row
             rows = [dict(r) for r in db.execute("SELECT * FROM results ORDER BY suite, planner, scrub, problem")]
     except sqlite3.DatabaseError as error:
         raise TgcError(f"{db_path}: not a tgc results database ({error})") from None
-    return named_apart(rows)
+    return named_apart(_typed(rows, db_path))
+
+
+TEXT = ("suite", "problem", "planner", "status", "message", "config", "suite_id", "tgc_version", "machine")
+
+
+def _typed(rows: list[dict], db_path) -> list[dict]:
+    """Rows whose values have the types a table needs: a hand-edited or foreign database's
+    (a text length, a planner name stored as bytes, NULL seconds) become text, or no value
+    where a number was meant; a warning says how many."""
+    wrong = 0
+    for r in rows:
+        for key, value in r.items():
+            if key in TEXT:
+                if value is not None and not isinstance(value, str):
+                    wrong += 1
+                    r[key] = value.decode("utf-8", "replace") if isinstance(value, bytes) else str(value)
+            elif value is not None and (isinstance(value, bool) or not isinstance(value, (int, float))):
+                wrong += 1
+                r[key] = None
+        for key in ("suite", "problem", "planner", "status"):
+            if r.get(key) is None:
+                wrong += 1
+                r[key] = "?"
+    if wrong:
+        warn(f"{wrong} value(s) of the wrong type in {db_path} were left out of the tables", where=str(db_path))
+    return rows
 
 
 def named_apart(rows: list[dict]) -> list[dict]:
@@ -140,10 +166,11 @@ def render(rows: list[dict], fmt: str) -> str:
                 row.append(mark(text) if best else text)
         lines.append(row)
     if fmt == "md":
-        return "\n".join("| " + " | ".join(r) + " |" for r in [header, ["---"] * len(header), *lines]) + "\n"
-    body = [" & ".join(r) + r" \\" for r in lines]
+        escaped = [[c.replace("|", "\\|") for c in r] for r in [header, ["---"] * len(header), *lines]]
+        return "\n".join("| " + " | ".join(r) + " |" for r in escaped) + "\n"
+    body = [" & ".join([latex(r[0]), *r[1:]]) + r" \\" for r in lines]
     spec = "l" + "rrr" * len(suites)
-    multi = " & ".join(f"\\multicolumn{{3}}{{c}}{{{s}}}" for s in suites)
+    multi = " & ".join(f"\\multicolumn{{3}}{{c}}{{{latex(s)}}}" for s in suites)
     return (
         "\n".join(
             [
@@ -156,9 +183,17 @@ def render(rows: list[dict], fmt: str) -> str:
                 "\\bottomrule",
                 "\\end{tabular}",
             ]
-        ).replace("_", "\\_")
+        )
         + "\n"
     )
+
+
+LATEX_SPECIAL = {c: "\\" + c for c in "&%$#_{}"} | {"\\": r"\textbackslash{}", "~": r"\textasciitilde{}", "^": r"\^{}"}
+
+
+def latex(text: str) -> str:
+    """`text` (a planner's or suite's name) as LaTeX prints it: its special characters escaped."""
+    return "".join(LATEX_SPECIAL.get(c, c) for c in text)
 
 
 def learned_table(rows: list[dict]) -> str:
@@ -222,9 +257,19 @@ def plot(rows: list[dict], out: str | Path, compare: tuple[str, str] | None = No
     for ax in list(axes.flat)[len(panels) :]:
         ax.set_visible(False)
     figure.tight_layout()
-    figure.savefig(out, dpi=120)
+    save_figure(figure, out, dpi=120)
     plt.close(figure)
     return titles
+
+
+def save_figure(figure, out: str | Path, **options) -> None:
+    """A matplotlib figure written all or none (tgc.files), in the format `out`'s suffix names."""
+    from tgc.files import write_files
+
+    out = Path(out)
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format=out.suffix[1:] or "png", **options)
+    write_files(out.parent, {out.name: buffer.getvalue()})
 
 
 def _legend(ax) -> None:

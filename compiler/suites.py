@@ -18,7 +18,7 @@ from typing import Any
 from tgc.dsl.sampler import Sampler, builtin_samplers, check_sampler, load_sampler
 from tgc.dsl.yaml_source import Located, compose
 from tgc.errors import TgcError, did_you_mean, read_source
-from tgc.files import write_files
+from tgc.files import write_folder
 from tgc.progress import progress_bar
 from tgc.resources import specs_dir
 from tgc.scenes.model import SceneGraph
@@ -307,5 +307,5 @@ def sample(
                     hint=(f"the first: {skipped[0]['scene']}: {skipped[0]['reason']}" if skipped else "add scenes"),
                 )
     files["manifest.json"] = json.dumps(manifest, indent=1) + "\n"
-    write_files(out, files)
+    write_folder(out, files)
     return manifest

@@ -8,7 +8,7 @@ against Fast Downward (its own translator and search on the files) and unified-p
 PDDL reader and plan validator), which are independent of tgc:
 
 - tgc reads what it generates, and its PDDL output reads back to the same output;
-- Fast Downward and UP read tgc's output wherever they read the original;
+- Fast Downward reads tgc's output always, UP wherever it reads the original;
 - Fast Downward's lama-first on tgc's output answers as on the original (a plan, or none);
 - tgc's planners never call unsolvable what Fast Downward solves, never end in an error, every
   tgc plan is valid to UP's validator on UP's own reading of the original files, and every Fast
@@ -308,8 +308,10 @@ def check(seed: int) -> Outcome:
                 fail(f"UP reads the original but not tgc's output: {error!r}"[:300])
         fd_status, fd_plan = _fast_downward("lama-first", *original, work / "fd")
         ours_status, _ = _fast_downward("lama-first", *written, work / "fd-ours")
-        if fd_status.startswith("error"):
-            outcome.notes["Fast Downward fails on the original"] += 1
+        if ours_status.startswith("error"):
+            fail(f"Fast Downward cannot read tgc's output: {ours_status}")
+        elif fd_status.startswith("error"):
+            outcome.notes["Fast Downward refuses the original and reads tgc's output"] += 1
         elif ours_status != fd_status and "timeout" not in (fd_status, ours_status):
             fail(f"Fast Downward on tgc's output: {ours_status}; on the original: {fd_status}")
         if fd_plan is not None:

@@ -18,7 +18,9 @@ import contextlib
 import copy
 import io
 import json
+import os
 import random
+import shutil
 import signal
 import sys
 import tempfile
@@ -134,6 +136,8 @@ class Reader:
     write: Callable[[Path, object], Path]  # writes one input, returns its path
     run: Callable[[Path, Path], tuple[str, str]]  # reads an input's path (output to a folder): the outcome
     structured: bool = False
+    share: float = 1.0  # of the inputs asked for: a reader of large inputs takes fewer
+    mutated: bool = True  # False: each seed is a case as it is (the outputs)
 
 
 def cli(*args) -> Callable[[Path, Path], tuple[str, str]]:
@@ -214,6 +218,95 @@ def _gibson_seed() -> dict:
     return {"building": {"name": "Fuzzville"}, "room": rooms, "object": objects}
 
 
+def _big_scene(objects: int) -> str:
+    """A legal raw tgc scene of `objects` objects in JSON (1.5 MB at 20,000): no YAML budget applies."""
+    rng = random.Random(0)
+    rooms = [
+        {
+            "id": i,
+            "category": rng.choice(["kitchen", "bedroom", "bathroom", "corridor"]),
+            "centroid": [6.0 * (i % 40), 6.0 * (i // 40), 0],
+        }
+        for i in range(objects // 20)
+    ]
+    placed = []
+    for k in range(objects):
+        room = rooms[k % len(rooms)]
+        cls = rng.choice(["refrigerator", "couch", "bed", "sink"]) if k % 2 else rng.choice(["apple", "book", "cup"])
+        x, y = room["centroid"][0] + rng.uniform(-2, 2), room["centroid"][1] + rng.uniform(-2, 2)
+        placed.append(
+            {"id": 100_000 + k, "class": cls, "position": [round(x, 2), round(y, 2), 0.5], "room": room["id"]}
+        )
+    return json.dumps({"tgc_scene": 1, "name": "large", "rooms": rooms, "objects": placed})
+
+
+def _read_scene(path: Path, out: Path) -> tuple[str, str]:
+    """A scene file read and checked (not derived: deriving 20,000 objects is a benchmark's job)."""
+    from tgc.errors import read_source
+    from tgc.scenes.scenefile import read_scene_file
+
+    return run_guarded(lambda: read_scene_file(read_source(path)))
+
+
+# where an output goes wrong: each command's --out at a folder meant as a file and a file meant
+# as a folder, a device, a path below a file, a folder it may not write to, and a disk that
+# fills (RLIMIT_FSIZE, as `ulimit -f`): each is exit 2 with the path, never a traceback
+OUTPUT_TARGETS = ("a-folder", "a-file", "/dev/null", "below-a-file", "read-only", "full-disk")
+OUTPUT_COMMANDS = {
+    "compile": ("compile", "rearrangement", "--problem", ROOT / "examples" / "apartment" / "problem.pddl", "--out"),
+    "plan": (
+        "plan",
+        ROOT / "tests" / "data" / "features" / "negative.pddl",
+        ROOT / "tests" / "data" / "features" / "negative-problem.pddl",
+        "--out",
+    ),
+    "scene-convert": ("scene", "convert", ROOT / "examples" / "scenes" / "flat.yaml", "--to", "json", "--out"),
+    "scene-generate": ("scene", "generate", "--preset", "tiny", "--out"),
+    "scrub": ("scrub", "rearrangement", ROOT / "examples" / "apartment" / "problem.pddl", "--out"),
+}
+OUTPUT_CASES = [(command, target) for command in OUTPUT_COMMANDS for target in OUTPUT_TARGETS]
+
+
+def _case_file(folder: Path, case) -> Path:
+    path = folder / "case.json"
+    path.write_text(json.dumps(case))
+    return path
+
+
+def _write_output(path: Path, out: Path) -> tuple[str, str]:
+    """One (command, target) of OUTPUT_CASES: the target made, the command run at it."""
+    import resource
+
+    command, target = json.loads(path.read_text())
+    folder_meant = command == "compile"
+    base = out.parent / f"target-{command}-{target.replace('/', '_')}"
+    shutil.rmtree(base, ignore_errors=True)
+    base.mkdir()
+    where = base / ("out" if folder_meant else "out.txt")
+    if target == "a-folder":
+        where.mkdir()
+        where = where if not folder_meant else base / "file"
+        where.touch() if folder_meant else None
+    elif target == "a-file" or target == "below-a-file":
+        (base / "file").write_text("")
+        where = base / "file" if target == "a-file" and folder_meant else base / "file" / "out"
+    elif target == "/dev/null":
+        where = Path("/dev/null")
+    elif target == "read-only":
+        os.chmod(base, 0o555)
+    limits = resource.getrlimit(resource.RLIMIT_FSIZE)
+    try:
+        if target == "full-disk":
+            resource.setrlimit(resource.RLIMIT_FSIZE, (64, limits[1]))
+        outcome, detail = run_cli([*OUTPUT_COMMANDS[command], where])
+        if command == "plan" and target == "full-disk" and detail == "exit 1: ":
+            return "bad input", "the planner's input could not be written: status error, exit 1"  # as documented
+        return outcome, detail
+    finally:
+        resource.setrlimit(resource.RLIMIT_FSIZE, limits)
+        os.chmod(base, 0o755)
+
+
 def readers() -> list[Reader]:
     from tgc.dsl.sampler import builtin_samplers
     from tgc.resources import builtin_domains
@@ -275,6 +368,8 @@ def readers() -> list[Reader]:
             cli("scene", "info", "{input}"),
         ),
         Reader("spark-json", [_spark_seed()], _json_file, cli("scene", "info", "{input}"), structured=True),
+        Reader("scene-json-20k", [_big_scene(20_000)], _text_file(".json"), _read_scene, share=0.1),
+        Reader("outputs", OUTPUT_CASES, _case_file, _write_output, mutated=False),
         Reader("gibson-npz", [_gibson_seed()], _npz_file, cli("scene", "info", "{input}"), structured=True),
         Reader(
             "options",
@@ -343,9 +438,13 @@ def fuzz(reader: Reader, inputs: int, seed: int = 0) -> tuple[Counter, list[tupl
     failures = []
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        for _ in range(inputs):
-            base = rng.choice(reader.seeds)
-            data = mutate_value(base, rng) if reader.structured else mutate(base, rng)
+        count = max(1, round(inputs * reader.share)) if reader.mutated else len(reader.seeds)
+        for index in range(count):
+            base = rng.choice(reader.seeds) if reader.mutated and index else reader.seeds[index % len(reader.seeds)]
+            if not reader.mutated or index == 0:  # the first input is a seed as it is: it reads
+                data = base
+            else:
+                data = mutate_value(base, rng) if reader.structured else mutate(base, rng)
             outcome, detail = reader.run(reader.write(folder, data), folder / "out")
             outcomes[outcome] += 1
             if outcome == "other":

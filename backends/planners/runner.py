@@ -189,6 +189,9 @@ def _become(command, cwd: Path, memory_mb: int | None, supervisor: int, out_writ
     except MemoryError:
         os.write(2, b"MemoryError in tgc's translation\n")
         os._exit(PREPARE_FAILED)
+    except OSError as failed:  # the planner's input could not be written: a full disk, ulimit -f
+        os.write(2, f"cannot write the planner's input in {cwd}: {failed.strerror or failed}\n".encode())
+        os._exit(PREPARE_FAILED)
     except BaseException:
         os.write(2, traceback.format_exc().encode())
         os._exit(PREPARE_FAILED)

@@ -45,6 +45,20 @@ def bounded(kind: type, low, high):
     return convert
 
 
+def output(folder: bool):
+    """An argparse type for --out: a path tgc can write (tgc.files.check_output), checked as the
+    command line is read, before any work."""
+
+    def check(text: str) -> Path:
+        from tgc.files import check_output
+
+        return check_output(text, folder)
+
+    check.__name__ = "folder" if folder else "file"
+    return check
+
+
+OUT_FILE, OUT_FOLDER = output(folder=False), output(folder=True)
 SECONDS = bounded(float, 0.001, 1e7)
 MEGABYTES = bounded(int, 1, 10**7)
 COUNT = bounded(int, 1, 10**9)

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from tgc.commands.common import (
     EXIT_OK,
+    OUT_FOLDER,
     SCENE_KINDS,
     VOXEL_HELP,
     add_relations,
@@ -178,6 +179,9 @@ def register(commands) -> None:
         "--mutexes", action="store_true", help="--to sat: add at-most-one constraints over proven fact mutex groups"
     )
     compile_.add_argument(
-        "--out", metavar="DIR", help="output folder (required for --to pddl; --to up writes DIR/up-summary.json)"
+        "--out",
+        metavar="DIR",
+        type=OUT_FOLDER,
+        help="output folder (required for --to pddl; --to up writes DIR/up-summary.json)",
     )
     compile_.set_defaults(run=cmd_compile)

@@ -10,6 +10,7 @@ from tgc.commands.common import (
     EXIT_FAILED,
     EXIT_OK,
     MEGABYTES,
+    OUT_FILE,
     SECONDS,
     STARTED,
     add_domain_and_problem,
@@ -122,6 +123,8 @@ def register(commands) -> None:
     plan_.add_argument(
         "--model", metavar="MODEL.pt", help="a model of `tgc train` (ploi, hier, their +seek, relational-policy)"
     )
-    plan_.add_argument("--out", metavar="PLAN", help="write the plan to this file (only a plan that validated)")
+    plan_.add_argument(
+        "--out", metavar="PLAN", type=OUT_FILE, help="write the plan to this file (only a plan that validated)"
+    )
     add_json(plan_, "the summary (status, times, sizes, SCRUB, messages) and the plan")
     plan_.set_defaults(run=cmd_plan)

@@ -7,6 +7,7 @@ import sys
 
 from tgc.commands.common import (
     EXIT_OK,
+    OUT_FILE,
 )
 from tgc.errors import TgcError
 
@@ -36,6 +37,7 @@ def register(commands) -> None:
     report.add_argument(
         "--plot",
         metavar="OUT.png",
+        type=OUT_FILE,
         help="also draw coverage against time, time against length, failures, two planners per problem and "
         "SCRUB's share of objects",
     )

@@ -8,6 +8,7 @@ from pathlib import Path
 from tgc.commands.common import (
     COUNT,
     EXIT_OK,
+    OUT_FOLDER,
     SCENE_KINDS,
     parse_params,
 )
@@ -59,7 +60,7 @@ def register(commands) -> None:
     source.add_argument("--scenes", metavar="DIR", help=f"a folder of scene files ({SCENE_KINDS})")
     source.add_argument("--generate", choices=["tiny", "medium"], help="generate the scenes with this preset")
     sample.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
-    sample.add_argument("--out", metavar="DIR", required=True, help="output folder")
+    sample.add_argument("--out", metavar="DIR", required=True, type=OUT_FOLDER, help="output folder")
     sample.add_argument("--split", choices=["tiny", "medium"], help="the split of a sampler given by name or file")
     sample.add_argument(
         "--param",

@@ -9,6 +9,7 @@ from pathlib import Path
 
 from tgc.commands.common import (
     EXIT_OK,
+    OUT_FILE,
 )
 from tgc.errors import TgcError
 from tgc.files import write_files
@@ -52,5 +53,5 @@ def register(commands) -> None:
     decode = sat_commands.add_parser("decode", help="turn a SAT solver's model into a plan")
     decode.add_argument("dir", metavar="DIR", help="the folder `tgc compile --to sat` wrote (its varmap.json)")
     decode.add_argument("model", metavar="MODEL", help="the solver's output: DIMACS 'v' lines, or literals")
-    decode.add_argument("--out", metavar="PLAN", help="also write the plan to this file")
+    decode.add_argument("--out", metavar="PLAN", type=OUT_FILE, help="also write the plan to this file")
     decode.set_defaults(run=cmd_sat_decode)

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from tgc.commands.common import (
     EXIT_OK,
+    OUT_FILE,
     SCENE_KINDS,
     VOXEL_HELP,
     add_json,
@@ -95,12 +96,12 @@ def register(commands) -> None:
     convert.add_argument("file", metavar="FILE", help=f"a scene: {SCENE_KINDS}")
     convert.add_argument("--voxel", type=float, metavar="M", help=VOXEL_HELP)
     convert.add_argument("--to", choices=["yaml", "json"], default="yaml", help="output format (default: yaml)")
-    convert.add_argument("--out", metavar="OUT", required=True, help="the file to write")
+    convert.add_argument("--out", metavar="OUT", required=True, type=OUT_FILE, help="the file to write")
     convert.set_defaults(run=cmd_scene_convert)
     draw = sub.add_parser("draw", help="draw a scene's floors, rooms, doors, places, receptacles and items (PNG)")
     draw.add_argument("file", metavar="FILE", help=f"a scene: {SCENE_KINDS}")
     draw.add_argument("--voxel", type=float, metavar="M", help=VOXEL_HELP)
-    draw.add_argument("--out", metavar="PNG", required=True, help="the picture to write")
+    draw.add_argument("--out", metavar="PNG", required=True, type=OUT_FILE, help="the picture to write")
     draw.set_defaults(run=cmd_scene_draw)
     generate = sub.add_parser("generate", help="generate a Gibson-like building from a seed")
     generate.add_argument(
@@ -110,5 +111,7 @@ def register(commands) -> None:
         help="statistics of the official tiny or medium scenes (default: tiny)",
     )
     generate.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
-    generate.add_argument("--out", metavar="FILE", required=True, help="the scene file to write (.yaml or .json)")
+    generate.add_argument(
+        "--out", metavar="FILE", required=True, type=OUT_FILE, help="the scene file to write (.yaml or .json)"
+    )
     generate.set_defaults(run=cmd_scene_generate)

@@ -9,6 +9,7 @@ from pathlib import Path
 from tgc.commands.common import (
     EXIT_FAILED,
     EXIT_OK,
+    OUT_FILE,
     SCRUB_MODES,
     SCRUB_MODES_HELP,
     SECONDS,
@@ -103,7 +104,7 @@ def register(commands) -> None:
     scrub.add_argument("problem", metavar="PROBLEM", nargs="?", help="a PDDL problem file (not with --check)")
     scrub.add_argument("--param", metavar="NAME=VALUE", action="append", default=[], help="a spec parameter")
     add_relations(scrub)
-    scrub.add_argument("--out", metavar="FILE", help="the scrubbed problem to write")
+    scrub.add_argument("--out", metavar="FILE", type=OUT_FILE, help="the scrubbed problem to write")
     scrub.add_argument("--check", action="store_true", help="check the domain's SCRUB relations on sampled problems")
     scrub.add_argument("--sampler", metavar="SAMPLER", help="--check: a built-in sampler or a sampler file")
     scrub.add_argument(

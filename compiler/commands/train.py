@@ -7,6 +7,7 @@ import argparse
 from tgc.commands.common import (
     COUNT,
     EXIT_OK,
+    OUT_FILE,
     SECONDS,
 )
 
@@ -45,7 +46,7 @@ def register(commands) -> None:
     train.add_argument("--planner-teacher", default="fd-lama-first", help="the teacher (default: fd-lama-first)")
     train.add_argument("--epochs", type=COUNT, default=20, help="training epochs (default: 20)")
     train.add_argument("--seed", type=int, default=0, help="seed of the split, the shuffles and the weights")
-    train.add_argument("--out", metavar="MODEL.pt", required=True, help="the model file to write")
+    train.add_argument("--out", metavar="MODEL.pt", required=True, type=OUT_FILE, help="the model file to write")
     train.add_argument("--limit", type=COUNT, metavar="N", help="the first N training problems")
     train.add_argument("--timeout", type=SECONDS, default=30.0, help="the teacher's limit per problem (default: 30)")
     train.add_argument("--quiet", action="store_true", help="no progress bars (also without a terminal)")

@@ -14,7 +14,7 @@ from typing import Any
 
 from tgc import ir
 from tgc.dsl.expressions import Builder, parse
-from tgc.dsl.spec import file_beside, read_parameters
+from tgc.dsl.spec import file_beside, read_parameters, referenced_file
 from tgc.dsl.yaml_source import Located, compose, fields
 from tgc.errors import Span, TgcError, did_you_mean, read_source
 from tgc.passes.bind import check_scene_formula
@@ -197,7 +197,7 @@ def _domain_ref(node: Located, sampler: Path) -> str:
         return name
     path = file_beside(name, sampler)
     if path is not None:
-        return str(path.resolve())
+        return str(referenced_file(node, path, pddl=True).resolve())
     raise node.error(
         f"cannot find the domain '{name}' beside the sampler",
         did_you_mean(name, builtin_domains()) or "give a built-in domain name or a path relative to the sampler file",

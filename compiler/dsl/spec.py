@@ -9,8 +9,11 @@ repeated for every value of its loop, its `{...}` name parts filled in.
 from __future__ import annotations
 
 import dataclasses
+import re
 from pathlib import Path
 from typing import Any
+
+import yaml
 
 from tgc import ir
 from tgc.dsl.expressions import Builder, TextSpan, parse
@@ -186,6 +189,29 @@ def file_beside(name: str, beside: str | Path) -> Path | None:
         return None
 
 
+def referenced_file(ref: Located, path: Path, pddl: bool = False) -> Path:
+    """`path`, which `ref` names, where it is a tgc spec (a YAML mapping with a `domain:` key) or,
+    with `pddl`, a PDDL domain; else an error at `ref` that shows nothing of the file: a spec
+    naming `../../etc/shadow` must not echo its first line."""
+    try:
+        source = read_source(path)
+    except TgcError as error:
+        raise ref.error(f"cannot read '{ref.text('a file')}': {error.message}") from None
+    if pddl and re.match(r"\s*(;[^\n]*\n\s*)*\(\s*define\s*\(\s*domain\b", source.text, re.IGNORECASE):
+        return path
+    try:
+        top = compose(source)
+    except TgcError:
+        top = None
+    if not (isinstance(top, yaml.MappingNode) and any(getattr(k, "value", None) == "domain" for k, _ in top.value)):
+        raise ref.error(
+            f"'{ref.text('a file')}' is not a tgc spec (a YAML mapping with a 'domain:' key)"
+            + (" nor a PDDL domain" if pddl else ""),
+            "name a built-in domain, or a spec file beside this one",
+        )
+    return path
+
+
 def _resolve_parent(ref: Located, child: Source) -> Path:
     name = ref.text("extends")
     builtins = builtin_domains()
@@ -193,7 +219,7 @@ def _resolve_parent(ref: Located, child: Source) -> Path:
         return builtins[name]
     path = file_beside(name, child.name)
     if path is not None:
-        return path
+        return referenced_file(ref, path)
     raise ref.error(
         f"cannot find the spec '{name}' to extend",
         did_you_mean(name, builtins) or "give a built-in domain name or a path relative to this file",

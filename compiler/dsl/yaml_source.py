@@ -14,10 +14,9 @@ from typing import Any
 import yaml
 
 from tgc.errors import Source, Span, TgcError, did_you_mean
-from tgc.limits import MAX_NESTING, check_int_size, nesting_error
+from tgc.limits import MAX_ALIAS_EXPANSIONS, MAX_NESTING, BudgetError, check_int_size, nesting_error
 
 _STANDARD_TAGS = {"tag:yaml.org,2002:" + t for t in ("str", "int", "float", "bool", "null", "seq", "map")}
-_NODE_BUDGET = 200_000  # anchors can make a small file expand without bound
 _INT_TAG = "tag:yaml.org,2002:int"
 
 
@@ -71,13 +70,15 @@ def compose(source: Source) -> yaml.Node:
 
 
 def _check_tags(source: Source, root: yaml.Node) -> None:
-    """Standard tags only, integers within MAX_INT_DIGITS, and a bounded size."""
-    stack, seen = [root], 0
+    """Standard tags only, integers within MAX_INT_DIGITS, and aliases that expand within
+    MAX_ALIAS_EXPANSIONS (a large document without them is fine: its nodes are its text)."""
+    _check_aliases(source, root)
+    stack, seen = [root], set()
     while stack:
         node = stack.pop()
-        seen += 1
-        if seen > _NODE_BUDGET:
-            raise TgcError("the YAML document is too large (aliases expanding?)", span_of(source, root))
+        if id(node) in seen:
+            continue  # an alias of a node checked already
+        seen.add(id(node))
         if node.tag not in _STANDARD_TAGS:
             raise TgcError(
                 f"YAML tag '{node.tag}' is not allowed in a spec",
@@ -93,6 +94,33 @@ def _check_tags(source: Source, root: yaml.Node) -> None:
                 stack += [key, value]
         elif isinstance(node, yaml.SequenceNode):
             stack += node.value
+
+
+def _children(node: yaml.Node) -> list[yaml.Node]:
+    if isinstance(node, yaml.MappingNode):
+        return [n for pair in node.value for n in pair]
+    return node.value if isinstance(node, yaml.SequenceNode) else []
+
+
+def _check_aliases(source: Source, root: yaml.Node) -> None:
+    """A BudgetError where aliases would make the document, expanded as its readers walk it,
+    larger than its own nodes by more than MAX_ALIAS_EXPANSIONS (computed without expanding)."""
+    order, seen, stack = [], set(), [root]
+    while stack:  # every distinct node, parents before their children
+        node = stack.pop()
+        if id(node) not in seen:
+            seen.add(id(node))
+            order.append(node)
+            stack += _children(node)
+    size: dict[int, int] = {}
+    for node in reversed(order):  # children first
+        size[id(node)] = 1 + sum(size.get(id(c), 1) for c in _children(node))
+    if size[id(root)] - len(order) > MAX_ALIAS_EXPANSIONS:
+        raise BudgetError(
+            f"the YAML document's aliases expand it by more than {MAX_ALIAS_EXPANSIONS:,} nodes",
+            span_of(source, root),
+            "an anchor used many times over, nested (a 'billion laughs'): tgc expands aliases that far only",
+        )
 
 
 def span_of(source: Source, node: yaml.Node) -> Span:

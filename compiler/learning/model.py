@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import random
 from dataclasses import asdict, dataclass
+from pathlib import Path
 
 from tgc.errors import TgcError
 from tgc.learning.graphs import Graph, Vocabulary
@@ -127,6 +128,12 @@ class Model:
         return dict(zip(graph.objects, torch.sigmoid(logits).tolist()))
 
     def save(self, path) -> None:
+        """The model at `path`, all or none (tgc.files): never a truncated model under `ulimit -f`."""
+        import io
+
+        from tgc.files import write_files
+
+        buffer = io.BytesIO()
         torch.save(
             {
                 "vocabulary": asdict(self.vocabulary),
@@ -135,28 +142,55 @@ class Model:
                 "rooms": self.rooms.state_dict(),
                 **({"policy": self.policy.state_dict()} if self.policy is not None else {}),
             },
-            path,
+            buffer,
         )
+        path = Path(path)
+        write_files(path.parent, {path.name: buffer.getvalue()})
 
     @classmethod
     def load(cls, path) -> Model:
+        """The model of a `tgc train` file, every field checked before use (what is missing,
+        of another type, or a weight that is not finite: NaN weights would score every object
+        NaN without a word); a TgcError saying which otherwise."""
+        from tgc.errors import input_file
+
+        path = Path(path)
+        input_file(path)
         try:
             saved = torch.load(path, weights_only=True)
+        except Exception as error:  # a file of another kind: torch's own reason
+            raise TgcError(f"{path}: not a model written by `tgc train` ({type(error).__name__})") from None
+        try:
+            if not isinstance(saved, dict):
+                raise ValueError(f"it holds a {type(saved).__name__}, not a model's fields")
+            missing = sorted({"vocabulary", "room_type", "objects", "rooms"} - saved.keys())
+            if missing:
+                raise ValueError(f"it has no {', '.join(missing)}")
+            if not isinstance(saved["vocabulary"], dict) or not all(
+                isinstance(v, (list, tuple)) and all(isinstance(x, (str, int)) and not isinstance(x, bool) for x in v)
+                for v in saved["vocabulary"].values()
+            ):
+                raise ValueError("its vocabulary is not lists of names and arities")
+            if not isinstance(saved["room_type"], (str, type(None))):
+                raise ValueError("its room_type is not a type name")
             vocabulary = Vocabulary(**{k: tuple(v) for k, v in saved["vocabulary"].items()})
-            scorers = []
-            for key in ("objects", "rooms"):
-                scorer = Scorer(vocabulary.node_features, vocabulary.edge_features)
-                scorer.load_state_dict(saved[key])
-                scorers.append(scorer)
-            policy = None
+            modules = [
+                (key, Scorer(vocabulary.node_features, vocabulary.edge_features)) for key in ("objects", "rooms")
+            ]
             if "policy" in saved:
-                policy = Policy(vocabulary)
-                policy.load_state_dict(saved["policy"])
-        except FileNotFoundError:
-            raise TgcError(f"no model file {path}", hint="train one with `tgc train`") from None
-        except Exception as error:  # a file of another kind, or of another vocabulary
-            raise TgcError(f"{path}: not a model written by `tgc train` ({error})") from None
-        return cls(vocabulary, *scorers, saved["room_type"], policy)
+                modules.append(("policy", Policy(vocabulary)))
+            for key, module in modules:
+                state = saved[key]
+                if not isinstance(state, dict) or not all(isinstance(t, torch.Tensor) for t in state.values()):
+                    raise ValueError(f"its {key} weights are not tensors")
+                bad = next((name for name, t in state.items() if not torch.isfinite(t).all()), None)
+                if bad is not None:
+                    raise ValueError(f"its {key} weight {bad} is not finite (NaN or infinite)")
+                module.load_state_dict(state)
+        except (ValueError, TypeError, RuntimeError) as error:  # a file of another vocabulary or layout
+            raise TgcError(f"{path}: not a model written by `tgc train`: {error}") from None
+        scorers = dict(modules)
+        return cls(vocabulary, scorers["objects"], scorers["rooms"], saved["room_type"], scorers.get("policy"))
 
 
 def scorer_loss(scorer: Scorer, examples: list[Example]):

@@ -87,6 +87,7 @@ def draw_scene(scene: SceneGraph, out: Path) -> None:
     fig.legend(handles=handles, loc="lower center", ncol=5, frameon=False)
     counts = scene.counts()
     fig.suptitle(", ".join(f"{v} {k}s" for k, v in counts.items()))
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=110, bbox_inches="tight")
+    from tgc.report import save_figure
+
+    save_figure(fig, out, dpi=110, bbox_inches="tight")
     plt.close(fig)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tgc.errors import TgcError, read_source
+from tgc.errors import TgcError, input_file, read_source
 from tgc.scenes.derive import build_scene
 from tgc.scenes.model import SceneGraph
 from tgc.scenes.pddl_problem import LoadedScene, scene_from_problem
@@ -14,12 +14,14 @@ KINDS = "a Gibson 3DSG .npz, a Spark-DSG JSON, a Taskography PDDL problem or a t
 
 def detect(path: Path) -> str:
     """'gibson', 'pddl', 'spark' or 'tgc'."""
+    input_file(path)  # within the input limit: never /dev/zero
+    if not path.is_file():  # a pipe: its head read here could not be read again below
+        raise TgcError.in_file(path, "a scene must be a regular file, not a pipe", hint="write it to a file first")
     try:
-        head = path.read_bytes()[:65536]
-    except FileNotFoundError:
-        raise TgcError.in_file(path, "no such file") from None
+        with open(path, "rb") as f:
+            head = f.read(65536)
     except OSError as exc:
-        raise TgcError.in_file(path, f"cannot read: {exc}") from None
+        raise TgcError.in_file(path, f"cannot read: {exc.strerror or exc}") from None
     if head.startswith(b"PK"):
         return "gibson"
     text = head.decode("utf-8", errors="replace")

@@ -20,6 +20,7 @@ import yaml
 
 from tgc.dsl.yaml_source import Located, compose
 from tgc.errors import Source, TgcError
+from tgc.limits import read_json
 from tgc.resources import specs_dir
 from tgc.scenes.derive import RawObject, RawRoom, RawScene, build_scene, point
 from tgc.scenes.knowledge import knowledge
@@ -56,19 +57,30 @@ def _validate(source: Source, root: Located, data: Any) -> None:
     errors = sorted(validator.iter_errors(data), key=lambda e: (len(e.absolute_path), list(map(str, e.path))))
     if errors:
         error = jsonschema.exceptions.best_match(errors)
-        node = _node_at(root, error.absolute_path)
+        if root is None:  # JSON: its marks only now, where they are needed
+            try:
+                root = Located(source, compose(source))
+            except TgcError:  # too large to compose: the error is said without its line
+                root = None
+        node = _node_at(root, error.absolute_path) if root is not None else None
         where = "/".join(map(str, error.absolute_path)) or "the top level"
         raise TgcError(
             f"scene file ({form} form), at {where}: {error.message}",
-            node.span,
+            node.span if node is not None else None,
             "see specs/scene.schema.json and docs/scenes.md, 'Scene files'",
+            source.name,
         )
 
 
 def read_scene_file(source: Source) -> SceneGraph | RawScene:
-    """A full-form file as a SceneGraph, a raw one as the RawScene to derive it from."""
-    root = Located(source, compose(source))
-    data = root.value()
+    """A full-form file as a SceneGraph, a raw one as the RawScene to derive it from. JSON is
+    read with a JSON parser (at JSON speed: a 20,000-object scene in a fraction of a second),
+    YAML composed with its marks; a JSON file is composed as YAML only to locate an error."""
+    if source.text.lstrip().startswith("{"):
+        data, root = read_json(source), None
+    else:
+        root = Located(source, compose(source))
+        data = root.value()
     _validate(source, root, data)
     if "floors" in data:
         return _full(data, source.name)

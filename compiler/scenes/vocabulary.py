@@ -4,6 +4,7 @@ naming rule for PDDL identifiers. Kept free of networkx so specs load without it
 from __future__ import annotations
 
 import re
+import unicodedata
 
 LEVELS = ("building", "floor", "room", "place", "location")
 KINDS = LEVELS + ("receptacle", "item")
@@ -57,9 +58,10 @@ SCENE_RELATIONS = {
 
 
 def pddl_name(label: str) -> str:
-    """The one rule that turns a scene label into a PDDL identifier: lower case, runs of
-    anything but letters and digits become one '_'. 'dining table' → 'dining_table'."""
-    name = re.sub(r"[^a-z0-9]+", "_", str(label).strip().lower()).strip("_")
+    """The one rule that turns a scene label into a PDDL identifier: Unicode NFC (a composed
+    'é' and 'e' with a combining accent are one label), lower case, runs of anything but letters
+    and digits become one '_'. 'dining table' → 'dining_table'."""
+    name = re.sub(r"[^a-z0-9]+", "_", unicodedata.normalize("NFC", str(label)).strip().lower()).strip("_")
     return name if name and name[0].isalpha() else f"x{name}"
 
 
