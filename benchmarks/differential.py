@@ -1,7 +1,10 @@
 """tgc against Fast Downward and unified-planning on generated PDDL: tests/differential.py's
-cases on a range of seeds, split over processes; prints each failure and the counts.
+cases on a range of seeds, split over processes; prints each failure and the counts. With
+--up-examples, each of tgc's UP engines on every example of unified-planning's test suite its
+supported_kind claims (CI runs most engines on a covering few).
 
     python benchmarks/differential.py --cases 1200 --workers 2
+    python benchmarks/differential.py --up-examples
 """
 
 from __future__ import annotations
@@ -14,7 +17,21 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 
-from differential import check  # noqa: E402
+from differential import check, up_example_failures, up_examples_claimed  # noqa: E402
+
+
+def up_examples() -> int:
+    from tgc.backends.up_engines import ENGINES
+
+    failures = 0
+    for engine in ENGINES:
+        claimed = up_examples_claimed(engine)
+        failed = up_example_failures(engine, claimed)
+        failures += len(failed)
+        print(f"{engine:26s} {len(claimed) - len(failed):3d} of {len(claimed):3d} claimed examples solved")
+        for name, (status, messages) in failed.items():
+            print(f"  {name}: {status} {' | '.join(messages)[-300:]}")
+    return 1 if failures else 0
 
 
 def main() -> int:
@@ -22,7 +39,10 @@ def main() -> int:
     parser.add_argument("--cases", type=int, default=1000)
     parser.add_argument("--seed", type=int, default=0, help="the first case's seed")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--up-examples", action="store_true", help="UP's examples through tgc's engines instead")
     args = parser.parse_args()
+    if args.up_examples:
+        return up_examples()
     notes, failed = Counter(), []
     with ProcessPoolExecutor(args.workers) as pool:
         for outcome in pool.map(check, range(args.seed, args.seed + args.cases), chunksize=8):

@@ -345,3 +345,50 @@ def check(seed: int) -> Outcome:
                         fail(f"fd-opt-lmcut's cost {report.cost}, Fast Downward's optimum {cost}")
         outcome.notes[f"Fast Downward {fd_status.split(':')[0]}"] += 1
     return outcome
+
+
+# ---------------------------------------------------------------- unified-planning's examples
+
+
+def up_examples_claimed(engine: str) -> dict:
+    """The examples of unified-planning's test suite whose kind tgc's UP engine `engine` claims."""
+    from unified_planning.shortcuts import get_environment
+    from unified_planning.test.examples import get_example_problems
+
+    from tgc.backends.up_engines import register
+
+    register()
+    get_environment().credits_stream = None
+    engine_class = get_environment().factory.engine(engine)
+    return {n: e for n, e in get_example_problems().items() if engine_class.supports(e.problem.kind)}
+
+
+def up_example_failures(engine: str, examples: dict) -> dict:
+    """The examples `engine` fails: neither solved nor, where there is no plan, proved unsolvable."""
+    import warnings
+
+    from unified_planning.shortcuts import OneshotPlanner
+
+    failed = {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for name, example in examples.items():
+            with OneshotPlanner(name=engine) as solver:
+                result = solver.solve(example.problem, timeout=30)
+            fine = result.status.name.startswith("SOLVED") or (
+                result.status.name.startswith("UNSOLVABLE") and not example.valid_plans
+            )
+            if not fine:
+                failed[name] = (result.status.name, [m.message[-300:] for m in result.log_messages])
+    return failed
+
+
+def covering(examples: dict) -> dict:
+    """Few of `examples` whose kinds hold every feature any of them has (greedy set cover)."""
+    left = set().union(*(e.problem.kind.features for e in examples.values()))
+    chosen = {}
+    while left:
+        name = max(sorted(examples), key=lambda n: len(left & set(examples[n].problem.kind.features)))
+        chosen[name] = examples[name]
+        left -= set(examples[name].problem.kind.features)
+    return chosen

@@ -368,7 +368,7 @@ def readers() -> list[Reader]:
             cli("scene", "info", "{input}"),
         ),
         Reader("spark-json", [_spark_seed()], _json_file, cli("scene", "info", "{input}"), structured=True),
-        Reader("scene-json-20k", [_big_scene(20_000)], _text_file(".json"), _read_scene, share=0.1),
+        Reader("scene-json-20k", [_big_scene(20_000)], _text_file(".json"), _read_scene, share=0.04),
         Reader("outputs", OUTPUT_CASES, _case_file, _write_output, mutated=False),
         Reader("gibson-npz", [_gibson_seed()], _npz_file, cli("scene", "info", "{input}"), structured=True),
         Reader(

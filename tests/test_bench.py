@@ -353,3 +353,29 @@ def test_a_legend_lists_only_planners_with_points(tmp_path):
         panel(ax, planners=["a", "c"], solved=solved)
         assert [t.get_text() for t in ax.get_legend().get_texts()] == ["a"]
         plt.close(figure)
+
+
+@needs_official
+def test_a_job_whose_supervisor_is_killed_says_what_ended_it(tmp_path):
+    """The row of a job whose process was killed from outside says by what, not nothing."""
+    psutil = pytest.importorskip("psutil")
+    db = tmp_path / "r.sqlite"
+    full = OFFICIAL_PDDL / "taskographyv2tiny10_test"  # full problems: the optimal search takes its time
+    command = [sys.executable, "-m", "tgc", "bench", "--suite", str(full), "--planners", "fd-opt-lmcut"]
+    command += ["--limit", "1", "--db", str(db), "--quiet", "--timeout", "120"]
+    runner = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 60
+        supervisors = []
+        while time.monotonic() < deadline and not supervisors:
+            supervisors = psutil.Process(runner.pid).children()
+            time.sleep(0.2)
+        assert supervisors, "the job never started"
+        time.sleep(1.0)
+        supervisors[0].kill()
+        runner.wait(timeout=120)
+    finally:
+        runner.kill()
+    with sqlite3.connect(db) as connection:
+        ((status, message),) = connection.execute("SELECT status, message FROM results").fetchall()
+    assert status == "error" and message == "the job's process was killed by SIGKILL and left no report"

@@ -6,11 +6,10 @@ as a unified-planning engine solves every one of UP's own examples its `supporte
 
 from __future__ import annotations
 
-import warnings
-
 import pytest
 
 from conftest import ROOT, assert_bad_input, tgc_in_process
+from differential import covering, up_example_failures, up_examples_claimed
 from tgc.backends.planners import PLANNERS
 from tgc.errors import TgcError
 from tgc.ir.features import features
@@ -31,6 +30,9 @@ RUNNABLE = sorted(
     name for name, p in PLANNERS.items() if p.unavailable() is None and not p.needs_model and not p.chooses_objects
 )
 SLOW = {"enhsp", "aries", "tamer"}  # unified-planning engines: a second or more each to start
+# on every UP example they claim in CI (the others on a few that hold every feature claimed;
+# `python benchmarks/differential.py --up-examples` runs every engine on every example)
+EVERY_EXAMPLE = {"fd-lama-first", "fd-opt-lmcut", "sat", "bfws", "pyperplan-gbfs-hff"}
 OUTCOMES = ("solved", "timeout", "refused")
 
 
@@ -135,68 +137,36 @@ def test_a_disjunctive_goal_reaches_planners_through_a_goal_action():
     assert "compiled them away" in report.message
 
 
-def _classical_up_examples():
-    from unified_planning.test.examples import get_example_problems
-
-    return get_example_problems()
-
-
 UP_ENGINES = [f"tgc-{name}" for name in PLANNERS]
 
 
 @pytest.mark.parametrize("engine", UP_ENGINES)
 def test_up_engines_solve_what_they_claim(engine):
-    """tgc's planners as UP engines, over every example of unified-planning's test suite whose
+    """tgc's planners as UP engines, over the examples of unified-planning's test suite whose
     kind they claim: each solved with a plan UP's own validator accepts (tgc checks it so), or
     proved unsolvable where the example has no plan. Planners that cannot run here, or need a
     model of `tgc train`, claim nothing."""
-    from unified_planning.shortcuts import OneshotPlanner, get_environment
-
-    from tgc.backends.up_engines import register
-
-    register()
-    get_environment().credits_stream = None
-    engine_class = get_environment().factory.engine(engine)
-    claimed = {n: e for n, e in _classical_up_examples().items() if engine_class.supports(e.problem.kind)}
+    claimed = up_examples_claimed(engine)
     planner = PLANNERS[engine[len("tgc-") :]]
     if planner.unavailable() or planner.needs_model or planner.chooses_objects:
         assert not claimed
         return
     assert len(claimed) >= 15, sorted(claimed)
-    if planner.name in SLOW:  # a UP engine under tgc's: examples enough to show each feature claimed
-        claimed = _covering(claimed)
-    failed = {}
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        for name, example in claimed.items():
-            with OneshotPlanner(name=engine) as solver:
-                result = solver.solve(example.problem, timeout=30)
-            fine = result.status.name.startswith("SOLVED") or (
-                result.status.name.startswith("UNSOLVABLE") and not example.valid_plans
-            )
-            if not fine:
-                failed[name] = (result.status.name, [m.message[-300:] for m in result.log_messages])
+    if planner.name not in EVERY_EXAMPLE:  # examples enough to show each feature claimed solves
+        claimed = covering(claimed)
+    failed = up_example_failures(engine, claimed)
     assert not failed, failed
-
-
-def _covering(examples: dict) -> dict:
-    """Few of `examples` whose kinds hold every feature any of them has (greedy set cover)."""
-    left = set().union(*(e.problem.kind.features for e in examples.values()))
-    chosen = {}
-    while left:
-        name = max(sorted(examples), key=lambda n: len(left & set(examples[n].problem.kind.features)))
-        chosen[name] = examples[name]
-        left -= set(examples[name].problem.kind.features)
-    return chosen
 
 
 def test_actions_naming_an_object_make_it_a_constant():
     """UP's basic_with_object_constant: an action names an object of the problem, which tgc's
     domain declares under :constants."""
+    from unified_planning.test.examples import get_example_problems
+
     from tgc.backends.pddl import render_domain
     from tgc.backends.up_engines import from_up
 
-    domain, problem = from_up(_classical_up_examples()["basic_with_object_constant"].problem)
+    domain, problem = from_up(get_example_problems()["basic_with_object_constant"].problem)
     assert domain.constants and "(:constants" in render_domain(domain)
     assert not {c.name for c in domain.constants} & {o.name for o in problem.objects}
 
