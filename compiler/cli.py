@@ -13,7 +13,7 @@ from tgc import __version__
 from tgc.commands import bench, plan, planners, report, sample, sat, scene, scrub, suites, train, validate
 from tgc.commands import compile as compile_
 from tgc.commands.common import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_OK
-from tgc.errors import STRICT_VARIABLE, TgcError
+from tgc.errors import STRICT_VARIABLE, TgcError, did_you_mean
 
 OUT_OF_MEMORY = (
     b"tgc: out of memory (exit 3)\nhint: a larger input than this machine (or its ulimit -v) holds; "
@@ -24,8 +24,40 @@ _RESERVE: bytearray | None = bytearray(1 << 22)  # freed to say so when memory h
 COMMANDS = (compile_, scene, sample, plan, validate, scrub, planners, sat, bench, train, report, suites)
 
 
+class Parser(argparse.ArgumentParser):
+    """argparse's parser, but a mistyped option is one line naming the nearest ones of the
+    command given, not the whole usage text (argparse's own abbreviations still work)."""
+
+    def parse_args(self, args=None, namespace=None):
+        given = list(sys.argv[1:] if args is None else args)
+        for _, command in leaf_commands(self):  # what a command's own error looks for mistyped options in
+            command.given = given
+        parsed, extra = self.parse_known_args(args, namespace)
+        if extra:
+            command = getattr(parsed, "command_parser", self)
+            if not command.unknown_option(extra):
+                command.error(f"unrecognized arguments: {' '.join(extra)}")
+        return parsed
+
+    def error(self, message: str):
+        if message.startswith("the following arguments are required"):  # a mistyped one, most likely
+            self.unknown_option(getattr(self, "given", []))
+        super().error(message)
+
+    def unknown_option(self, words: list[str]) -> bool:
+        """Exit 2 with one line where `words` hold an option this command does not know."""
+        known = {o for action in self._actions for o in action.option_strings}
+        unknown = [w for w in words if w.startswith("-") and w.split("=")[0] not in known and w != "--"]
+        unknown = [w for w in unknown if not any(k.startswith(w.split("=")[0]) for k in known)]  # abbreviations pass
+        if not unknown:
+            return False
+        hint = did_you_mean(unknown[0].split("=")[0], known) or f"see {self.prog} --help"
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: unknown option {unknown[0]}; {hint}\n")
+        return True
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="tgc",
         description="tgc, the Taskography compiler: planning domains in YAML or PDDL, compiled through "
         "one IR to PDDL and unified-planning problems.",
@@ -36,6 +68,8 @@ def build_parser() -> argparse.ArgumentParser:
     for command in COMMANDS:
         command.register(commands)
     _add_common_options(parser)
+    for _, command in leaf_commands(parser):
+        command.set_defaults(command_parser=command)
     return parser
 
 

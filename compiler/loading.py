@@ -136,11 +136,12 @@ def _domain_span(problem: Problem) -> Span | None:
     return Span(source, line, column, len(found.group(1)))
 
 
-def parse_goal(text: str, domain: Domain):
-    """A goal written in tgc's expression language (--goal): names are the problem's objects."""
+def parse_goal(text: str, domain: Domain, name: str = "--goal"):
+    """A goal written in tgc's expression language: names are the problem's objects; an error in
+    it is located by `name` (the option, or the API's argument) and the column."""
     from tgc.dsl.expressions import Builder, TextSpan, parse
     from tgc.errors import Source
 
-    source = Source("--goal", text)
+    source = Source(name, text)
     where = TextSpan(source)
     return Builder(where, {}).formula(parse(text, "formula", where))

@@ -42,17 +42,17 @@ def read_rows(db_path: str | Path) -> list[dict]:
     return named_apart(_typed(rows, db_path))
 
 
-TEXT = ("suite", "problem", "planner", "status", "message", "config", "suite_id", "tgc_version", "machine")
-
-
 def _typed(rows: list[dict], db_path) -> list[dict]:
     """Rows whose values have the types a table needs: a hand-edited or foreign database's
     (a text length, a planner name stored as bytes, NULL seconds) become text, or no value
     where a number was meant; a warning says how many."""
+    from tgc.bench import COLUMNS
+
+    text = {name for name, kind in COLUMNS.items() if kind.startswith("TEXT")}
     wrong = 0
     for r in rows:
         for key, value in r.items():
-            if key in TEXT:
+            if key in text or key not in COLUMNS:
                 if value is not None and not isinstance(value, str):
                     wrong += 1
                     r[key] = value.decode("utf-8", "replace") if isinstance(value, bytes) else str(value)
@@ -194,6 +194,52 @@ LATEX_SPECIAL = {c: "\\" + c for c in "&%$#_{}"} | {"\\": r"\textbackslash{}", "
 def latex(text: str) -> str:
     """`text` (a planner's or suite's name) as LaTeX prints it: its special characters escaped."""
     return "".join(LATEX_SPECIAL.get(c, c) for c in text)
+
+
+def failures(rows: list[dict]) -> list[dict]:
+    """The jobs that did not solve, with what ended them (the message's first line)."""
+    return [
+        {
+            "suite": r["suite"],
+            "problem": r["problem"],
+            "planner": label(r),
+            "status": r["status"],
+            "message": next((line for line in (r.get("message") or "").splitlines() if line.strip()), ""),
+        }
+        for r in rows
+        if r["status"] != "solved"
+    ]
+
+
+def render_failures(failed: list[dict], fmt: str) -> str:
+    """The failures as a table in `fmt` (md, latex, csv)."""
+    header = ["suite", "problem", "planner", "status", "message"]
+    if fmt == "csv":
+        out = io.StringIO()
+        writer = csv.writer(out, lineterminator="\n")
+        writer.writerow(header)
+        writer.writerows([f[k] for k in header] for f in failed)
+        return out.getvalue()
+    if fmt == "latex":
+        body = [" & ".join(latex(f[k]) for k in header) + r" \\" for f in failed]
+        return (
+            "\n".join([r"\begin{tabular}{lllll}", " & ".join(header) + r" \\", r"\midrule", *body, r"\end{tabular}"])
+            + "\n"
+        )
+    rows = [header, ["---"] * len(header), *([f[k].replace("|", "\\|") for k in header] for f in failed)]
+    return "\n".join("| " + " | ".join(r) + " |" for r in rows) + "\n"
+
+
+def as_json(rows: list[dict]) -> dict:
+    """`tgc report --json`: every cell of the table, and the failures."""
+    _, _, table = cells(rows)
+    return {
+        "table": [
+            {"suite": s, "planner": p, "jobs": c.jobs, "length": c.length, "time": c.time, "fail": c.fail}
+            for (p, s), c in sorted(table.items(), key=lambda item: (item[0][1], item[0][0]))
+        ],
+        "failures": failures(rows),
+    }
 
 
 def learned_table(rows: list[dict]) -> str:

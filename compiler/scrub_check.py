@@ -109,14 +109,13 @@ def _sampled(domain: ir.Domain, sampler_ref: str | None, count: int, seed: int):
         raise TgcError("tgc scrub --check needs --sampler SAMPLER or --problems FILE...", hint="see tgc scrub --help")
     sampler = load_sampler(sampler_ref)
     check_sampler(sampler, domain)
-    start = next(i for i in domain.scene.inputs if i.name == sampler.start_input)
     made = 0
     for index in range(20 * count):
         if made == count:
             return
         scene = generate("tiny", seed * 1000 + index)
         try:
-            task = TaskSampler(sampler, scene, start.where, start.kind).task(seed, 0)
+            task = TaskSampler(sampler, domain, scene).task(seed, 0)
         except SceneCannotServe:
             continue
         made += 1

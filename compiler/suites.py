@@ -8,6 +8,7 @@ the same scenes, suite and seed give byte-identical files.
 from __future__ import annotations
 
 import json
+import logging
 import math
 import os
 from dataclasses import dataclass, replace
@@ -24,6 +25,7 @@ from tgc.resources import specs_dir
 from tgc.scenes.model import SceneGraph
 from tgc.scenes.vocabulary import pddl_name
 
+log = logging.getLogger(__name__)
 SPLITS = ("train", "test")
 
 
@@ -61,6 +63,7 @@ def split_plan(split: str, kind: str, sizes: dict[str, dict[str, int]] | None = 
     if split not in splits:
         raise TgcError(f"unknown split '{split}'", hint=did_you_mean(split, splits) or ", ".join(splits))
     lists = {part: dict(splits[split][kind][part]) for part in SPLITS}
+    official = {part: lists[part]["scenes"] for part in SPLITS}  # kept where a source has these scenes
     generated = dict(splits[split]["generated"][kind])
     by_count = any("scenes" in (sizes or {}).get(part, {}) for part in SPLITS)
     for part in SPLITS:
@@ -69,7 +72,7 @@ def split_plan(split: str, kind: str, sizes: dict[str, dict[str, int]] | None = 
         if by_count:
             lists[part]["scenes"] = None
             generated[part] = given.get("scenes", generated[part])
-    return {"lists": lists, "generated": generated}
+    return {"lists": lists, "generated": generated, "official": official}
 
 
 def resolve(ref: str, split: str | None, overrides: dict[str, str]) -> tuple[Suite, Sampler]:
@@ -116,6 +119,11 @@ def _assign(scenes: dict[str, SceneGraph], plan: dict, where: str) -> tuple[dict
                 raise TgcError(f"{where} has no scenes left for the {split} split")
         return out, []
     need = plan["generated"]
+    official = plan.get("official", {})
+    if isinstance(official.get("train"), list) and set(official["train"]) & set(names):
+        kept = _by_count_on_the_official_split(names, official, need, where)
+        if kept is not None:
+            return kept, []
     if len(names) < need["train"] + need["test"]:
         raise TgcError(
             f"{where} has {len(names)} scene(s); this split needs {need['train']} for training and "
@@ -123,7 +131,37 @@ def _assign(scenes: dict[str, SceneGraph], plan: dict, where: str) -> tuple[dict
             hint="add scenes, or use --generate",
         )
     used = need["train"] + need["test"]
-    return {"train": names[: need["train"]], "test": names[need["train"] : used]}, names[used:]
+    assignment = {"train": names[: need["train"]], "test": names[need["train"] : used]}
+    moved = [n for n in assignment["test"] if n in (official.get("train") or [])]
+    if moved:  # too few of the official test scenes here: say which training scenes are tested on
+        log.warning(
+            "%s: the test split takes %d scene(s) of the official training split: %s",
+            where,
+            len(moved),
+            ", ".join(moved),
+        )
+    return assignment, names[used:]
+
+
+def _by_count_on_the_official_split(names: list[str], official: dict, need: dict, where: str) -> dict | None:
+    """Scenes by count from a source that has the official split's scenes: each part's from its
+    own official list where it has enough (the test part: the official test list, or the scenes
+    not in training), said on stderr, so no training scene of the benchmark is tested on; else
+    None, and the caller splits by count."""
+    train = [n for n in official["train"] if n in names]
+    test_list = official["test"] if isinstance(official["test"], list) else [n for n in names if n not in train]
+    test = [n for n in test_list if n in names]
+    if len(train) < need["train"] or len(test) < need["test"]:
+        return None
+    log.warning(
+        "%s holds the official split's scenes: the %d train scene(s) come from its train list and the %d test "
+        "scene(s) from its test list (%s)",
+        where,
+        need["train"],
+        need["test"],
+        ", ".join(test[: need["test"]]),
+    )
+    return {"train": train[: need["train"]], "test": test[: need["test"]]}
 
 
 def collect_scenes(folder: Path) -> dict[str, tuple[SceneGraph, str]]:
@@ -236,7 +274,6 @@ def sample(
         raise TgcError("give --scenes DIR or --generate tiny|medium (one of them)")
     domain = load_domain(sampler.domain, sampler.domain_params)
     check_sampler(sampler, domain)  # before the scenes load: its errors come at once
-    binding_input = next(i for i in domain.scene.inputs if i.name == sampler.start_input)
     supply = _SceneSupply(scenes_dir, generate, seed, plan)
     files = {"domain.pddl": render_domain(domain)}
     manifest: dict[str, Any] = {
@@ -268,20 +305,25 @@ def sample(
                 if number - first >= total:
                     break
                 try:
-                    tasks = TaskSampler(sampler, scene, binding_input.where, binding_input.kind)
+                    tasks = TaskSampler(sampler, domain, scene)
                     drawn = [tasks.task(seed, index) for index in range(min(per_scene, total - (number - first)))]
                 except SceneCannotServe as why:
                     reason = why.message + (f" ({why.hint})" if why.hint else "")
                     manifest["skipped_scenes"].append({"scene": scene_name, "split": part, "reason": reason})
                     continue
                 for task in drawn:
-                    problem = bind(domain, scene, replace(task, name=f"{scene_name}_{suite.name}_problem{number}"))
+                    made = f"tgc sample {suite.name}, seed {seed}: scene {scene_name}\n{task.comment}"
+                    name = f"{scene_name}_{suite.name}_problem{number}"
+                    problem = bind(domain, scene, replace(task, name=name, comment=made.strip()))
                     entry = {
                         "file": f"{part}/problem{number}.pddl",
                         "split": part,
                         "scene": scene_name,
                         "scene_source": origin,
                         "start": task.inputs[sampler.start_input],
+                        "inputs": {
+                            k: [list(t) for t in v] if isinstance(v, tuple) else v for k, v in task.inputs.items()
+                        },
                         "objects": len(problem.objects),
                         "facts": len(problem.init),
                         "goal_size": sampler.count,

@@ -28,6 +28,18 @@ needs_official = pytest.mark.skipif(
 )
 
 
+def _bfws_unavailable() -> str | None:
+    from tgc.backends.planners import PLANNERS
+
+    return PLANNERS["bfws"].unavailable()
+
+
+# LAPKT's BFWS grounds with Debian's gringo executable (.ci/run installs it): without it, skip
+needs_bfws = pytest.mark.skipif(
+    _bfws_unavailable() is not None, reason=f"bfws does not run here: {_bfws_unavailable()}"
+)
+
+
 def run_tgc(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
     """Run the `tgc` CLI in a fresh interpreter, as a user would."""
     return subprocess.run(
@@ -71,8 +83,9 @@ def fast_downward_driver() -> Path:
     return Path(up_fast_downward.__file__).parent / "downward" / "fast-downward.py"
 
 
-def solve_lama_first(domain: Path, problem: Path, workdir: Path, timeout: float = 120) -> str:
-    """Fast Downward's own driver (bundled with up-fast-downward); the plan text."""
+def solve_lama_first(domain: Path, problem: Path, workdir: Path, timeout: float = 300) -> str:
+    """Fast Downward's own driver (bundled with up-fast-downward); the plan text. Its limit is of
+    CPU time (the driver's own), so a loaded machine does not make it fail."""
     workdir.mkdir(parents=True, exist_ok=True)
     result = subprocess.run(
         [
@@ -80,6 +93,8 @@ def solve_lama_first(domain: Path, problem: Path, workdir: Path, timeout: float 
             str(fast_downward_driver()),
             "--plan-file",
             "plan",
+            "--overall-time-limit",
+            f"{timeout:g}s",
             "--alias",
             "lama-first",
             str(domain),
@@ -88,7 +103,7 @@ def solve_lama_first(domain: Path, problem: Path, workdir: Path, timeout: float 
         cwd=workdir,
         capture_output=True,
         text=True,
-        timeout=timeout,
+        timeout=10 * timeout,  # wall, far past the CPU limit: only a hang reaches it
         env={**os.environ, "PYTHONHASHSEED": "0"},
     )
     plan = workdir / "plan"

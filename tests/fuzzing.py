@@ -160,11 +160,16 @@ def cli(*args) -> Callable[[Path, Path], tuple[str, str]]:
 
 
 def _read_sampler(path: Path, out: Path) -> tuple[str, str]:
-    """No command only reads a sampler (`tgc sample` samples next): its reader, classified as
-    the CLI classifies what it raises."""
-    from tgc.dsl.sampler import load_sampler
+    """No command only reads a sampler (`tgc sample` samples next): its reader and its check
+    against its domain, classified as the CLI classifies what they raise."""
+    from tgc.dsl.sampler import check_sampler, load_sampler
+    from tgc.loading import load_domain
 
-    return run_guarded(lambda: load_sampler(str(path), {}))
+    def read():
+        sampler = load_sampler(str(path), {})
+        check_sampler(sampler, load_domain(sampler.domain, sampler.domain_params))
+
+    return run_guarded(read)
 
 
 def _text_file(suffix: str):
@@ -315,12 +320,22 @@ def readers() -> list[Reader]:
     apartment = ROOT / "examples" / "apartment" / "problem.pddl"
     domains = sorted(builtin_domains().values())
     pddl_domains = sorted((OFFICIAL.parent / "taskography-domains").glob("*.pddl")) if OFFICIAL.is_dir() else []
+    locks = ROOT / "examples" / "locks"
     spec_text = [p.read_text() for p in domains] + [(ROOT / "examples" / "authoring" / "carry.yaml").read_text()]
+    spec_text.append((locks / "locks.yaml").read_text())  # set inputs
+    locks_sampler = (
+        (locks / "locks-sampler.yaml").read_text().replace("domain: locks.yaml", f"domain: {locks / 'locks.yaml'}")
+    )
     goal = "inreceptacle(item1_apple_smallitem, receptacle3_shelf)"
     wipe = (ROOT / "examples" / "wipe" / "wipe.yaml").read_text()
     return [
         Reader("spec", spec_text, _text_file(".yaml"), cli("compile", "{input}", "--out", "{out}")),
-        Reader("sampler", [p.read_text() for p in builtin_samplers().values()], _text_file(".yaml"), _read_sampler),
+        Reader(
+            "sampler",
+            [p.read_text() for p in builtin_samplers().values()] + [locks_sampler],
+            _text_file(".yaml"),
+            _read_sampler,
+        ),
         Reader(
             "relations",
             ["scene:" + wipe.split("\nscene:")[1]],

@@ -86,9 +86,9 @@ def test_written_files_follow_the_umask(tmp_path):
         assert os.stat(out / "domain.pddl").st_mode & 0o777 == mode
 
 
-def documented_json_keys() -> dict[str, tuple[set[str], set[str]]]:
+def documented_json_keys() -> dict[str, tuple[set[str], dict[str, set[str]]]]:
     """Per command of docs/cli.md's `--json` table: its top-level keys, and the keys of the
-    objects in its list (`[{...}]`), as the table writes them."""
+    objects in each of its lists (`key`: [{...}]), as the table writes them."""
     import re
 
     from conftest import ROOT
@@ -96,9 +96,11 @@ def documented_json_keys() -> dict[str, tuple[set[str], set[str]]]:
     table = {}
     for row in re.findall(r"^\| `(tgc [a-z ]+)` \| (.*) \|$", (ROOT / "docs" / "cli.md").read_text(), re.M):
         command, keys = row
-        items = re.search(r"\[\{(.*?)\}\]", keys)
+        lists = {
+            name: set(re.findall(r"`(\w+)`", inner)) for name, inner in re.findall(r"`(\w+)`: \[\{(.*?)\}\]", keys)
+        }
         top = re.sub(r"\[\{.*?\}\]|\([^()]*\)", "", keys)
-        table[command] = (set(re.findall(r"`(\w+)`", top)), set(re.findall(r"`(\w+)`", items[1])) if items else set())
+        table[command] = (set(re.findall(r"`(\w+)`", top)), lists)
     return table
 
 
@@ -118,6 +120,7 @@ def test_every_result_command_prints_json(tmp_path):
         "tgc scene info",
         "tgc scrub",
         "tgc bench",
+        "tgc report",
     }
 
     def as_json(*args):
@@ -127,10 +130,9 @@ def test_every_result_command_prints_json(tmp_path):
         command = "tgc " + " ".join(str(a) for a in args[: 2 if args[0] == "scene" else 1])
         top, items = documented[command]
         assert set(printed) == top, f"{command} --json: {sorted(set(printed) ^ top)} differ from docs/cli.md"
-        listed = [
-            value for value in printed.values() if isinstance(value, list) and value and isinstance(value[0], dict)
-        ]
-        assert all(set(value[0]) == items for value in listed), f"{command} --json: list items differ from docs/cli.md"
+        listed = {k: v for k, v in printed.items() if isinstance(v, list) and v and isinstance(v[0], dict)}
+        for key, value in listed.items():
+            assert set(value[0]) == items[key], f"{command} --json: {key}'s items differ from docs/cli.md"
         return printed
 
     planners = as_json("planners")
@@ -177,6 +179,13 @@ def test_every_result_command_prints_json(tmp_path):
         "--quiet",
     )
     assert bench["jobs"] == 1 and bench["statuses"] == {"solved": 1}
+    as_json(
+        "bench", "--suite", suite, "--planners", "fd-lama-first", "--timeout", "0.001", "--db", tmp_path / "r.sqlite"
+    )
+    report = as_json("report", "--db", tmp_path / "r.sqlite")
+    assert len(report["table"]) == 2 and [f["status"] for f in report["failures"]] == ["timeout"]
+    text = run_tgc("report", "--db", tmp_path / "r.sqlite", "--failures").stdout
+    assert "Jobs not solved, and why:" in text and "| timeout |" in text
 
 
 def test_quiet_by_default_and_verbose_says_what_it_does():

@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 import time
 
-from conftest import ROOT, run_tgc
+from conftest import ROOT, needs_bfws, run_tgc
 from tgc import ir
 from tgc.errors import read_source
 from tgc.improve import improve
@@ -169,6 +169,7 @@ def test_restarts_keep_the_plan_valid_and_never_worse():
         assert validate_plan(domain, problem, [Step(*s) for s in better]) and len(better) <= len(plan)
 
 
+@needs_bfws
 def test_plan_improves_by_default_and_a_chosen_planner_plans_alone():
     """Without --planner: fd-lama-first, its plan improved (`first_length` is the planner's);
     with one, its own plan unless --improve is given."""

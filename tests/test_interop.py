@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from conftest import OFFICIAL_PDDL, ROOT, needs_official, run_tgc
+from tgc.backends.planners import PLANNERS
 from tgc.backends.up import to_up
 from tgc.backends.up_engines import from_up, legal_name, register
 
@@ -82,6 +83,8 @@ def test_an_empty_goal_is_the_empty_plan():
     problem.add_fluent(fluent, default_initial_value=False)
     problem.add_object(up.Object("a", thing))
     for planner in ("tgc-fd-lama-first", "tgc-bfws", "tgc-sat"):
+        if PLANNERS[planner[len("tgc-") :]].unavailable() is not None:
+            continue  # bfws without Debian's gringo: its own tests skip
         result = _solve(planner, problem)
         assert result.status.name == "SOLVED_SATISFICING" and result.plan.actions == []
 

@@ -297,7 +297,11 @@ def test_bad_scene_inputs(tmp_path):
     result = run_tgc(
         "compile", "rearrangement", "--scene", FLAT, "--input", "start=place5_item22_book", "--out", tmp_path
     )
-    assert result.returncode == 2 and "input start=place5_item22_book is not a place" in result.stderr
+    assert result.returncode == 2 and "input start=place5_item22_book is not a place of the scene" in result.stderr
+    result = run_tgc(
+        "compile", "rearrangement", "--scene", FLAT, "--input", "start=place3_item22_book", "--out", tmp_path
+    )
+    assert "does not fit: exists(r: room): door(start, r) is false of it" in result.stderr  # the condition it fails
     result = run_tgc("scene", "info", tmp_path / "nothing.yaml")
     assert result.returncode == 2 and "no such file" in result.stderr
     (tmp_path / "odd.txt").write_text("hello")

@@ -173,8 +173,7 @@ def generated_problem(sampler_name: str, params: dict[str, str], seed: int):
     sampler = load_sampler(sampler_name, params)
     domain = load_domain(sampler.domain, sampler.domain_params)
     scene = generate("tiny", seed)
-    start = next(i for i in domain.scene.inputs if i.name == sampler.start_input)
-    return domain, bind(domain, scene, TaskSampler(sampler, scene, start.where, start.kind).task(seed, 0))
+    return domain, bind(domain, scene, TaskSampler(sampler, domain, scene).task(seed, 0))
 
 
 GENERATED = [("rearrangement", {"k": "3"}), ("courier", {}), ("lifted-rearrangement", {})]

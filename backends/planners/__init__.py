@@ -106,8 +106,8 @@ def planners_table() -> str:
         "|---|---|---|---|---|---|",
     ]
     for p in PLANNERS.values():
-        if p.unavailable() is not None:
-            rows.append(f"| `{p.name}` | {p.kind} | - | - | - | - (does not run here) |")
+        if not p.declared():
+            rows.append(f"| `{p.name}` | {p.kind} | - | - | - | - (not installed: `tgc planners` says why) |")
             continue
         said = p.capabilities()
         rows.append(

@@ -84,6 +84,11 @@ class Planner:
         flat = "; flat types only" if self.flat_types_only else ""
         return f"ADL{away}{flat}, costs {said['costs']}"
 
+    def declared(self) -> bool:
+        """Whether what it takes is known on this machine (a UP engine's, only where it imports):
+        what docs/planners.md's table shows does not depend on whether it runs here."""
+        return True
+
     def capabilities(self) -> dict[str, str]:
         """What it reads as given, what tgc compiles away for it, what is refused, and what it
         does with costs: the columns of docs/planners.md's table, from the declarations

@@ -10,5 +10,8 @@ class NotDistributed(Planner):
     def __init__(self, name: str, engine: str, optimal: bool):
         self.name, self.engine, self.optimal = name, engine, optimal
 
+    def declared(self) -> bool:
+        return False
+
     def unavailable(self) -> str:
         return f"no package of PyPI or Debian ships {self.engine}, nor does up-fast-downward's Fast Downward build"

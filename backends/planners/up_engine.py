@@ -63,6 +63,9 @@ class UpEngine(Planner):
         found.cost_aware = "ACTIONS_COST" in engine.supported_kind().features
         return found
 
+    def declared(self) -> bool:
+        return self.unavailable() is None
+
     def factory_engine(self):
         """The engine's class in UP's factory."""
         return installed_engines()[self.up_name]

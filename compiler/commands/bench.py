@@ -61,8 +61,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
         print(f"{summary.total} jobs: {summary.skipped} already in {args.db}, {run}")
     if errors:  # a planner that crashed or gave up, or a job that could not run: not a result to trust
         print(
-            f"{errors} of {summary.done} jobs ended in an error: their messages are in {args.db} "
-            f"(`tgc report`); rerun them with --retry error",
+            f"{errors} of {summary.done} jobs ended in an error: `tgc report --db {args.db} --failures` shows "
+            "their messages; rerun them with --retry error",
             file=sys.stderr,
         )
         return EXIT_FAILED

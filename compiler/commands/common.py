@@ -154,4 +154,4 @@ def scene_problem(args: argparse.Namespace, params: dict[str, str]):
 
     loaded = load_scene(args.scene, args.voxel)
     domain = load_domain(args.domain, {**loaded.params, **params}, args.relations)
-    return domain, bind_scene(domain, loaded, args.goal, parse_params(args.input, "--input"))
+    return domain, bind_scene(domain, loaded, args.goal, parse_params(args.input, "--input"), goal_name="--goal")

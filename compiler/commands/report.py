@@ -8,19 +8,28 @@ import sys
 from tgc.commands.common import (
     EXIT_OK,
     OUT_FILE,
+    add_json,
+    print_json,
 )
 from tgc.errors import TgcError
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    from tgc.report import learned_table, plot, read_rows, render
+    from tgc.report import as_json, failures, learned_table, plot, read_rows, render, render_failures
 
     rows = read_rows(args.db)
     if not rows:
         raise TgcError(f"{args.db} holds no results yet", hint="run `tgc bench` first")
-    print(render(rows, args.format), end="")
-    if args.format == "md" and (learned := learned_table(rows)):
-        print("\nLearned planners (the paper's Table 3):\n\n" + learned, end="")
+    if args.json:
+        print_json(as_json(rows))
+    else:
+        print(render(rows, args.format), end="")
+        if args.format == "md" and (learned := learned_table(rows)):
+            print("\nLearned planners (the paper's Table 3):\n\n" + learned, end="")
+        if args.failures:
+            failed = failures(rows)
+            title = {"md": "\nJobs not solved, and why:\n\n", "latex": "\n% jobs not solved, and why\n", "csv": "\n"}
+            print(title[args.format] + (render_failures(failed, args.format) if failed else "none\n"), end="")
     if args.plot:
         compare = tuple(args.compare.split(",")) if args.compare else None
         if compare is not None and len(compare) != 2:
@@ -44,4 +53,8 @@ def register(commands) -> None:
     report.add_argument(
         "--compare", metavar="A,B", help="--plot: the two planners compared per problem (default: those sharing most)"
     )
+    report.add_argument(
+        "--failures", action="store_true", help="also list the jobs not solved, with the message that ended each"
+    )
+    add_json(report, "the table's cells (suite, planner, jobs, length, time, fail) and the failures")
     report.set_defaults(run=cmd_report)

@@ -8,6 +8,7 @@ variable at most once, with an optional `weight`. See docs/samplers.md.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -27,6 +28,7 @@ SAMPLER_KEYS = {
     "parameters": False,
     "domain_parameters": False,
     "start": True,
+    "inputs": False,
     "goal": True,
     "split": True,
     "suite": False,
@@ -40,6 +42,18 @@ class Weight:
     expression: Any  # a parsed compile-time value (lark tree) over `counts` and the parameters
     counts: dict[str, tuple[tuple[ir.TypedName, ...], ir.Formula]]  # name → (counted variables, condition)
     builder: Builder
+
+
+@dataclass(frozen=True)
+class InputDraw:
+    """How a sampler draws one of the domain's scene inputs beyond its own where: a `where` of its
+    own, how many tuples (`count`, a set input without `each`), and the parameters whose values
+    no two tuples share (`distinct`)."""
+
+    where: ir.Formula = ir.TRUE  # names the input's parameters as constants until check_sampler makes them variables
+    count: int | None = None
+    distinct: tuple[str, ...] = ()
+    span: Span | None = None
 
 
 @dataclass(frozen=True)
@@ -62,6 +76,7 @@ class Sampler:
     domain_span: Span | None = None
     start_span: Span | None = None
     sizes: dict[str, dict[str, int]] = field(default_factory=dict)  # suite: {train: {problems, scenes}, test: ...}
+    inputs: dict[str, InputDraw] = field(default_factory=dict)  # the domain's other inputs, drawn so
 
 
 def builtin_samplers() -> dict[str, Path]:
@@ -81,15 +96,13 @@ def load_sampler(ref: str, overrides: dict[str, str] | None = None) -> Sampler:
     top = fields(root, "a sampler spec", SAMPLER_KEYS)
     params = read_parameters(top["parameters"].mapping("parameters") if "parameters" in top else [], overrides or {})
 
-    def formula(node: Located | None, variables, over_scene: bool = True) -> ir.Formula:
-        """A formula of the sampler; over the scene's relations (checked now) but for the literal."""
+    def formula(node: Located | None, variables) -> ir.Formula:
+        """A formula of the sampler (over the scene's relations and the domain's set inputs,
+        which check_sampler checks, knowing the domain)."""
         if node is None:
             return ir.TRUE
         builder = Builder(node.locator(), params, frozenset(variables))
-        parsed = builder.formula(parse(node.text("a formula"), "formula", builder.where))
-        if over_scene:
-            check_scene_formula(parsed)
-        return parsed
+        return builder.formula(parse(node.text("a formula"), "formula", builder.where))
 
     def value(node: Located) -> Any:
         builder = Builder(node.locator(), params)
@@ -109,9 +122,12 @@ def load_sampler(ref: str, overrides: dict[str, str] | None = None) -> Sampler:
         if what not in CHOOSABLE:
             raise kind.error(f"cannot choose among '{what}'", did_you_mean(what, CHOOSABLE) or ", ".join(CHOOSABLE))
         choose[name] = what
-    literal = formula(goal["literal"], choose, over_scene=False)
-    if not isinstance(literal, ir.Atom) or any(not isinstance(a, ir.Variable) for a in literal.args):
-        raise goal["literal"].error("the goal literal is one atom over the chosen variables, like inreceptacle(i, r)")
+    literal = formula(goal["literal"], choose)
+    if not isinstance(literal, ir.Atom) or not any(isinstance(a, ir.Variable) for a in literal.args):
+        raise goal["literal"].error(
+            "the goal literal is one atom over the chosen variables (and objects the domain names), like "
+            "inreceptacle(i, r) or at(robot, p)"
+        )
     count = value(goal["count"])
     if isinstance(count, bool) or not isinstance(count, int) or count < 1:
         raise goal["count"].error(f"count must be a positive number, not {count!r}")
@@ -152,6 +168,15 @@ def load_sampler(ref: str, overrides: dict[str, str] | None = None) -> Sampler:
     split = top["split"].text("split")
     if split not in ("grounded", "lifted"):
         raise top["split"].error("split is 'grounded' or 'lifted'")
+    draws = {}
+    for key, entry in top["inputs"].mapping("inputs") if "inputs" in top else []:
+        keys = {"where": False, "count": False, "distinct": False}
+        spec = fields(entry, f"input '{key.text('an input name')}'", keys)
+        tuples = value(spec["count"]) if "count" in spec else None
+        if tuples is not None and (isinstance(tuples, bool) or not isinstance(tuples, int) or tuples < 0):
+            raise spec["count"].error(f"count must be a number of tuples, not {tuples!r}")
+        apart = tuple(d.text("a parameter") for d in spec["distinct"].items("distinct")) if "distinct" in spec else ()
+        draws[key.text("an input name")] = InputDraw(formula(spec.get("where"), ()), tuples, apart, key.span)
     return Sampler(
         top["sampler"].text("a name"),
         _domain_ref(top["domain"], path),
@@ -171,6 +196,7 @@ def load_sampler(ref: str, overrides: dict[str, str] | None = None) -> Sampler:
         top["domain"].span,
         start["input"].span,
         _sizes(top["suite"]) if "suite" in top else {},
+        draws,
     )
 
 
@@ -233,7 +259,16 @@ def check_sampler(sampler: Sampler, domain: ir.Domain) -> None:
             did_you_mean(sampler.start_input, inputs) or "its scene.inputs declare none",
         )
     types = ir.TypeHierarchy(domain)
+    fixed = {n for rule in domain.scene.objects for n in rule.names}
     for arg, parameter in zip(literal.args, predicate.parameters):
+        if isinstance(arg, ir.Constant):  # an object the domain names (the robot)
+            if arg.name not in fixed:
+                raise TgcError(
+                    f"'{arg.name}' is neither a chosen variable nor an object the domain's scene.objects names",
+                    arg.span or literal.span,
+                    did_you_mean(arg.name, [*sampler.choose, *fixed]),
+                )
+            continue
         kind = sampler.choose[arg.name]
         given = [r.type for r in domain.scene.objects if _gives(r, kind)]
         if not any(types.is_subtype(t, parameter.type) for t in given):
@@ -243,6 +278,61 @@ def check_sampler(sampler: Sampler, domain: ir.Domain) -> None:
                 arg.span or literal.span,
                 f"choose it among what binds as {parameter.type}",
             )
+    _check_draws(sampler, domain, types)
+
+
+def draw_where(sampler: Sampler, i: ir.SceneInput) -> ir.Formula:
+    """The sampler's own where for input `i` (the start's, or its `inputs:` entry's), the input's
+    variables (its name, or its parameters) made variables."""
+    if i.name == sampler.start_input:
+        return sampler.start_where
+    draw = sampler.inputs.get(i.name)
+    if draw is None:
+        return ir.TRUE
+    names = {p.name for p in i.parameters} if i.is_set else {i.name}
+
+    def leaf(f):
+        change = lambda t: ir.Variable(t.name, t.span) if isinstance(t, ir.Constant) and t.name in names else t  # noqa: E731
+        if isinstance(f, ir.Atom):
+            return dataclasses.replace(f, args=tuple(map(change, f.args)))
+        return dataclasses.replace(f, left=change(f.left), right=change(f.right))
+
+    return ir.map_leaves(draw.where, leaf)
+
+
+def _check_draws(sampler: Sampler, domain: ir.Domain, types: ir.TypeHierarchy) -> None:
+    """The sampler's `inputs:` against the domain's scene inputs, and every where of the sampler
+    over the scene's relations and the domain's inputs (names before their use)."""
+    from tgc.passes.bind import SceneKinds, check_inputs, input_relations
+
+    declared = {i.name: i for i in domain.scene.inputs}
+    if declared[sampler.start_input].is_set:
+        raise TgcError(f"start input '{sampler.start_input}' is a set of tuples, not one place", sampler.start_span)
+    for name, draw in sampler.inputs.items():
+        i = declared.get(name)
+        if i is None:
+            raise TgcError(
+                f"domain '{domain.name}' has no scene input '{name}'",
+                draw.span,
+                did_you_mean(name, declared) or "its scene.inputs declare none",
+            )
+        if draw.count is not None and (not i.is_set or i.each is not None):
+            raise TgcError(
+                f"input '{name}': count applies to a set input without each (how many tuples to draw)", draw.span
+            )
+        parameters = [p.name for p in i.parameters]
+        wrong = next((d for d in draw.distinct if d not in parameters), None)
+        if wrong is not None:
+            raise TgcError(
+                f"input '{name}': distinct '{wrong}' is not one of its parameters",
+                draw.span,
+                did_you_mean(wrong, parameters) or ("its parameters: " + ", ".join(parameters) if parameters else None),
+            )
+    kinds = SceneKinds(types, domain.scene.objects)
+    check_inputs(domain.scene.inputs, kinds, {i.name: draw_where(sampler, i) for i in domain.scene.inputs})
+    relations = input_relations(domain.scene, kinds)
+    for where in (sampler.where, *(f for _, f in (sampler.weight.counts.values() if sampler.weight else ()))):
+        check_scene_formula(where, relations=relations)
 
 
 def _gives(rule: ir.ObjectRule, kind: str) -> bool:

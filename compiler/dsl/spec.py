@@ -412,11 +412,29 @@ class _SpecReader:
     # ------------------------------------------------------------ scene binding
 
     def scene_inputs(self, entries: Entries):
-        keys = {"kind": True, "where": False, "doc": False}
+        keys = {"kind": False, "parameters": False, "each": False, "where": False, "doc": False}
         for key, entry, env in self._entries(entries, "scene.inputs", keys, None):
             name = self.name(key, "an input name", env)
-            where = self._formula(entry.get("where"), env, frozenset({name}))
-            yield ir.SceneInput(name, self.name(entry["kind"], "a scene kind", env), where, key.span)
+            if ("kind" in entry) == ("parameters" in entry):
+                raise key.error(
+                    f"scene input '{name}' takes a kind (one entity) or parameters (a set of tuples)",
+                    'kind: place, or parameters: "k: key, x, y: room"',
+                )
+            if "kind" in entry:
+                if "each" in entry:
+                    raise entry["each"].error("each: applies to an input with parameters (a set of tuples)")
+                where = self._formula(entry.get("where"), env, frozenset({name}))
+                yield ir.SceneInput(name, self.name(entry["kind"], "a scene kind", env), where, key.span)
+                continue
+            parameters = self._params(entry["parameters"], env)
+            each = self.name(entry["each"], "a parameter name", env) if "each" in entry else None
+            if each is not None and each not in {p.name for p in parameters}:
+                raise entry["each"].error(
+                    f"each: '{each}' is not a parameter of input '{name}'",
+                    did_you_mean(each, [p.name for p in parameters]),
+                )
+            where = self._formula(entry.get("where"), env, frozenset(p.name for p in parameters))
+            yield ir.SceneInput(name, where=where, span=key.span, parameters=parameters, each=each)
 
     def scene_objects(self, entries: Entries):
         keys = {"kind": False, "names": False, "vocabulary": False, "foreach": False, "doc": False}

@@ -241,13 +241,22 @@ class FactRule:
 
 @dataclass(frozen=True)
 class SceneInput:
-    """A scene entity the task chooses (the agent's start place): a constant in fact bodies;
-    by default the first entity of `kind` that satisfies `where`."""
+    """What the task chooses of a scene. One entity of `kind` (the agent's start place): a
+    constant in fact bodies, by default the first that satisfies `where`. Or, with `parameters`,
+    a set of tuples that satisfy `where` (which doors are locked, where each key lies): a relation
+    of that name in fact bodies, by default empty, or with `each`, one tuple per value of that
+    parameter (the first that fits). A sampler draws them at random."""
 
     name: str
-    kind: str
+    kind: str = ""
     where: Formula = TRUE
     span: Span | None = _span()
+    parameters: tuple[TypedName, ...] = ()
+    each: str | None = None
+
+    @property
+    def is_set(self) -> bool:
+        return bool(self.parameters)
 
 
 @dataclass(frozen=True)
@@ -328,6 +337,7 @@ class Problem:
     span: Span | None = _span()
     metric: bool = False  # `(:metric minimize (total-cost))`: plans are judged by cost, not length
     function_values: tuple[tuple[FunctionTerm, int], ...] = ()  # `(= (road-length a b) 5)`
+    comment: str = field(default="", compare=False)  # lines the PDDL file opens with (`; ...`)
 
 
 def judged_by_cost(domain: Domain, problem: Problem) -> bool:

@@ -30,9 +30,10 @@ VOCABULARIES = ("items", "receptacles")
 class Task:
     """The task's side of a problem: chosen scene inputs (e.g. start=PLACE) and the goal."""
 
-    inputs: dict[str, str] = dataclasses.field(default_factory=dict)
+    inputs: dict[str, object] = dataclasses.field(default_factory=dict)  # a set input's: its tuples
     goal: ir.Formula = ir.TRUE
     name: str | None = None
+    comment: str = ""  # what the problem file says of how it was made (the drawn inputs)
 
 
 def _binding(domain: ir.Domain) -> ir.SceneBinding:
@@ -50,7 +51,7 @@ def check_binding(domain: ir.Domain) -> None:
     binding = _binding(domain)
     types = ir.TypeHierarchy(domain)
     for i in binding.inputs:
-        if i.kind not in KINDS:
+        if not i.is_set and i.kind not in KINDS:
             raise TgcError(f"unknown scene kind '{i.kind}'", i.span, did_you_mean(i.kind, KINDS))
     typed = set()
     for rule in binding.objects:
@@ -65,6 +66,7 @@ def check_binding(domain: ir.Domain) -> None:
         return any(types.is_subtype(t, type_name) for t in typed)
 
     kinds = SceneKinds(types, binding.objects)
+    sets = input_relations(binding, kinds)
     for rule in binding.facts:
         predicate = domain.predicate(rule.head.predicate)
         if predicate is None:
@@ -87,13 +89,43 @@ def check_binding(domain: ir.Domain) -> None:
                     rule.span,
                     f"add '{param.type}: KIND' (or names) under scene.objects",
                 )
-        check_scene_formula(rule.body, types)
+        check_scene_formula(rule.body, types, sets)
         head = {a.name: p.type for a, p in zip(rule.head.args, predicate.parameters)}
-        check_relation_kinds(rule.body, {v: kinds.of(t) for v, t in head.items()}, kinds, head)
-    inputs = {i.name: {i.kind} for i in binding.inputs}
-    for i in binding.inputs:
-        check_scene_formula(i.where)  # its quantifiers range over scene kinds, not types
-        check_relation_kinds(i.where, inputs, SceneKinds(None, ()), {i.name: i.kind})
+        check_relation_kinds(rule.body, {v: kinds.of(t) for v, t in head.items()}, kinds, head, sets)
+    check_inputs(binding.inputs, kinds)
+
+
+def input_relations(binding: ir.SceneBinding, kinds: "SceneKinds") -> dict[str, tuple]:
+    """Each set input as the relation rule bodies may ask: the kinds of its arguments."""
+    return {i.name: tuple(kinds.of(p.type) for p in i.parameters) for i in binding.inputs if i.is_set}
+
+
+def check_inputs(inputs: tuple[ir.SceneInput, ...], kinds: "SceneKinds", extra: dict | None = None) -> None:
+    """Each input's where (or a sampler's, `extra`: input name → formula) over the scene and the
+    inputs declared before it, its relations the right way round; a set input's parameters of
+    types with objects or scene kinds."""
+    known: dict[str, set[str]] = {}
+    sets: dict[str, tuple] = {}
+    for i in inputs:
+        if i.is_set:
+            for p in i.parameters:
+                if not kinds.of(p.type):
+                    raise TgcError(
+                        f"input '{i.name}': '{p.type}' is no scene kind and no type of scene.objects",
+                        p.type_span or p.span or i.span,
+                        did_you_mean(p.type, KINDS) or "known kinds: " + ", ".join(KINDS),
+                    )
+            variables = {p.name: kinds.of(p.type) for p in i.parameters}
+            typed = {p.name: p.type for p in i.parameters}
+        else:
+            variables, typed = {i.name: {i.kind}}, {i.name: i.kind}
+        for where in (i.where, *([extra[i.name]] if extra and i.name in extra else [])):
+            check_scene_formula(where, relations=sets)  # quantifiers over scene kinds, or types with objects
+            check_relation_kinds(where, {**known, **variables}, kinds, typed, sets)
+        if i.is_set:
+            sets[i.name] = tuple(kinds.of(p.type) for p in i.parameters)
+        else:
+            known[i.name] = {i.kind}
 
 
 class SceneKinds:
@@ -118,25 +150,28 @@ class SceneKinds:
         return found
 
 
-def check_relation_kinds(f: ir.Formula, known: dict[str, set[str]], kinds: SceneKinds, typed: dict[str, str]) -> None:
-    """A TgcError at a scene relation whose argument is a variable of kinds the relation never
-    holds of (`door(x, p)` with x a room): such a rule would bind nothing, silently."""
+def check_relation_kinds(
+    f: ir.Formula, known: dict[str, set[str]], kinds: SceneKinds, typed: dict[str, str], sets: dict | None = None
+) -> None:
+    """A TgcError at a scene relation (or a set input, `sets`) whose argument is a variable of
+    kinds the relation never holds of (`door(x, p)` with x a room): such a rule would bind
+    nothing, silently."""
     if isinstance(f, (ir.Exists, ir.Forall)):
         inner = {**known, **{v.name: kinds.of(v.type) for v in f.variables}}
-        check_relation_kinds(f.body, inner, kinds, {**typed, **{v.name: v.type for v in f.variables}})
+        check_relation_kinds(f.body, inner, kinds, {**typed, **{v.name: v.type for v in f.variables}}, sets)
         return
     if not isinstance(f, ir.Atom):
         for sub in ir.subformulas(f):
-            check_relation_kinds(sub, known, kinds, typed)
+            check_relation_kinds(sub, known, kinds, typed, sets)
         return
-    expected = RELATION_KINDS.get(f.predicate)
+    expected = RELATION_KINDS.get(f.predicate) or (sets or {}).get(f.predicate)
     if expected is None:
         return
     given = [known.get(a.name) if isinstance(a, ir.Variable) or a.name in known else None for a in f.args]
     for position, (want, have) in enumerate(zip(expected, given)):
         if want is None or not have or want == "size":
             continue
-        wanted = {want} if isinstance(want, str) else set(want)
+        wanted = {want} if isinstance(want, str) else set(want)  # a set input's: the set of its kinds
         if not have & wanted:
             _wrong_kind(f, position, "a " + " or ".join(sorted(wanted)), have, typed)
     if f.predicate in ("parent", "within") and given[0] and given[1]:
@@ -156,36 +191,44 @@ def _wrong_kind(atom: ir.Atom, position: int, wanted: str, have: set[str], typed
     name = atom.args[position].name
     kind = " or ".join(sorted(have))
     of_type = f" (type {typed[name]})" if name in typed and typed[name] != kind else ""
+    signature = SCENE_RELATIONS[atom.predicate][1] if atom.predicate in SCENE_RELATIONS else f"input {atom.predicate}"
     raise TgcError(
         f"argument {position + 1} of scene relation '{atom.predicate}' must be {wanted}, but '{name}' is a "
         f"{kind}{of_type}: this rule would bind nothing",
         atom.span,
-        SCENE_RELATIONS[atom.predicate][1] + " — are the arguments in the wrong order?",
+        signature + " — are the arguments in the wrong order?",
     )
 
 
-def check_scene_formula(f: ir.Formula, types: ir.TypeHierarchy | None = None) -> None:
+def check_scene_formula(f: ir.Formula, types: ir.TypeHierarchy | None = None, relations: dict | None = None) -> None:
     """A formula over a scene's relations (a fact rule's body, an input's or a sampler's
-    `where`): known relations at their arities, quantifiers over known types.
-    The names it uses are checked on each scene (`resolve_values`)."""
+    `where`) and the set inputs (`relations`: name → their arguments): known relations at their
+    arities, quantifiers over known types. The names it uses are checked on each scene
+    (`resolve_values`)."""
+    relations = relations or {}
     for node in ir.walk(f):
         if isinstance(node, (ir.Exists, ir.Forall)) and types is not None:
             for v in node.variables:
                 types.require(v.type, v.type_span or v.span)
         if not isinstance(node, ir.Atom):
             continue
-        arity = SCENE_RELATIONS.get(node.predicate, (None,))[0]
+        arity = (
+            len(relations[node.predicate])
+            if node.predicate in relations
+            else SCENE_RELATIONS.get(node.predicate, (None,))[0]
+        )
         if arity is None:
+            known = [*SCENE_RELATIONS, *relations]
             raise TgcError(
                 f"unknown scene relation '{node.predicate}'",
                 node.span,
-                did_you_mean(node.predicate, SCENE_RELATIONS) or "known: " + ", ".join(SCENE_RELATIONS),
+                did_you_mean(node.predicate, known) or "known: " + ", ".join(known),
             )
         if len(node.args) != arity:
             raise TgcError(
                 f"scene relation '{node.predicate}' takes {arity} argument(s)",
                 node.span,
-                SCENE_RELATIONS[node.predicate][1],
+                SCENE_RELATIONS[node.predicate][1] if node.predicate in SCENE_RELATIONS else f"a set input of {arity}",
             )
 
 
@@ -388,31 +431,169 @@ def scene_domains(scene: SceneGraph) -> dict[str, list[str]]:
     return domains
 
 
+class BoundScene:
+    """A scene as a domain's binding sees it: the objects, what each type and scene kind ranges
+    over, the scene's relations, and the inputs' values as they are chosen (a scalar input a
+    constant, a set input a relation of its name), in declaration order: an input's `where` may
+    name those before it. `bind` and the task sampler choose through the same candidates."""
+
+    def __init__(self, domain: ir.Domain, scene: SceneGraph, kb: Knowledge | None = None):
+        self.domain, self.scene, self.binding = domain, scene, _binding(domain)
+        kb = kb or knowledge()
+        types = ir.TypeHierarchy(domain)
+        self.objects = _objects(self.binding, scene, kb)
+        self.domains: dict[str, list[str]] = {}
+        for o in self.objects:
+            for t in types.ancestors(o.type):
+                self.domains.setdefault(t, []).append(o.name)
+        for kind, entities in scene_domains(scene).items():  # scene kinds the domain has no type for
+            self.domains.setdefault(kind, entities)
+        self.relations = dict(scene.relations())  # set inputs join them as they are chosen
+        names = set(scene.graph) | {o.name for o in self.objects} | {c for k in CLASS_KINDS for c in self.domains[k]}
+        scalars = {i.name for i in self.binding.inputs if not i.is_set}
+        self.resolve = partial(resolve_values, names=names, classes=known_classes(scene, kb), inputs=scalars)
+        self.values: dict[str, str | tuple[tuple[str, ...], ...]] = {}
+        self.query = SceneQuery(self.relations, self.domains, self.values)
+
+    def candidates(self, i: ir.SceneInput, extra: ir.Formula = ir.TRUE) -> list:
+        """What input `i` may be here (its `where` and `extra`, over the inputs chosen so far): the
+        entities of its kind, or for a set input the tuples it may hold, in name order."""
+        where = self.resolve(ir.combine(ir.And, [i.where, extra]))
+        if not i.is_set:
+            entities = self.scene.of_kind(i.kind)
+            if where == ir.TRUE:
+                return entities
+            return [c for c in entities if self.query.holds(where, {i.name: c}, {i.name: ""})]
+        variables = {p.name: p.type for p in i.parameters}
+        found = {tuple(b[p.name] for p in i.parameters) for b in self.query.solutions(where, variables)}
+        return sorted(found, key=lambda t: [natural_key(x) for x in t])
+
+    def choose(self, i: ir.SceneInput, value) -> None:
+        """`value` as input `i`'s, for the inputs and rules after it."""
+        self.values[i.name] = value
+        if i.is_set:
+            self.relations[i.name] = set(value)
+            self.query.index = {k: v for k, v in self.query.index.items() if k[0] != i.name}
+
+    def missing(self, i: ir.SceneInput, extra: ir.Formula = ir.TRUE, given: list | None = None) -> str:
+        """Why input `i` has no candidate (or none of `given`): the first condition of its where
+        (and `extra`) that no candidate left satisfies, as the spec wrote it."""
+        parts = [p for f in (i.where, extra) for p in (f.operands if isinstance(f, ir.And) else (f,)) if p != ir.TRUE]
+        for n in range(1, len(parts) + 1):
+            trial = dataclasses.replace(i, where=ir.combine(ir.And, parts[:n]))
+            fits = self.candidates(trial) if given is None else [c for c in self.candidates(trial) if c in given]
+            if not fits:
+                return condition_text(parts[n - 1])
+        return "true"
+
+    def none_fits(self, i: ir.SceneInput, extra: ir.Formula = ir.TRUE) -> str:
+        """The message where input `i` has no candidate: which condition nothing satisfies."""
+        what = i.kind if not i.is_set else "tuple (" + ", ".join(f"{p.name}: {p.type}" for p in i.parameters) + ")"
+        return f"input '{i.name}': the scene has no {what} for which {self.missing(i, extra)}"
+
+    def bind_inputs(self, given: dict) -> None:
+        """Every input chosen: `given` values (a task's, `--input`), checked, else the defaults."""
+        declared = {i.name: i for i in self.binding.inputs}
+        for name in given:
+            if name not in declared:
+                raise TgcError(f"the scene binding has no input '{name}'", hint=did_you_mean(name, declared))
+        for i in self.binding.inputs:
+            fits = self.candidates(i)
+            value = given.get(i.name)
+            if value is None:
+                value = _default(i, fits, self.domains)
+                if value is None:
+                    raise TgcError(self.none_fits(i), i.span)
+            else:
+                value = _checked(i, value, fits, self)
+            self.choose(i, value)
+
+
+def condition_text(f: ir.Formula) -> str:
+    """A condition as its spec wrote it (from its span), else as PDDL."""
+    span = getattr(f, "span", None)
+    if span is not None and span.length > 1:
+        text = span.source.line(span.line)[span.column - 1 : span.column - 1 + span.length]
+        if text:
+            return text
+    from tgc.backends.pddl import formula
+
+    return " ".join(formula(f).split())
+
+
+def each_values(i: ir.SceneInput, domains: dict[str, list[str]]) -> list[str]:
+    """The values of a set input's `each` parameter: one tuple each."""
+    parameter = next(p for p in i.parameters if p.name == i.each)
+    return domains.get(parameter.type, [])
+
+
+def _default(i: ir.SceneInput, fits: list, domains) -> object:
+    """The first that fits; a set input: empty, or with `each` the first fit per value; None
+    where an input needs a value and none fits."""
+    if not i.is_set:
+        return fits[0] if fits else None
+    if i.each is None:
+        return ()
+    at = [p.name for p in i.parameters].index(i.each)
+    chosen = []
+    for v in each_values(i, domains):
+        first = next((t for t in fits if t[at] == v), None)
+        if first is None:
+            return None
+        chosen.append(first)
+    return tuple(chosen)
+
+
+def _checked(i: ir.SceneInput, value, fits: list, scene: BoundScene):
+    """A given value of `i` (`--input NAME=VALUE`; a set input's tuples as `a:b,c:d`) where it
+    fits, else a TgcError saying which condition it fails."""
+    if not i.is_set:
+        if value not in scene.scene.of_kind(i.kind):
+            raise TgcError(f"input {i.name}={value} is not a {i.kind} of the scene", i.span, did_you_mean(value, fits))
+        if value not in fits:
+            raise TgcError(
+                f"input {i.name}={value} does not fit: {scene.missing(i, given=[value])} is false of it",
+                i.span,
+                did_you_mean(value, fits),
+            )
+        return value
+    tuples = tuple(tuple(t.split(":")) for t in value.split(",") if t) if isinstance(value, str) else tuple(value)
+    for t in tuples:
+        if len(t) != len(i.parameters):
+            raise TgcError(
+                f"input {i.name}: '{':'.join(t)}' has {len(t)} part(s); each tuple has {len(i.parameters)}",
+                i.span,
+                "give tuples as a:b, several as a:b,c:d",
+            )
+        if t not in fits:
+            raise TgcError(
+                f"input {i.name}: {':'.join(t)} does not fit: {scene.missing(i, given=[t])} is false of it", i.span
+            )
+    if i.each is not None:
+        at = [p.name for p in i.parameters].index(i.each)
+        wanted = each_values(i, scene.domains)
+        got = sorted(t[at] for t in tuples)
+        if got != sorted(wanted):
+            raise TgcError(
+                f"input {i.name} takes one tuple for each {i.each} ({', '.join(wanted)}), "
+                f"not for {', '.join(got) or 'none'}",
+                i.span,
+            )
+    return tuples
+
+
 def bind(domain: ir.Domain, scene: SceneGraph, task: Task = Task(), kb: Knowledge | None = None) -> ir.Problem:
     """The problem of `domain` on `scene`: objects and initial facts from the spec's rules."""
-    binding = _binding(domain)
-    kb = kb or knowledge()
-    types = ir.TypeHierarchy(domain)
-    objects = _objects(binding, scene, kb)
-    domains: dict[str, list[str]] = {}
-    for o in objects:
-        for t in types.ancestors(o.type):
-            domains.setdefault(t, []).append(o.name)
-    for kind, entities in scene_domains(scene).items():  # scene kinds the domain has no type for
-        domains.setdefault(kind, entities)
-    relations = scene.relations()
-    names = set(scene.graph) | {o.name for o in objects}
-    resolve = partial(
-        resolve_values, names=names, classes=known_classes(scene, kb), inputs={i.name for i in binding.inputs}
-    )
-    query = SceneQuery(relations, domains, _inputs(binding, scene, task, domains, relations, resolve))
+    bound = BoundScene(domain, scene, kb)
+    bound.bind_inputs(task.inputs)
+    query, relations = bound.query, bound.relations
     init: list[ir.Atom] = []
     needed = _needed_predicates(domain, task.goal)
-    for rule in binding.facts:
+    for rule in bound.binding.facts:
         predicate = domain.predicate(rule.head.predicate)
         head_types = {a.name: p.type for a, p in zip(rule.head.args, predicate.parameters)}
         found = set()
-        for solution in query.solutions(resolve(rule.body), head_types):
+        for solution in query.solutions(bound.resolve(rule.body), head_types):
             found.add(tuple(solution[a.name] for a in rule.head.args))
         asked = {n.predicate for n in ir.walk(rule.body) if isinstance(n, ir.Atom)}
         if not found and predicate.name in needed and all(relations[r] for r in asked):
@@ -427,10 +608,11 @@ def bind(domain: ir.Domain, scene: SceneGraph, task: Task = Task(), kb: Knowledg
     problem = ir.Problem(
         task.name or f"{scene.name}-{domain.name}",
         domain.name,
-        tuple(objects),
+        tuple(bound.objects),
         tuple(init),
         task.goal,
         metric=domain.has_costs,
+        comment=task.comment,
     )
     ir.check_problem(problem, domain)
     return problem
@@ -448,34 +630,3 @@ def _needed_predicates(domain: ir.Domain, goal: ir.Formula) -> set[str]:
         negated = {id(n.operand) for n in ir.walk(normal) if isinstance(n, ir.Not)}
         found |= {n.predicate for n in ir.walk(normal) if isinstance(n, ir.Atom) and id(n) not in negated}
     return found
-
-
-def _inputs(binding: ir.SceneBinding, scene: SceneGraph, task: Task, domains, relations, resolve) -> dict[str, str]:
-    declared = {i.name: i for i in binding.inputs}
-    for name in task.inputs:
-        if name not in declared:
-            raise TgcError(f"the scene binding has no input '{name}'", hint=did_you_mean(name, declared))
-    values: dict[str, str] = {}
-    for i in binding.inputs:
-        candidates = scene.of_kind(i.kind)
-        query = SceneQuery(relations, domains, values)
-        where = resolve(i.where)
-        fits = (
-            [c for c in candidates if query.holds(where, {i.name: c}, {i.name: ""})]
-            if i.where != ir.TRUE
-            else candidates
-        )
-        given = task.inputs.get(i.name)
-        if given is not None:
-            if given not in fits:
-                raise TgcError(
-                    f"input {i.name}={given} is not a {i.kind} of the scene that fits the spec",
-                    i.span,
-                    did_you_mean(given, fits),
-                )
-            values[i.name] = given
-        elif fits:
-            values[i.name] = fits[0]
-        else:
-            raise TgcError(f"the scene has no {i.kind} for input '{i.name}'", i.span)
-    return values
