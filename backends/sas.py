@@ -21,6 +21,7 @@ bags fill their slots in any order, 5,040 `stowinbagthreeslot` operators for 840
 from __future__ import annotations
 
 import dataclasses
+import heapq
 from collections import defaultdict
 from dataclasses import dataclass, field
 
@@ -60,6 +61,15 @@ class Variables:
         for value, f in enumerate(fluents):
             self.fact[f] = (len(self.values), value)
         self.values.append([f"Atom {_atom(problem.fluents[f])}" for f in fluents] + more)
+
+    def reorder(self, order) -> dict[int, int]:
+        """Renumber the variables so that old variable order[i] becomes variable i; the map
+        old → new."""
+        new = {old: i for i, old in enumerate(order)}
+        self.values = [self.values[old] for old in order]
+        self.fact = {f: (new[var], value) for f, (var, value) in self.fact.items()}
+        self.binary = {new[var] for var in self.binary}
+        return new
 
     def initial_state(self, problem: GroundProblem) -> list[int]:
         """Each variable's value in the problem's initial state."""
@@ -147,6 +157,116 @@ def sas_operator(variables: Variables, action) -> Operator | None:
                 raise _Conflict(f"{action} changes one fluent both always and conditionally")
             effects.append((condition, var, value))
     return Operator(" ".join((action.name, *action.args)), pre, effects, action.cost) if effects else None
+
+
+def causal_graph_order(count: int, operators: list[Operator], goal) -> list[int]:
+    """Variables 0..count-1 in Fast Downward's translator's order, which its searches are tuned
+    to (on one task, numbered by fluent, lama-first did not finish in 65 s what it solved in 54
+    expansions in this order): the causal graph's strongly connected components in topological
+    order (a variable's effects' sources first), each ordered by taking next the variable with
+    the least weight of arcs from those not yet taken; variables the goal does not depend on
+    last. An arc source → target weighs the operators where source is a condition of an effect
+    on target."""
+    weight: list[dict[int, int]] = [defaultdict(int) for _ in range(count)]
+    for op in operators:
+        sources = list(op.pre)
+        for condition, target, _ in op.effects:
+            for source in (*sources, *(var for var, _ in condition)):
+                if source != target:
+                    weight[source][target] += 1
+    relevant = _backward_reachable({var for var, _ in goal}, weight, count)
+    order = []
+    for component in _components(count, weight):
+        inside = set(component)
+        order += _least_incoming_first(
+            component, {v: {t: w for t, w in weight[v].items() if t in inside} for v in inside}
+        )
+    return [v for v in order if v in relevant] + [v for v in order if v not in relevant]
+
+
+def _backward_reachable(targets: set[int], weight: list[dict[int, int]], count: int) -> set[int]:
+    predecessors: list[list[int]] = [[] for _ in range(count)]
+    for source in range(count):
+        for target in weight[source]:
+            predecessors[target].append(source)
+    reached, stack = set(targets), list(targets)
+    while stack:
+        for source in predecessors[stack.pop()]:
+            if source not in reached:
+                reached.add(source)
+                stack.append(source)
+    return reached
+
+
+def _components(count: int, weight: list[dict[int, int]]) -> list[list[int]]:
+    """The strongly connected components, sources first (Tarjan's algorithm, iteratively: a
+    task's causal graph may be deep), each in increasing variable order."""
+    index: list[int | None] = [None] * count
+    low = [0] * count
+    on_stack = [False] * count
+    stack: list[int] = []
+    found: list[list[int]] = []
+    counter = 0
+    successors = [sorted(weight[v]) for v in range(count)]
+    for root in range(count):
+        if index[root] is not None:
+            continue
+        work = [(root, 0)]
+        while work:
+            v, child = work.pop()
+            if child == 0:
+                index[v] = low[v] = counter
+                counter += 1
+                stack.append(v)
+                on_stack[v] = True
+            if child < len(successors[v]):
+                work.append((v, child + 1))
+                w = successors[v][child]
+                if index[w] is None:
+                    work.append((w, 0))
+                elif on_stack[w]:
+                    low[v] = min(low[v], index[w])
+                continue
+            if low[v] == index[v]:
+                component = []
+                while True:
+                    w = stack.pop()
+                    on_stack[w] = False
+                    component.append(w)
+                    if w == v:
+                        break
+                found.append(sorted(component))
+            if work:
+                parent = work[-1][0]
+                low[parent] = min(low[parent], low[v])
+    return found[::-1]  # Tarjan finds sinks first
+
+
+def _least_incoming_first(nodes: list[int], arcs: dict[int, dict[int, int]]) -> list[int]:
+    """`nodes` ordered by taking next the one with the least weight of arcs from the nodes not
+    yet taken (the first in `nodes` among equals): an approximately maximal acyclic subgraph
+    of the component, as Fast Downward's translator takes it."""
+    incoming = dict.fromkeys(nodes, 0)
+    for targets in arcs.values():
+        for target, w in targets.items():
+            incoming[target] += w
+    heap = [(incoming[v], i, v) for i, v in enumerate(nodes)]  # among equals, first queued first
+    heapq.heapify(heap)
+    queued = len(heap)
+    taken: set[int] = set()
+    order = []
+    while heap:
+        w, _, v = heapq.heappop(heap)
+        if v in taken or w != incoming[v]:
+            continue
+        taken.add(v)
+        order.append(v)
+        for target, arc in arcs[v].items():
+            if target not in taken:
+                incoming[target] -= arc
+                heapq.heappush(heap, (incoming[target], queued, target))
+                queued += 1
+    return order
 
 
 def bits(numbers) -> int:
@@ -381,21 +501,33 @@ def mutex_cliques(problem: GroundProblem, variables: Variables, pairwise) -> lis
     return [sorted(g) for g in groups if len(g) > 1]
 
 
-def sas_task(problem: GroundProblem) -> str:
+def sas_task(problem: GroundProblem, causal_order: bool = True) -> str:
     """The SAS+ task of `problem`, with its action costs where it minimises them (else unit
     costs), without the operators h² proves never applicable, and with one operator (the
     cheapest, the first by name among equals) of those that do the same. A goal the delete
     relaxation or h² cannot reach, or one asking two values of a variable, gives a task whose
     goal no operator reaches, which the search reports unsolvable, as it would after its own
-    translator."""
+    translator. Variables are in Fast Downward's causal-graph order (`causal_order=False`: in
+    the order of their fluents, for benchmarks/sas_translation.py to compare)."""
     pruned = _pruned(problem)
     if pruned.verdict is not None:
         return SOLVED if pruned.verdict == "solved" else UNSOLVABLE
     variables = pruned.variables
+    count = len(variables.values)
+    new = variables.reorder(causal_graph_order(count, pruned.operators, pruned.goal) if causal_order else range(count))
+    operators = [_renumbered(op, new) for op in pruned.operators]
+    state = [pruned.state[old] for old in sorted(new, key=new.get)]
+    goal = sorted((new[var], value) for var, value in pruned.goal)
     groups = [[variables.fact[f] for f in g] for g in variables.groups]
     groups = [g for g in groups if len({var for var, _ in g}) > 1]  # else the variable says it already
-    lines = [op.lines() for op in pruned.operators]
-    return _task(variables.values, groups, pruned.state, sorted(pruned.goal), lines, problem.metric)
+    lines = [op.lines() for op in operators]
+    return _task(variables.values, groups, state, goal, lines, problem.metric)
+
+
+def _renumbered(op: Operator, new: dict[int, int]) -> Operator:
+    pre = {new[var]: value for var, value in op.pre.items()}
+    effects = [([(new[v], x) for v, x in condition], new[var], value) for condition, var, value in op.effects]
+    return dataclasses.replace(op, pre=pre, effects=effects)
 
 
 def useful_actions(problem: GroundProblem) -> GroundProblem | None:

@@ -13,7 +13,7 @@ from tgc import __version__
 from tgc.commands import bench, plan, planners, report, sample, sat, scene, scrub, suites, train, validate
 from tgc.commands import compile as compile_
 from tgc.commands.common import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_OK
-from tgc.errors import STRICT_VARIABLE, TgcError, did_you_mean
+from tgc.errors import STRICT_VARIABLE, TgcError, did_you_mean, forget_warnings
 
 OUT_OF_MEMORY = (
     b"tgc: out of memory (exit 3)\nhint: a larger input than this machine (or its ulimit -v) holds; "
@@ -112,6 +112,7 @@ def main(argv: list[str] | None = None) -> int:
         print(exc.render(), file=sys.stderr)
         return EXIT_BAD_INPUT
     _logging(getattr(args, "verbose", 0))
+    forget_warnings()  # each command says its warnings once, also where main runs again in one process
     was_strict = os.environ.get(STRICT_VARIABLE)
     if getattr(args, "strict", False):
         os.environ[STRICT_VARIABLE] = "1"  # tgc's own children (bench's jobs) are strict too

@@ -169,6 +169,11 @@ def strict() -> bool:
     return os.environ.get(STRICT_VARIABLE) == "1"
 
 
+def forget_warnings() -> None:
+    """Warnings said before are said again (a new command in the same process)."""
+    _warned.clear()
+
+
 def warn(message: str, span: Span | None = None, hint: str | None = None, where: str | None = None) -> None:
     """Input tgc can go on with but the user should know about, printed once on stderr at its
     position; under --strict it is a TgcError instead."""

@@ -70,10 +70,7 @@ _told: set[str] = set()  # the domains the note below was printed for, once a pr
 def with_builtin_sections(domain: Domain) -> Domain:
     """A PDDL domain that is one of the built-ins (the same types, predicates and actions: every
     official Taskography file) with that built-in's scene binding and SCRUB relations."""
-    from tgc.ir.compare import signature
-
-    own = signature(domain)
-    twin = next((name for name, theirs in _builtin_signatures().items() if theirs == own), None)
+    twin = builtin_twin(domain)
     if twin is None:
         return domain
     if domain.span and domain.span.source.name not in _told:
@@ -85,11 +82,48 @@ def with_builtin_sections(domain: Domain) -> Domain:
     return dataclasses.replace(domain, scene=builtin.scene, relations=builtin.relations)
 
 
-@lru_cache(maxsize=1)
-def _builtin_signatures() -> dict[str, tuple]:
+def builtin_twin(domain: Domain) -> str | None:
+    """The built-in domain that `domain` is (the same types, predicates and actions), if any."""
     from tgc.ir.compare import signature
 
-    return {name: signature(load_domain(name)) for name in builtin_domains()}
+    names = _vocabulary(domain)
+    candidates = [name for name, theirs in _builtin_vocabularies().items() if theirs == names]
+    own = signature(domain) if candidates else None  # most PDDL domains are no built-in: none is loaded
+    return next((name for name in candidates if _builtin_signature(name) == own), None)
+
+
+def _vocabulary(domain: Domain) -> tuple:
+    """What a twin of `domain` must name alike: its types, predicates and actions."""
+    return (
+        frozenset(t.name for t in domain.types),
+        frozenset((p.name, len(p.parameters)) for p in domain.predicates),
+        frozenset(a.name for a in domain.actions),
+    )
+
+
+def _names_only(domain: Domain) -> Domain:
+    """`domain` with its names and nothing else: what _vocabulary reads, small to cache."""
+    from tgc.ir.nodes import TRUE
+
+    actions = tuple(dataclasses.replace(a, parameters=(), precondition=TRUE, effects=()) for a in domain.actions)
+    return Domain(domain.name, domain.types, (), domain.predicates, actions)
+
+
+@lru_cache(maxsize=1)
+def _builtin_vocabularies() -> dict[str, tuple]:
+    """Each built-in's vocabulary, from a cache of its names alone (a whole domain takes ~12 ms
+    to read back; a user's PDDL domain is compared with all of them on every run)."""
+    return {
+        name: _vocabulary(cached("vocabulary", name, lambda name=name: _names_only(load_domain(name)), Domain))
+        for name in builtin_domains()
+    }
+
+
+@lru_cache(maxsize=None)
+def _builtin_signature(name: str) -> tuple:
+    from tgc.ir.compare import signature
+
+    return signature(load_domain(name))
 
 
 def _read_spec(source, params: dict[str, str]) -> Domain:
@@ -115,12 +149,11 @@ def load_problem(path: str | Path, domain: Domain) -> Problem:
 def _same_builtin(domain: Domain, problem: Problem) -> bool:
     """The domain is a built-in (or an official file that is one), and the problem names a
     domain that is the same built-in: every official file's name, or the built-in's own."""
-    from tgc.ir.compare import signature
     from tgc.resources import specs_dir
 
     if domain.span is not None and Path(domain.span.source.name).resolve().is_relative_to(specs_dir().resolve()):
         return True  # a built-in spec reads the problems of the official domains it restates
-    twin = next((name for name, theirs in _builtin_signatures().items() if theirs == signature(domain)), None)
+    twin = builtin_twin(domain)
     return twin is not None and problem.domain_name == twin
 
 

@@ -58,7 +58,11 @@ class Validation:
 
 class _Simulator(Evaluator):
     def __init__(self, domain: ir.Domain, problem: ir.Problem):
-        self.domain, self.problem = inline_derived(domain, problem)
+        try:  # derived predicates inlined where they can be: no closure to compute per state
+            self.domain, self.problem = inline_derived(domain, problem)
+        except TgcError:  # recursive ones: evaluated as axioms, stratum by stratum, in each state
+            self.domain, self.problem = domain, problem
+        self.strata = strata(self.domain.derived)
         self.types = ir.TypeHierarchy(self.domain)
         self.object_type = {o.name: o.type for o in (*self.domain.constants, *self.problem.objects)}
         self.of_type: dict[str, list[str]] = {}
@@ -95,6 +99,25 @@ class _Simulator(Evaluator):
                 for b in self.bindings(e.variables, binding):
                     self.changes(e.effects, state, b, adds, deletes)
 
+    def closure(self, state: set[GroundAtom]) -> set[GroundAtom]:
+        """`state` with the derived atoms its axioms make true: the least fixpoint of each
+        stratum's rules in turn (those a rule negates are complete before it)."""
+        if not self.strata:
+            return state
+        closed = set(state)
+        for stratum in self.strata:
+            grown = True
+            while grown:
+                grown = False
+                for axiom in stratum:
+                    parameters = axiom.predicate.parameters
+                    for binding in self.bindings(parameters, {}):
+                        atom = (axiom.predicate.name, *(binding[p.name] for p in parameters))
+                        if atom not in closed and self.holds(axiom.body, binding, closed):
+                            closed.add(atom)
+                            grown = True
+        return closed
+
     def failing_part(self, f: ir.Formula, state, binding) -> ir.Formula:
         """The first conjunct of a failed precondition that is false, for the message."""
         if isinstance(f, ir.And):
@@ -105,6 +128,7 @@ class _Simulator(Evaluator):
         state: set[GroundAtom] = {self.ground(a, {}) for a in self.problem.init}
         values, cost, by_cost = ir.cost_values(self.problem), 0, ir.judged_by_cost(self.domain, self.problem)
         for index, step in enumerate(plan):
+            view = self.closure(state)  # what conditions read: the state with its derived atoms
             action = self.domain.action(step.action) or self.domain.action(_case_of(step.action))
             where = f"step {index + 1} {step}"
             if action is None:
@@ -121,8 +145,8 @@ class _Simulator(Evaluator):
                         index,
                     )
             binding = {p.name: a for p, a in zip(action.parameters, step.args)}
-            if not self.holds(action.precondition, binding, state):
-                part = self.failing_part(action.precondition, state, binding)
+            if not self.holds(action.precondition, binding, view):
+                part = self.failing_part(action.precondition, view, binding)
                 return Validation(
                     False,
                     f"{where}: precondition {_pddl(part)} is false "
@@ -136,13 +160,49 @@ class _Simulator(Evaluator):
             cost += step_cost
             adds: set[GroundAtom] = set()
             deletes: set[GroundAtom] = set()
-            self.changes(action.effects, state, binding, adds, deletes)
-            state = (state - deletes) | adds
-        if not self.holds(self.problem.goal, {}, state):
-            part = self.failing_part(self.problem.goal, state, {})
+            self.changes(action.effects, view, binding, adds, deletes)
+            state -= deletes  # in place, after every effect was read: a step costs its changes,
+            state |= adds  # not a copy of a state of 100,000 facts
+        view = self.closure(state)
+        if not self.holds(self.problem.goal, {}, view):
+            part = self.failing_part(self.problem.goal, view, {})
             return Validation(False, f"the goal is not reached: {_pddl(part)} is false after the plan")
         costs = f", cost {cost}" if by_cost else ""
         return Validation(True, f"valid plan of {len(plan)} steps{costs}", cost=cost)
+
+
+def strata(derived: tuple[ir.DerivedPredicate, ...]) -> list[list[ir.DerivedPredicate]]:
+    """Derived predicates in strata: each after those it uses negated (and with those it uses
+    positively in a cycle, which a least fixpoint evaluates together); a TgcError where a cycle
+    goes through a negation, which PDDL 2.2 does not allow (no stratification exists)."""
+    from tgc.passes.positive import nnf
+
+    names = {d.predicate.name: d for d in derived}
+    uses: dict[str, dict[str, bool]] = {}  # predicate → derived predicates it uses → negated?
+    for d in derived:
+        body = nnf(d.body)
+        negated = {id(n.operand) for n in ir.walk(body) if isinstance(n, ir.Not)}
+        found: dict[str, bool] = {}
+        for n in ir.walk(body):
+            if isinstance(n, ir.Atom) and n.predicate in names:
+                found[n.predicate] = found.get(n.predicate, False) or id(n) in negated
+        uses[d.predicate.name] = found
+    level = dict.fromkeys(names, 0)
+    for _ in range(len(names) + 1):  # levels rise along the uses; past len(names) they cycle through a negation
+        changed = False
+        for name, used in uses.items():
+            for other, negated in used.items():
+                wanted = level[other] + (1 if negated else 0)
+                if level[name] < wanted:
+                    level[name], changed = wanted, True
+        if not changed:
+            return [[names[n] for n in names if level[n] == k] for k in sorted(set(level.values()))]
+    cycle = max(level, key=level.get)
+    raise TgcError(
+        f"derived predicate '{cycle}' depends on its own negation",
+        names[cycle].span,
+        "PDDL's derived predicates must be stratified: no cycle of rules through a 'not'",
+    )
 
 
 def _case_of(name: str) -> str:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -38,6 +39,15 @@ def _bfws_unavailable() -> str | None:
 needs_bfws = pytest.mark.skipif(
     _bfws_unavailable() is not None, reason=f"bfws does not run here: {_bfws_unavailable()}"
 )
+
+
+def pddl_grammar_words() -> list[str]:
+    """Every word of tgc's PDDL grammar: its quoted keywords and its terminals' alternatives."""
+    grammar = (ROOT / "compiler" / "pddl" / "pddl.lark").read_text()
+    words = set(re.findall(r'"([a-z][a-z-]*)"', grammar))
+    for alternatives in re.findall(r"/\(([a-z|-]+)\)", grammar):
+        words.update(alternatives.split("|"))
+    return sorted(words)
 
 
 def run_tgc(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:

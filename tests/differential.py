@@ -65,6 +65,7 @@ class Generator:
 
     def __init__(self, seed: int):
         self.rng = random.Random(seed)
+        self.later = random.Random(seed + 10**6)  # the constructs added later: earlier cases stay as they were
         self.used: set[str] = set()
 
     def vocabulary(self) -> _Vocabulary:
@@ -90,6 +91,10 @@ class Generator:
         derived = {}
         if rng.random() < 0.3:
             derived["d0"] = [rng.choice(types) for _ in range(rng.randint(0, 1))]
+        if self.later.random() < 0.2:  # a recursive derived predicate: d1 along r1 from r0
+            t = types[0]
+            predicates.update(r0=[t], r1=[t, t])
+            derived["d1"] = [t]
         return _Vocabulary(types, parents, predicates, derived, constants, objects)
 
     def atom(self, v: _Vocabulary, names: dict[str, str], predicates: dict[str, list[str]]) -> str | None:
@@ -172,12 +177,28 @@ class Generator:
         derived = []
         for name, ts in v.derived.items():
             parameters = {f"?y{i}": t for i, t in enumerate(ts)}
-            body = self.formula(v, {**parameters, **v.constants}, 2, derived=False)
             typed = " ".join(f"{n} - {t}" for n, t in parameters.items())
-            derived.append(f"  (:derived ({name} {typed}) {body})")
+            if name == "d1":  # recursive: r0, or an r1 from something d1 holds of
+                body = "(or (r0 ?y0) (exists (?w - {0}) (and (r1 ?w ?y0) (d1 ?w))))".format(ts[0])
+                derived.append(f"  (:derived (d1 {typed}) {body})")
+                continue
+            rules = 2 if self.later.random() < 0.4 else 1  # several rules for one predicate: PDDL 2.2
+            for _ in range(rules):
+                body = self.formula(v, {**parameters, **v.constants}, 2, derived=False)
+                derived.append(f"  (:derived ({name} {typed}) {body})")
+        either = len(v.types) >= 2 and self.later.random() < 0.15
+        if either:  # (either ...) parameters, as IPC storage writes them
+            a, b = v.types[:2]
+            ae = f"  (:action ae :parameters (?x - (either {a} {b}))\n    :precondition (not (e0 ?x))\n"
+            actions.append(ae + "    :effect (e0 ?x))")
+            self.used.add(":negative-preconditions")
+        if v.derived:
+            self.used.add(":derived-predicates")
         requirements = sorted({":strips", ":typing", *self.used, *([":action-costs"] if costs else [])})
         declare = lambda ts: " ".join(f"?v{i} - {t}" for i, t in enumerate(ts))  # noqa: E731
         predicates = " ".join(f"({p} {declare(ts)})" for p, ts in {**v.predicates, **v.derived}.items())
+        if either:
+            predicates += f" (e0 ?v0 - (either {v.types[0]} {v.types[1]}))"
         types = " ".join(f"{t} - {v.parents.get(t, 'object')}" for t in v.types)
         constants = " ".join(f"{c} - {t}" for c, t in v.constants.items())
         domain = "\n".join(
@@ -199,6 +220,11 @@ class Generator:
             for _ in range(rng.randint(0, 3)):
                 init.append("(" + " ".join([p, *(rng.choice(v.of(t, everything)) for t in ts)]) + ")")
         goal = " ".join(self.formula(v, everything, 1 if rng.random() < 0.3 else 0) for _ in range(rng.randint(1, 3)))
+        if either:
+            goal += f" (e0 {self.later.choice(v.of(v.types[1], v.objects))})"
+        if "d1" in v.derived and self.later.random() < 0.7:
+            goal += f" (d1 {self.later.choice(v.of(v.types[0], v.objects))})"
+            self.used.add(":derived-predicates")
         objects = " ".join(f"{o} - {t}" for o, t in v.objects.items())
         problem = "\n".join(
             [
@@ -318,6 +344,8 @@ def check(seed: int) -> Outcome:
             verdict = validate_plan(domain, problem, parse_plan(Source("fd-plan", fd_plan)))
             if not verdict:
                 fail(f"tgc's validator rejects Fast Downward's plan: {verdict.message}")
+        if fd_status.startswith("error"):  # what Fast Downward says of the problem: from tgc's output, then
+            fd_status = ours_status
         second = SECOND_PLANNERS[seed % len(SECOND_PLANNERS)]
         for name in ("fd-lama-first", second, "fd-opt-lmcut"):
             try:

@@ -319,6 +319,8 @@ def readers() -> list[Reader]:
     flat = ROOT / "examples" / "scenes" / "flat.yaml"
     apartment = ROOT / "examples" / "apartment" / "problem.pddl"
     domains = sorted(builtin_domains().values())
+    general = [ROOT / "examples" / "pddl", ROOT / "tests" / "data" / "features"]
+    general_domains = sorted(p for folder in general for p in folder.glob("*.pddl") if "problem" not in p.name)
     pddl_domains = sorted((OFFICIAL.parent / "taskography-domains").glob("*.pddl")) if OFFICIAL.is_dir() else []
     locks = ROOT / "examples" / "locks"
     spec_text = [p.read_text() for p in domains] + [(ROOT / "examples" / "authoring" / "carry.yaml").read_text()]
@@ -348,7 +350,8 @@ def readers() -> list[Reader]:
                 [p.read_text() for p in pddl_domains]
                 or [p.read_text() for p in (ROOT / "tests" / "golden" / "domains").glob("*.pddl")]
             )
-            + [COSTS_DOMAIN.read_text()],
+            + [COSTS_DOMAIN.read_text()]
+            + [p.read_text() for p in general_domains],  # either, several :derived rules, recursion
             _text_file(".pddl"),
             cli("compile", "{input}", "--out", "{out}"),
         ),

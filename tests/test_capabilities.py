@@ -17,9 +17,7 @@ from tgc.loading import load_domain, load_problem
 from tgc.planning import plan
 
 FEATURES = ROOT / "tests" / "data" / "features"
-# recursive.pddl: tgc's validator evaluates no recursive derived predicates yet, so every planner refuses it
 FEATURE_CASES = sorted(p.stem for p in FEATURES.glob("*.pddl") if not p.stem.endswith("-problem"))
-FEATURE_CASES.remove("recursive")
 EXAMPLES = {
     "carry": ("examples/authoring/carry.yaml", "examples/authoring/problem.pddl"),
     "apartment": ("rearrangement", "examples/apartment/problem.pddl"),

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import yaml
 
-from conftest import OFFICIAL_PDDL, ROOT, assert_bad_input, needs_official, tgc_in_process
+from conftest import OFFICIAL_PDDL, ROOT, assert_bad_input, needs_official, pddl_grammar_words, tgc_in_process
 from tgc.ir.check import PDDL_KEYWORDS
 from tgc.limits import MAX_INFLATED_BYTES, MAX_NESTING
 from tgc.loading import load_domain, load_problem
@@ -334,8 +334,7 @@ def test_a_sampler_file_name_cannot_inject_pddl(tmp_path):
 
 
 def test_the_keyword_list_is_the_grammars():
-    grammar = (ROOT / "compiler" / "pddl" / "pddl.lark").read_text()
-    assert PDDL_KEYWORDS == {word.lower() for word in re.findall(r'"([a-z\-]+)"i', grammar)}
+    assert PDDL_KEYWORDS == set(pddl_grammar_words())
 
 
 # ---------------------------------------------------------------- options

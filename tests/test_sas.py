@@ -4,6 +4,8 @@ the output of Fast Downward's own translator."""
 from __future__ import annotations
 
 import dataclasses
+import re
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -11,10 +13,11 @@ from test_golden import check_golden
 from test_sat import BUILTIN, CARRY, SAMPLE
 from test_scrub import generated_problem
 
-from conftest import OFFICIAL_PDDL, needs_official, run_tgc
+from conftest import OFFICIAL_PDDL, ROOT, needs_official, run_tgc
 from tgc.backends import sas
 from tgc.backends.pddl import write_pddl
 from tgc.backends.planners import planner
+from tgc.backends.planners.fast_downward import translator
 from tgc.backends.sas import SOLVED, UNSOLVABLE, Operator, Variables, h2_reachable, sas_operator, sas_task, translate
 from tgc.errors import Source
 from tgc.loading import load_domain, load_problem
@@ -210,3 +213,37 @@ def test_tasks_too_large_for_h2_keep_every_operator(monkeypatch):
     monkeypatch.setattr(sas, "H2_MAX_FACTS", 0)
     assert sas_task(ground(domain, problem)).count("begin_operator") == pruned + 2
     assert plan(domain, problem, "fd-lama-first", timeout=60).status == "solved"
+
+
+def _variables(task: str) -> list[frozenset[str]]:
+    """Each variable of a SAS+ task as the set of its atoms."""
+    blocks = re.findall(r"begin_variable\n(.*?)end_variable", task, re.S)
+    return [frozenset(line for line in block.splitlines()[3:] if line.startswith("Atom")) for block in blocks]
+
+
+def test_variables_come_in_fast_downwards_causal_graph_order(tmp_path):
+    """On a task whose variables are Fast Downward's (examples/pddl/inspection), tgc numbers
+    them as Fast Downward's translator does; numbered by fluent, most pairs were the other way."""
+    domain_file = ROOT / "examples" / "pddl" / "inspection.pddl"
+    problem_file = domain_file.with_name("inspection-problem.pddl")
+    subprocess.run(translator(domain_file, problem_file), cwd=tmp_path, capture_output=True, check=True)
+    theirs = _variables((tmp_path / "output.sas").read_text())
+    domain = load_domain(str(domain_file))
+    grounded = ground(domain, load_problem(problem_file, domain))
+    ours, by_fluent = _variables(sas_task(grounded)), _variables(sas_task(grounded, causal_order=False))
+    assert len(theirs) == 14 and set(ours) == set(theirs)
+    assert ours == theirs and by_fluent != theirs
+
+
+def test_causal_graph_order_puts_sources_first_and_breaks_cycles_by_weight():
+    """0 depends on 1, 1 on 2 (one operator each); 3 and 4 depend on each other, 3 on 4 through
+    two operators and 4 on 3 through one: 4 comes first; 5 is nothing the goal depends on."""
+
+    def op(pre: dict[int, int], var: int) -> Operator:
+        return Operator(f"set{var}", pre, [([], var, 1)])
+
+    operators = [op({1: 0}, 0), op({2: 0}, 1), op({4: 0}, 3), op({4: 1}, 3), op({3: 0}, 4), op({}, 5)]
+    order = sas.causal_graph_order(6, operators, [(0, 1), (3, 1)])
+    position = {var: i for i, var in enumerate(order)}
+    assert sorted(order) == list(range(6)) and order[-1] == 5
+    assert position[2] < position[1] < position[0] and position[4] < position[3]

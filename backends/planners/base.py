@@ -96,7 +96,7 @@ class Planner:
         from tgc.passes.strips import MAX_CASES
 
         away = ALL - self.takes - {":action-costs"}
-        refused = ["recursive derived predicates"]  # tgc's validator inlines derived predicates
+        refused = ["recursive derived predicates"] if ":derived-predicates" in away else []  # no finite inlining
         if away:
             refused.append(f"actions of more than {MAX_CASES} STRIPS cases")
         if self.flat_types_only:
@@ -142,10 +142,9 @@ class Planner:
                 if not features(*inlined) - self.takes - {":action-costs"}:
                     log.info("%s: derived predicates inlined", self.name)
                     return Handed(*inlined, frozenset(missing))
-            literals = {":negative-preconditions", ":equality"} <= self.takes
             positive_goal = NEGATIVE_GOALS not in self.takes
             compiled_domain, compiled_problem = to_strips(
-                domain, problem, goal_action=True, keep_literals=literals, positive_goal=positive_goal
+                domain, problem, goal_action=True, keep=self.takes, positive_goal=positive_goal
             )
         except TgcError as cannot:
             takers = [p.name for p in _planners() if missing <= p.takes and p.unavailable() is None]

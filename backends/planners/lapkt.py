@@ -36,8 +36,11 @@ class Bfws(Planner):
     engine = "LAPKT BFWS (lapkt)"
     optimal = False
     # tarski reads no axioms; LAPKT skips quantified goals and negative goal literals, and its
-    # reader fails on some quantified conditions and conditional effects (tests/differential.py)
-    takes = ALL - {":derived-predicates", COMPLEX_GOALS, NEGATIVE_GOALS} - QUANTIFIERS_AND_CONDITIONAL_EFFECTS
+    # reader fails on some quantified conditions and conditional effects, and on a precondition
+    # that is one equality (tests/differential.py)
+    takes = (
+        ALL - {":derived-predicates", ":equality", COMPLEX_GOALS, NEGATIVE_GOALS} - QUANTIFIERS_AND_CONDITIONAL_EFFECTS
+    )
     one_namespace = True  # tarski
 
     def __init__(self, name: str, search_type: str):

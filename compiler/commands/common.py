@@ -78,12 +78,23 @@ def parse_params(pairs: list[str], option: str = "--param") -> dict[str, str]:
     return out
 
 
-def load_domain_and_problem(args: argparse.Namespace):
-    """DOMAIN, PROBLEM and --param of plan, validate and scrub, loaded and checked."""
+def load_domain_and_problem(args: argparse.Namespace, required: bool = True):
+    """DOMAIN and the problem of plan, validate, scrub and compile, loaded and checked: PROBLEM,
+    or one made from --scene (with --goal and --input) where the command takes it; None where
+    neither is given and `required` is false."""
     from tgc.loading import load_domain, load_problem
 
-    domain = load_domain(args.domain, parse_params(args.param), args.relations)
-    return domain, load_problem(args.problem, domain)
+    params = parse_params(args.param)
+    if getattr(args, "scene", None):
+        if args.problem:
+            raise TgcError("give a problem or --scene, not both")
+        return scene_problem(args, params)
+    if getattr(args, "goal", None) or getattr(args, "input", None):
+        raise TgcError("--goal and --input apply to a problem made from --scene")
+    if args.problem is None and required:
+        raise TgcError("give a PROBLEM file, or --scene FILE to make the problem from a scene graph")
+    domain = load_domain(args.domain, params, args.relations)
+    return domain, load_problem(args.problem, domain) if args.problem else None
 
 
 SCRUB_MODES_HELP = (
@@ -113,11 +124,39 @@ def add_relations(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--relations", metavar="FILE.yaml", help=RELATIONS_HELP)
 
 
-def add_domain_and_problem(parser: argparse.ArgumentParser, domain_help: str) -> None:
+def add_domain_and_problem(parser: argparse.ArgumentParser, domain_help: str, scene: bool = False) -> None:
+    """DOMAIN PROBLEM; with `scene`, PROBLEM or the options that make it from a scene graph."""
     parser.add_argument("domain", metavar="DOMAIN", help=domain_help)
-    parser.add_argument("problem", metavar="PROBLEM", help="a PDDL problem file")
+    if scene:
+        parser.add_argument("problem", metavar="PROBLEM", nargs="?", help="a PDDL problem file (or --scene)")
+        add_scene_source(parser)
+    else:
+        parser.add_argument("problem", metavar="PROBLEM", help="a PDDL problem file")
     parser.add_argument("--param", metavar="NAME=VALUE", action="append", default=[], help="a spec parameter")
     add_relations(parser)
+
+
+def add_scene_source(parser: argparse.ArgumentParser) -> None:
+    """--scene, --goal, --input and --voxel: a problem made from a scene graph."""
+    parser.add_argument(
+        "--scene",
+        metavar="FILE",
+        help="make the problem from a scene graph (" + SCENE_KINDS + "), bound as the domain spec's scene section says",
+    )
+    parser.add_argument(
+        "--goal",
+        metavar="FORMULA",
+        help='the goal of the problem made from --scene, e.g. "inreceptacle(item3_cup_smallitem, '
+        "receptacle7_sink)\" (default: the scene file's own goal, or none)",
+    )
+    parser.add_argument(
+        "--input",
+        metavar="NAME=VALUE",
+        action="append",
+        default=[],
+        help="a scene input of the spec (repeatable), e.g. start=place0_door_room1_kitchen",
+    )
+    parser.add_argument("--voxel", type=float, metavar="M", help=VOXEL_HELP)
 
 
 def add_json(parser: argparse.ArgumentParser, what: str) -> None:

@@ -9,13 +9,11 @@ from pathlib import Path
 from tgc.commands.common import (
     EXIT_OK,
     OUT_FOLDER,
-    SCENE_KINDS,
-    VOXEL_HELP,
     add_relations,
+    add_scene_source,
     add_scrub,
     bounded,
-    parse_params,
-    scene_problem,
+    load_domain_and_problem,
 )
 from tgc.errors import TgcError
 from tgc.files import write_files
@@ -23,18 +21,7 @@ from tgc.limits import MAX_HORIZON
 
 
 def cmd_compile(args: argparse.Namespace) -> int:
-    from tgc.loading import load_domain, load_problem
-
-    params = parse_params(args.param)
-    if args.scene and args.problem:
-        raise TgcError("give --problem or --scene, not both")
-    if args.scene:
-        domain, problem = scene_problem(args, params)
-    else:
-        if args.goal or args.input:
-            raise TgcError("--goal and --input apply to a problem made from --scene")
-        domain = load_domain(args.domain, params, args.relations)
-        problem = load_problem(args.problem, domain) if args.problem else None
+    domain, problem = load_domain_and_problem(args, required=False)
     if args.scrub:
         from tgc.passes.scrub import scrub
 
@@ -50,6 +37,16 @@ def cmd_compile(args: argparse.Namespace) -> int:
             from tgc.passes.strips import to_strips
 
             domain, problem = to_strips(domain, problem)
+            if domain.has_costs:  # STRIPS has no :functions: pyperplan's reader stops on them
+                from tgc.errors import warn
+                from tgc.passes.costs import drop_costs
+
+                warn(
+                    "--strips drops the action costs (STRIPS has no :functions): plans are judged by length",
+                    domain.span,
+                    "plan the ADL output (without --strips) where costs matter",
+                )
+                domain, problem = drop_costs(domain, problem)
         files = {"domain.pddl": render_domain(domain)}
         if problem is not None:
             files["problem.pddl"] = render_problem(problem)
@@ -121,25 +118,7 @@ def register(commands) -> None:
     )
     compile_.add_argument("--problem", metavar="PROBLEM.pddl", help="a PDDL problem of the domain")
     add_relations(compile_)
-    compile_.add_argument(
-        "--scene",
-        metavar="FILE",
-        help="make the problem from a scene graph (" + SCENE_KINDS + "), bound as the domain spec's scene section says",
-    )
-    compile_.add_argument(
-        "--goal",
-        metavar="FORMULA",
-        help='the goal of the problem made from --scene, e.g. "inreceptacle(item3_cup_smallitem, '
-        "receptacle7_sink)\" (default: the scene file's own goal, or none)",
-    )
-    compile_.add_argument(
-        "--input",
-        metavar="NAME=VALUE",
-        action="append",
-        default=[],
-        help="a scene input of the spec (repeatable), e.g. start=place0_door_room1_kitchen",
-    )
-    compile_.add_argument("--voxel", type=float, metavar="M", help=VOXEL_HELP)
+    add_scene_source(compile_)
     add_scrub(compile_, "paths", "sparsify the problem for its goal with SCRUB (relations declared in the spec)")
 
     compile_.add_argument(

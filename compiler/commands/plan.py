@@ -85,7 +85,7 @@ def register(commands) -> None:
         description="Exit code 0 when solved, 1 when not (timeout, memout, unsolvable, no-plan-after-scrub, "
         "error, invalid), 2 on bad input.",
     )
-    add_domain_and_problem(plan_, DOMAIN_HELP)
+    add_domain_and_problem(plan_, DOMAIN_HELP, scene=True)
     plan_.add_argument(
         "--planner",
         default=None,

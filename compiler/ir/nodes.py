@@ -400,6 +400,29 @@ def map_leaves(f: Formula, change: Callable[[Formula], Formula]) -> Formula:
     return f
 
 
+def map_terms(f: Formula, change: Callable[[Term], Term], bound: frozenset[str] = frozenset()) -> Formula:
+    """`f` with every term replaced by `change(term)`, but variables a quantifier inside binds."""
+
+    def term(t: Term) -> Term:
+        return t if isinstance(t, Variable) and t.name in bound else change(t)
+
+    if isinstance(f, Atom):
+        return replace(f, args=tuple(map(term, f.args)))
+    if isinstance(f, Equals):
+        return replace(f, left=term(f.left), right=term(f.right))
+    if isinstance(f, (Exists, Forall)):
+        return replace(f, body=map_terms(f.body, change, bound | {v.name for v in f.variables}))
+    if isinstance(f, Not):
+        return replace(f, operand=map_terms(f.operand, change, bound))
+    if isinstance(f, (And, Or)):
+        return replace(f, operands=tuple(map_terms(o, change, bound) for o in f.operands))
+    if isinstance(f, Imply):
+        return replace(
+            f, condition=map_terms(f.condition, change, bound), consequence=map_terms(f.consequence, change, bound)
+        )
+    return f
+
+
 def simplified(f: Formula) -> Formula:
     """`f` with TRUE and FALSE folded away (`(imply (and) (and))` is TRUE): some readers
     (LAPKT's) assume a negation or an implication has a compound part. Quantifiers stay (over

@@ -18,11 +18,11 @@ def costs_differ(domain: ir.Domain, problem: ir.Problem) -> bool:
     return len(costs) > 1 or any(isinstance(c, ir.FunctionTerm) for c in costs)
 
 
-def drop_costs(domain: ir.Domain, problem: ir.Problem) -> tuple[ir.Domain, ir.Problem]:
+def drop_costs(domain: ir.Domain, problem: ir.Problem | None) -> tuple[ir.Domain, ir.Problem | None]:
     """The domain and problem with unit costs: what a planner that reads no costs is handed."""
     actions = tuple(dataclasses.replace(a, cost=None) for a in domain.actions)
     domain = dataclasses.replace(domain, actions=actions, functions=())
-    return domain, dataclasses.replace(problem, metric=False, function_values=())
+    return domain, None if problem is None else dataclasses.replace(problem, metric=False, function_values=())
 
 
 def for_planner(engine, domain: ir.Domain, problem: ir.Problem) -> tuple[ir.Domain, ir.Problem, str]:

@@ -1,4 +1,5 @@
-"""Compile negation and equality away, for planners that read STRIPS only (pyperplan).
+"""Compile negation and equality away, for planners that read STRIPS only (pyperplan), or
+equality alone, for one that reads negative literals but not equality (LAPKT).
 
 Formulas go to negation normal form; each negated atom `not p(x)` becomes `tgc_not_p(x)`, a
 predicate the actions keep equal to the complement of p and the initial state sets for every
@@ -36,21 +37,24 @@ def nnf(f: ir.Formula, negate: bool = False) -> ir.Formula:
     return flipped(f.variables, nnf(f.body, negate))
 
 
-def _rewrite(f: ir.Formula) -> ir.Formula:
-    """An NNF formula with `not p(...)` → tgc_not_p(...) and `x == y` → tgc_same(x, y)."""
+def _rewrite(f: ir.Formula, keep_negation: bool = False) -> ir.Formula:
+    """An NNF formula with `x == y` → tgc_same(x, y) and, but with `keep_negation`, `not p(...)` →
+    tgc_not_p(...)."""
     if isinstance(f, ir.Equals):
         return ir.Atom(SAME, (f.left, f.right))
     if isinstance(f, ir.Not):
-        inner = _rewrite(f.operand)
+        inner = _rewrite(f.operand, keep_negation)
+        if keep_negation and inner.predicate != SAME:
+            return ir.Not(inner, f.span)
         return ir.Atom(negated_name(inner.predicate), inner.args)
     if isinstance(f, (ir.And, ir.Or)):
-        return ir.combine(type(f), [_rewrite(o) for o in f.operands])
+        return ir.combine(type(f), [_rewrite(o, keep_negation) for o in f.operands])
     if isinstance(f, (ir.Exists, ir.Forall)):
-        return type(f)(f.variables, _rewrite(f.body))
+        return type(f)(f.variables, _rewrite(f.body, keep_negation))
     return f
 
 
-def _effects(effects, negated: set[str]):
+def _effects(effects, negated: set[str], keep_negation: bool):
     out = []
     for e in effects:
         if isinstance(e, ir.Literal):
@@ -58,9 +62,9 @@ def _effects(effects, negated: set[str]):
             if e.atom.predicate in negated:
                 out.append(ir.Literal(ir.Atom(negated_name(e.atom.predicate), e.atom.args), not e.negated))
         elif isinstance(e, ir.When):
-            out.append(ir.When(_rewrite(nnf(e.condition)), tuple(_effects(e.effects, negated))))
+            out.append(ir.When(_rewrite(nnf(e.condition), keep_negation), _effects(e.effects, negated, keep_negation)))
         else:
-            out.append(ir.ForallEffect(e.variables, tuple(_effects(e.effects, negated))))
+            out.append(ir.ForallEffect(e.variables, _effects(e.effects, negated, keep_negation)))
     return tuple(out)
 
 
@@ -82,16 +86,20 @@ def _compared_types(domain: ir.Domain, problem: ir.Problem) -> set[str]:
     return found
 
 
-def positive(domain: ir.Domain, problem: ir.Problem) -> tuple[ir.Domain, ir.Problem]:
-    """Domain and problem without negation or equality in conditions (derived predicates are
-    inlined first)."""
+def positive(domain: ir.Domain, problem: ir.Problem, keep_negation: bool = False) -> tuple[ir.Domain, ir.Problem]:
+    """Domain and problem without equality in conditions and, but with `keep_negation`, without
+    negation (derived predicates are inlined first)."""
     domain, problem = inline_derived(domain, problem)
     conditions = [nnf(a.precondition) for a in domain.actions] + [nnf(problem.goal)]
     conditions += [
         nnf(e.condition) for a in domain.actions for e in ir.walk_effects(a.effects) if isinstance(e, ir.When)
     ]
     nodes = [n for c in conditions for n in ir.walk(c)]
-    negated = {n.operand.predicate for n in nodes if isinstance(n, ir.Not) and isinstance(n.operand, ir.Atom)}
+    negated = {
+        n.operand.predicate
+        for n in nodes
+        if not keep_negation and isinstance(n, ir.Not) and isinstance(n.operand, ir.Atom)
+    }
     uses_equality = any(isinstance(n, ir.Equals) for n in nodes)
     types = ir.TypeHierarchy(domain)
     objects = [*domain.constants, *problem.objects]
@@ -120,9 +128,13 @@ def positive(domain: ir.Domain, problem: ir.Problem) -> tuple[ir.Domain, ir.Prob
                 if (p.name, args) not in true:
                     init.append(ir.Atom(negated_name(p.name), tuple(ir.Constant(a) for a in args)))
     actions = tuple(
-        dataclasses.replace(a, precondition=_rewrite(nnf(a.precondition)), effects=_effects(a.effects, negated))
+        dataclasses.replace(
+            a,
+            precondition=_rewrite(nnf(a.precondition), keep_negation),
+            effects=_effects(a.effects, negated, keep_negation),
+        )
         for a in domain.actions
     )
     domain = dataclasses.replace(domain, predicates=tuple(predicates), actions=actions)
-    problem = dataclasses.replace(problem, init=tuple(init), goal=_rewrite(nnf(problem.goal)))
+    problem = dataclasses.replace(problem, init=tuple(init), goal=_rewrite(nnf(problem.goal), keep_negation))
     return domain, problem

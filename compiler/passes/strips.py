@@ -162,11 +162,12 @@ def to_strips(
     domain: ir.Domain,
     problem: ir.Problem | None = None,
     goal_action: bool = False,
-    keep_literals: bool = False,
+    keep: frozenset[str] = frozenset(),
     positive_goal: bool = False,
 ) -> tuple[ir.Domain, ir.Problem | None]:
-    """The STRIPS (typing, positive preconditions) form of `domain` and `problem`; with
-    `keep_literals`, negative literals and equalities are kept (for a planner that reads them). A
+    """The STRIPS (typing, positive preconditions) form of `domain` and `problem`, but for the
+    literals a planner reads, `keep`: with `:negative-preconditions` negative literals are kept,
+    with `:equality` too equalities (equality alone is not kept: it compiles with negation). A
     disjunctive goal is an error, or with `goal_action` the precondition of one more action,
     GOAL_ACTION, whose effect is the new goal GOAL_FACT (a planner's plan then ends in it: drop
     that step); with `positive_goal` too, so is a goal with a negative literal."""
@@ -197,7 +198,7 @@ def to_strips(
             actions.append(dataclasses.replace(action, name=name, precondition=precondition, effects=effects))
     domain = dataclasses.replace(domain, actions=tuple(actions))
     if problem is None:
-        return (domain if keep_literals else _positive_domain(domain)), None
+        return _literals_away(domain, ir.Problem("none", domain.name), keep)[0], None
     if len(goals) != 1:
         raise TgcError(
             "the goal is a disjunction, which STRIPS cannot state" if goals else "the goal is never true",
@@ -209,9 +210,10 @@ def to_strips(
         moved = tuple(o for o in problem.objects if o.name in objects.used)
         domain = dataclasses.replace(domain, constants=domain.constants + moved)
         problem = dataclasses.replace(problem, objects=tuple(o for o in problem.objects if o.name not in objects.used))
-    return (domain, problem) if keep_literals else positive(domain, problem)
+    return _literals_away(domain, problem, keep)
 
 
-def _positive_domain(domain: ir.Domain) -> ir.Domain:
-    """The domain of `positive` without a problem (its initial complement facts come with one)."""
-    return positive(domain, ir.Problem("none", domain.name))[0]
+def _literals_away(domain: ir.Domain, problem: ir.Problem, keep: frozenset[str]) -> tuple[ir.Domain, ir.Problem]:
+    if {":negative-preconditions", ":equality"} <= keep:
+        return domain, problem
+    return positive(domain, problem, keep_negation=":negative-preconditions" in keep)

@@ -7,6 +7,7 @@ built. Names are lower-cased, since PDDL is case-insensitive.
 
 from __future__ import annotations
 
+import dataclasses
 import threading
 from dataclasses import dataclass
 from functools import lru_cache
@@ -16,8 +17,9 @@ from lark import Lark, Token, Transformer
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from tgc import ir
-from tgc.errors import Source, Span, TgcError
+from tgc.errors import Source, Span, TgcError, warn
 from tgc.limits import check_int_size, check_parentheses
+from tgc.pddl.either import compile_either, either_name
 from tgc.pddl.requirements import UNSUPPORTED_REQUIREMENTS
 
 CLASSICAL = "tgc plans classical problems: STRIPS/ADL, derived predicates and action costs (:action-costs)"
@@ -31,12 +33,51 @@ class _Increase:
     span: Span
 
 
+def _merged_rules(rules: list[ir.DerivedPredicate]) -> list[ir.DerivedPredicate]:
+    """Several `:derived` rules for one predicate (PDDL 2.2 allows it) as one: the disjunction of
+    their bodies, over parameters named afresh so no rule's quantifier captures another's."""
+    by_name: dict[str, list[ir.DerivedPredicate]] = {}
+    for rule in rules:
+        by_name.setdefault(rule.predicate.name, []).append(rule)
+    out = []
+    for name, group in by_name.items():
+        first = group[0]
+        if len(group) == 1:
+            out.append(first)
+            continue
+        arity = len(first.predicate.parameters)
+        for rule in group[1:]:
+            if len(rule.predicate.parameters) != arity:
+                raise TgcError(
+                    f"derived predicate '{name}' has {arity} parameter(s) in its first rule, "
+                    f"{len(rule.predicate.parameters)} here",
+                    rule.span,
+                )
+        fresh = [f"tgc-derived-{i}" for i in range(arity)]
+        bodies = []
+        for rule in group:
+            mapping = {p.name: n for p, n in zip(rule.predicate.parameters, fresh)}
+            bodies.append(
+                ir.map_terms(
+                    rule.body,
+                    lambda t, m=mapping: (
+                        ir.Variable(m[t.name], t.span) if isinstance(t, ir.Variable) and t.name in m else t
+                    ),
+                )
+            )
+        parameters = tuple(dataclasses.replace(p, name=n) for p, n in zip(first.predicate.parameters, fresh))
+        predicate = dataclasses.replace(first.predicate, parameters=parameters)
+        out.append(ir.DerivedPredicate(predicate, ir.combine(ir.Or, bodies), first.span))
+    return out
+
+
 class _ToIR(Transformer):
     """Callbacks run by the LALR parser as it reduces each rule."""
 
     def __init__(self, source: Source):
         super().__init__(visit_tokens=False)
         self.source = source
+        self.eithers: dict[str, tuple[str, ...]] = {}
 
     def _span(self, token: Token) -> Span:
         return Span(self.source, token.line, token.column, len(token.value))
@@ -59,17 +100,40 @@ class _ToIR(Transformer):
         return children[0].value.lower(), self._span(children[0])
 
     def either(self, children):
-        raise TgcError(
-            "(either ...) types are not supported",
-            self._span(children[0]),
-            "declare a common supertype and use it instead",
-        )
+        """`(either a b)`: a name of its own for now, compiled away with the domain (pddl/either.py)."""
+        members = [c.value.lower() for c in children]
+        name = either_name(members)
+        self.eithers[name] = tuple(dict.fromkeys(members))
+        return name, self._span(children[0])
 
-    typed_list = typed_variables = _typed
+    typed_variables = _typed
+
+    def typed_list(self, children):
+        """Objects, constants and types: of one type each, never `(either ...)`."""
+        listed = self._typed(children)
+        for item in listed:
+            if item.type in self.eithers:
+                raise TgcError(
+                    f"'{item.name}' is declared of an (either ...) type",
+                    item.type_span or item.span,
+                    "(either ...) types parameters and variables; an object, constant or type has one type",
+                )
+        return listed
 
     def predicate_decl(self, children):
+        """A predicate's declaration: it names arity and types only, so a parameter name it repeats
+        (`(in ?obj ?obj)`, as logistics00 writes it) is renamed, with a warning."""
         name, params = children
-        return ir.Predicate(name.value.lower(), tuple(params), self._span(name))
+        seen: set[str] = set()
+        renamed = []
+        for p in params:
+            if p.name in seen:
+                new = next(f"{p.name}-{k}" for k in range(2, len(params) + 2) if f"{p.name}-{k}" not in seen)
+                warn(f"predicate '{name.value}' repeats parameter ?{p.name}", p.span, f"read as ?{new}: rename it")
+                p = dataclasses.replace(p, name=new)
+            seen.add(p.name)
+            renamed.append(p)
+        return ir.Predicate(name.value.lower(), tuple(renamed), self._span(name))
 
     def requirements(self, children):
         for token in children:
@@ -137,6 +201,11 @@ class _ToIR(Transformer):
             ),
         )
 
+    def _domain_ir(self, **fields) -> ir.Domain:
+        """The domain, its `(either ...)` types compiled away (they were the reader's own names)."""
+        eithers, self.eithers = self.eithers, {}
+        return compile_either(ir.Domain(**fields), eithers)
+
     def domain(self, children):
         name, *parts = children
         found: dict[str, list] = {
@@ -151,8 +220,9 @@ class _ToIR(Transformer):
             if key == "requirements":
                 continue
             found[key] += value if isinstance(value, list) else [value]
+        found["derived"] = _merged_rules(found["derived"])
         derived_names = {d.predicate.name for d in found["derived"]}
-        return ir.Domain(
+        return self._domain_ir(
             name=name.value.lower(),
             types=tuple(t for t in found["types"] if t.name != ir.OBJECT),
             constants=tuple(found["constants"]),

@@ -1,0 +1,175 @@
+"""tgc beside Fast Downward on any folder of PDDL domains and problems (the IPC collection of
+Fast Downward's benchmarks repository, or your own): per problem, `tgc plan DOMAIN PROBLEM` and
+Fast Downward's lama-first (its own driver), each as a whole process under the same wall limit;
+every plan checked by tgc's validator and, where unified-planning reads the files, by UP's; then
+coverage, validity, the median wall ratio and the cost ratio, per domain folder and in all.
+
+    python benchmarks/ipc.py FOLDER [--smallest 2] [--timeout 60] [--tgc-args "--planner ff"]
+
+A domain folder holds `domain.pddl` and problems, or per problem `domain_P.pddl` / `P-domain.pddl`
+beside `P.pddl` (both layouts of Fast Downward's collection). Not run in CI: point it at a copy
+of the collection (https://github.com/aibasel/downward-benchmarks).
+"""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def problems_of(folder: Path) -> list[tuple[Path, Path]]:
+    """(domain, problem) pairs of a domain folder, smallest problem files first."""
+    pairs = []
+    for problem in sorted(folder.glob("*.pddl"), key=lambda p: (p.stat().st_size, p.name)):
+        if "domain" in problem.name:
+            continue
+        for candidate in (f"domain_{problem.name}", f"{problem.stem}-domain.pddl", "domain.pddl"):
+            if (folder / candidate).is_file():
+                pairs.append((folder / candidate, problem))
+                break
+    return pairs
+
+
+def _run(command: list[str], cwd: Path, timeout: float) -> tuple[float, subprocess.CompletedProcess | None]:
+    start = time.perf_counter()
+    try:
+        done = subprocess.run(command, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return time.perf_counter() - start, None
+    return time.perf_counter() - start, done
+
+
+def _verdicts(domain: Path, problem: Path, plan_text: str) -> tuple[bool | None, bool | None, int | None]:
+    """(tgc's validator, UP's validator or None where UP cannot read the files, the plan's cost)."""
+    from tgc.errors import Source, TgcError
+    from tgc.loading import load_domain, load_problem
+    from tgc.validate import parse_plan, validate_plan
+
+    try:
+        d = load_domain(str(domain))
+        p = load_problem(problem, d)
+        steps = parse_plan(Source("plan", plan_text))
+        verdict = validate_plan(d, p, steps)
+    except TgcError:
+        return None, None, None
+    return bool(verdict), _up_valid(domain, problem, steps), verdict.cost
+
+
+def _up_valid(domain: Path, problem: Path, steps) -> bool | None:
+    import warnings
+
+    warnings.filterwarnings("ignore")
+    try:
+        from unified_planning.engines.plan_validator import SequentialPlanValidator
+        from unified_planning.io import PDDLReader
+        from unified_planning.plans import ActionInstance, SequentialPlan
+
+        up = PDDLReader().parse_problem(str(domain), str(problem))
+        actions = {a.name.lower(): a for a in up.actions}
+        objects = {o.name.lower(): o for o in up.all_objects}
+        plan = SequentialPlan([ActionInstance(actions[s.action], [objects[a] for a in s.args]) for s in steps])
+        validator = SequentialPlanValidator()
+        validator.skip_checks = True
+        return validator.validate(up, plan).status.name == "VALID"
+    except Exception:  # noqa: BLE001 - UP reads less than tgc and FD: no verdict then
+        return None
+
+
+def compare(domain: Path, problem: Path, timeout: float, tgc_args: list[str]) -> dict:
+    from tgc.backends.planners.fast_downward import driver
+
+    with tempfile.TemporaryDirectory(prefix="tgc-ipc-") as tmp:
+        work = Path(tmp)
+        plan_file = work / "tgc.plan"
+        ours_wall, ours = _run(
+            [sys.executable, "-m", "tgc", "plan", str(domain), str(problem), "--out", str(plan_file), *tgc_args],
+            work,
+            timeout,
+        )
+        theirs_wall, theirs = _run(
+            [
+                sys.executable,
+                str(driver()),
+                "--plan-file",
+                "fd.plan",
+                "--alias",
+                "lama-first",
+                str(domain),
+                str(problem),
+            ],
+            work,
+            timeout,
+        )
+        row = {"domain": domain.parent.name, "problem": problem.name}
+        for who, wall, run, path in (
+            ("tgc", ours_wall, ours, plan_file),
+            ("fd", theirs_wall, theirs, work / "fd.plan"),
+        ):
+            solved = run is not None and path.is_file()
+            row[f"{who}_solved"], row[f"{who}_wall"] = solved, wall
+            row[f"{who}_refused"] = run is not None and run.returncode == 2 and who == "tgc"
+            if solved:
+                row[f"{who}_valid"], row[f"{who}_up_valid"], row[f"{who}_cost"] = _verdicts(
+                    domain, problem, path.read_text()
+                )
+        return row
+
+
+def _domain_line(name: str, rows: list[dict]) -> str:
+    """One domain's coverage, and its median wall and cost ratios where both solved."""
+    both = [r for r in rows if r["tgc_solved"] and r["fd_solved"]]
+    costs = [r["tgc_cost"] / r["fd_cost"] for r in both if r.get("tgc_cost") is not None and r.get("fd_cost")]
+    wall = f"{statistics.median(r['tgc_wall'] / r['fd_wall'] for r in both):.2f}" if both else "-"
+    cost = f"{statistics.median(costs):.2f}" if costs else "-"
+    solved = (sum(r["tgc_solved"] for r in rows), sum(r["fd_solved"] for r in rows))
+    return f"{name:28s} {len(rows):8d} {solved[0]:4d} {solved[1]:4d} {wall:>11s} {cost:>11s}"
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("folder", type=Path, help="a folder of domain folders (or one domain folder)")
+    parser.add_argument("--smallest", type=int, default=2, help="problems per domain, smallest first (default: 2)")
+    parser.add_argument("--timeout", type=float, default=60.0, help="wall seconds per planner and problem")
+    parser.add_argument("--tgc-args", default="", help="more options for tgc plan, e.g. '--planner ff'")
+    args = parser.parse_args()
+    folders = (
+        [args.folder] if any(args.folder.glob("*.pddl")) else sorted(p for p in args.folder.iterdir() if p.is_dir())
+    )
+    rows = []
+    for folder in folders:
+        for domain, problem in problems_of(folder)[: args.smallest]:
+            rows.append(compare(domain, problem, args.timeout, shlex.split(args.tgc_args)))
+            r = rows[-1]
+            ours = "solved" if r["tgc_solved"] else "refused" if r["tgc_refused"] else "-"
+            theirs = "solved" if r["fd_solved"] else "-"
+            line = f"{r['domain']:28s} {r['problem']:22s} tgc {ours:7s} {r['tgc_wall']:6.2f} s"
+            print(f"{line}  fd {theirs:7s} {r['fd_wall']:6.2f} s", flush=True)
+    print(f"\n{'domain':28s} {'problems':>8s} {'tgc':>4s} {'FD':>4s} {'wall tgc/FD':>11s} {'cost tgc/FD':>11s}")
+    for folder in dict.fromkeys(r["domain"] for r in rows):
+        print(_domain_line(folder, [r for r in rows if r["domain"] == folder]))
+    both = [r for r in rows if r["tgc_solved"] and r["fd_solved"]]
+    invalid = [r for r in rows for who in ("tgc", "fd") if r[f"{who}_solved"] and r.get(f"{who}_valid") is False]
+    up_invalid = [r for r in rows if r["tgc_solved"] and r.get("tgc_up_valid") is False]
+    print(
+        f"\n{len(rows)} problems: tgc solved {sum(r['tgc_solved'] for r in rows)}, Fast Downward "
+        f"{sum(r['fd_solved'] for r in rows)}, both {len(both)}; tgc refused {sum(r['tgc_refused'] for r in rows)}"
+    )
+    print(f"plans tgc's validator rejects: {len(invalid)}; tgc plans UP's validator rejects: {len(up_invalid)}")
+    if both:
+        ratio = statistics.median(r["tgc_wall"] / r["fd_wall"] for r in both)
+        cheaper = sum(r["tgc_cost"] < r["fd_cost"] for r in both if r.get("tgc_cost") is not None)
+        dearer = sum(r["tgc_cost"] > r["fd_cost"] for r in both if r.get("tgc_cost") is not None)
+        print(f"where both solved: median wall ratio tgc/FD {ratio:.2f}; tgc cheaper on {cheaper}, dearer on {dearer}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
