@@ -16,10 +16,8 @@ from __future__ import annotations
 import argparse
 import shlex
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -38,13 +36,13 @@ def problems_of(folder: Path) -> list[tuple[Path, Path]]:
     return pairs
 
 
-def _run(command: list[str], cwd: Path, timeout: float) -> tuple[float, subprocess.CompletedProcess | None]:
-    start = time.perf_counter()
-    try:
-        done = subprocess.run(command, cwd=cwd, capture_output=True, text=True, timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return time.perf_counter() - start, None
-    return time.perf_counter() - start, done
+def _run(command: list[str], cwd: Path, timeout: float):
+    """Wall seconds and the finished run (None past `timeout`), under tgc's supervisor: Fast
+    Downward's driver leaves its search running when the driver alone is killed."""
+    from tgc.backends.planners.runner import run_limited
+
+    run = run_limited(command, cwd, timeout, None)
+    return run.wall, None if run.timed_out else run
 
 
 def _verdicts(domain: Path, problem: Path, plan_text: str) -> tuple[bool | None, bool | None, int | None]:

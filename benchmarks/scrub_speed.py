@@ -17,14 +17,13 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 from collections import defaultdict
 from pathlib import Path
 
 from tgc.backends.planners.fast_downward import driver
+from tgc.backends.planners.runner import run_limited
 
 OFFICIAL = Path(__file__).resolve().parents[2] / "shared" / "benchmark" / "taskography-pddl"
 BUILTIN = {"2": "rearrangement", "3": "courier", "4": "lifted-rearrangement", "5": "lifted-courier"}
@@ -41,12 +40,10 @@ def run(arguments: list[str], timeout: float, cwd: Path) -> tuple[float, bool, i
         command = [sys.executable, "-m", "tgc", "plan", *arguments, "--timeout", str(timeout), "--json"]
     plan_file = cwd / "sas_plan"
     plan_file.unlink(missing_ok=True)
-    start = time.perf_counter()
-    try:
-        done = subprocess.run(command, cwd=cwd, capture_output=True, text=True, timeout=timeout)
-    except subprocess.TimeoutExpired:
+    done = run_limited(command, cwd, timeout, None)  # a supervisor: the driver's search dies with it
+    if done.timed_out:
         return timeout, False, None
-    wall = time.perf_counter() - start
+    wall = done.wall
     if by_driver:
         steps = (
             [line for line in plan_file.read_text().splitlines() if not line.startswith(";")]

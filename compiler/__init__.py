@@ -2,7 +2,8 @@
 
 The Python API (tgc.api), imported on first use so that `import tgc` stays cheap:
 `load_domain`, `load_problem`, `load_scene`, `bind_scene`, `to_pddl`, `to_up`, `scrub`, `plan`, `validate_plan`,
-`sample`, `bench`, `report`, and `TgcError`, the error bad input raises."""
+`sample`, `bench`, `report`; `Session`, a resident planner (tgc.session); and `TgcError`, the
+error bad input raises."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ from typing import TYPE_CHECKING
 
 __version__ = "0.1.0"
 __all__ = [
+    "Session",
     "TgcError",
     "bench",
     "bind_scene",
@@ -41,6 +43,7 @@ if TYPE_CHECKING:
         validate_plan,
     )
     from tgc.errors import TgcError
+    from tgc.session import Session
 
 
 def __getattr__(name: str):
@@ -48,6 +51,10 @@ def __getattr__(name: str):
         from tgc.errors import TgcError
 
         return TgcError
+    if name == "Session":
+        from tgc.session import Session
+
+        return Session
     if name in __all__:
         from tgc import api
 

@@ -1,3 +1,3 @@
-from tgc.cli import main
+from tgc.cli import run
 
-raise SystemExit(main())
+run()

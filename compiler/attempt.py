@@ -20,7 +20,8 @@ log = logging.getLogger(__name__)
 
 # how long a plan is improved at most without a budget (with one: to its end, with restarts),
 # and how deep the neighbourhood searches go (deeper ones rarely help after reordering)
-IMPROVE_SECONDS, IMPROVE_DEPTH = 1.0, 2
+IMPROVE_WORK, IMPROVE_DEPTH = 1_000_000, 2  # the default improvement's work (tgc.improve.Clock), its search depth
+IMPROVE_CAP = 10.0  # seconds: where the default improvement's work takes longer, it stops, and says so
 VALIDATE_RESERVE = 0.03  # with a budget: the time left to validate the improved plan
 
 
@@ -83,17 +84,27 @@ class _Grounding(threading.Thread):
         except TgcError:
             pass  # the grounder declines the problem: the plan stays as it is
 
-    def improved(self, steps: list, until: float, restarts: bool) -> list:
-        """`steps` (a plan of the target) improved until `until` (tgc.improve); as they are
-        where the grounding is not done by then or declined the problem."""
+    def improved(self, steps: list, clock, restarts: bool) -> tuple[list, str]:
+        """`steps` (a plan of the target) improved until `clock` ends (tgc.improve), and a note
+        where the wall ended it (the plan may then differ between runs); as they are where the
+        grounding is not done by the clock's deadline or declined the problem."""
         from tgc.improve import improve
         from tgc.validate import Step
 
-        self.join(max(0.0, until - time.perf_counter()))
-        if self.grounded is None or time.perf_counter() >= until:
-            return steps
-        better = improve(self.grounded, [(s.action, s.args) for s in steps], until, IMPROVE_DEPTH, restarts)
-        return steps if better is None else [Step(name, args) for name, args in better]
+        self.join(max(0.0, clock.deadline - time.perf_counter()))
+        if self.grounded is None or time.perf_counter() >= clock.deadline:
+            late = self.is_alive() and clock.work is not None  # the default's cap, not a budget, ended it
+            return (
+                steps,
+                "the ground task for improving the plan was not ready within the cap: not improved" if late else "",
+            )
+        better = improve(
+            self.grounded, [(s.action, s.args) for s in steps], depth=IMPROVE_DEPTH, restarts=restarts, clock=clock
+        )
+        note = ""
+        if clock.timed_out and clock.work is not None:
+            note = f"plan improvement stopped at its {IMPROVE_CAP:g} s cap: this plan may differ from run to run"
+        return (steps if better is None else [Step(name, args) for name, args in better]), note
 
 
 def run_engine(engine, domain, target, work: Path, timeout, memory_mb, ready=None):
@@ -142,9 +153,16 @@ def attempt(
     if result.plan is not None:
         steps = handed.restore(parse_plan(Source("plan", result.plan)))
         if grounding is not None:
+            from tgc.improve import Clock
+
             before = time.perf_counter()
-            until = before + IMPROVE_SECONDS if deadline is None else deadline - VALIDATE_RESERVE
-            steps, report.first_length = grounding.improved(steps, until, restarts=deadline is not None), len(steps)
+            if deadline is None:  # the default: a fixed amount of work, the same plan on any machine
+                clock = Clock(before + IMPROVE_CAP, IMPROVE_WORK)
+            else:
+                clock = Clock(deadline - VALIDATE_RESERVE)
+            report.first_length = len(steps)
+            steps, late = grounding.improved(steps, clock, restarts=deadline is not None)
+            report.message = "\n".join(filter(None, (report.message, late)))
             seconds = time.perf_counter() - before
             report.improve_seconds += seconds
             log.info("improved the plan: %d steps to %d in %.2f s", report.first_length, len(steps), seconds)

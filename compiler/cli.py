@@ -105,6 +105,15 @@ def _logging(verbosity: int) -> None:
     root.propagate = False
 
 
+def run() -> None:
+    """The `tgc` process (its console script and `python -m tgc`): main, its process ending as
+    soon as the command's output is out (commands.common.finished)."""
+    from tgc.commands import common
+
+    common.ENDS_PROCESS = True
+    sys.exit(main())
+
+
 def main(argv: list[str] | None = None) -> int:
     try:
         args = build_parser().parse_args(argv)

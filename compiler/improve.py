@@ -39,6 +39,25 @@ KICK_MOVES = 3  # random block moves before each restart of the descent
 MAX_ROUTE_STATES = 20_000  # states one route search may settle: past it, no route is known there
 
 
+class Clock:
+    """When improvement stops: at a wall `deadline` (a budget: what is found then depends on
+    the machine and its load), after `work` units (states searched, steps replayed: the same
+    input gives the same plan on any machine), or at the first of both. `timed_out` says
+    whether the wall ended it."""
+
+    def __init__(self, deadline: float | None = None, work: int | None = None):
+        self.deadline, self.work, self.spent, self.timed_out = deadline, work, 0, False
+
+    def over(self, units: int = 1) -> bool:
+        self.spent += units
+        if self.work is not None and self.spent > self.work:
+            return True
+        if self.deadline is not None and time.perf_counter() > self.deadline:
+            self.timed_out = True
+            return True
+        return False
+
+
 @dataclass(frozen=True)
 class _Op:
     action: GroundAction
@@ -148,7 +167,7 @@ def _cost(plan: list[_Op]) -> int:
     return sum(op.cost for op in plan)
 
 
-def _neighbourhood(task: _Task, states: list[int], depth: int, deadline: float) -> list[_Op] | None:
+def _neighbourhood(task: _Task, states: list[int], depth: int, clock: Clock) -> list[_Op] | None:
     """The cheapest plan through the plan's states and those within `depth` steps of them
     (uniform-cost search, stopping at the first goal state taken off the queue); None when
     the deadline passes or MAX_STATES are held first."""
@@ -167,12 +186,15 @@ def _neighbourhood(task: _Task, states: list[int], depth: int, deadline: float) 
                 state, op = parent[state]
                 plan.append(op)
             return plan[::-1]
-        if time.perf_counter() > deadline or len(best) > MAX_STATES:
+        if len(best) > MAX_STATES:
             return None
         distance = near[state]
         if distance >= depth:
             continue
-        for op, successor in task.successors(state):
+        successors = list(task.successors(state))
+        if clock.over(1 + len(successors)):  # work: the states generated
+            return None
+        for op, successor in successors:
             near[successor] = min(near.get(successor, depth), distance + 1)
             cost = g + op.cost
             if cost < best.get(successor, cost + 1):
@@ -182,11 +204,12 @@ def _neighbourhood(task: _Task, states: list[int], depth: int, deadline: float) 
     return None
 
 
-def _eliminate(task: _Task, plan: list[_Op]) -> list[_Op]:
+def _eliminate(task: _Task, plan: list[_Op], clock: Clock) -> list[_Op]:
     """Greedy action elimination: each step in turn is dropped with the later steps that no
-    longer apply, wherever what remains still reaches the goal at a lower cost."""
+    longer apply, wherever what remains still reaches the goal at a lower cost (each try
+    replays the plan: its steps count as work)."""
     i = 0
-    while i < len(plan):
+    while i < len(plan) and not clock.over(2 * len(plan)):
         states = task.run(plan)
         state, kept = states[i], plan[:i]
         for op in plan[i + 1 :]:
@@ -270,13 +293,14 @@ class _Search:
             if holds(state, need, need_false):
                 return cost, state, self.path(state)
         while self.queue and len(self.settled) < MAX_ROUTE_STATES:
-            if len(self.settled) % 256 == 255 and time.perf_counter() > self.routes.deadline:
-                raise _OutOfTime
             cost, _, state = heapq.heappop(self.queue)
             if cost > self.best[state]:
                 continue
             self.settled.append((cost, state))
-            for op, successor in self.routes.successors(state):
+            successors = list(self.routes.successors(state))
+            if self.routes.clock.over(1 + len(successors)):  # work: the states generated
+                raise _OutOfTime
+            for op, successor in successors:
                 reached = cost + op.cost
                 if reached < self.best.get(successor, reached + 1):
                     self.best[successor] = reached
@@ -292,8 +316,8 @@ class _Routes:
     holds. A route depends only on the moving fluents and those the moves read, so searches and
     answers are shared by every state alike in those."""
 
-    def __init__(self, task: _Task, moving: int, moves: list[_Op], deadline: float):
-        self.task, self.moving, self.deadline = task, moving, deadline
+    def __init__(self, task: _Task, moving: int, moves: list[_Op], clock: Clock):
+        self.task, self.moving, self.clock = task, moving, clock
         self.index = _Index(moves)
         self.relevant = moving
         for op in moves:
@@ -382,8 +406,8 @@ def _realize(task, routes, work, prefix: _Schedule | None, start: int, bound: fl
 class _Reorderer:
     """Orders of a plan's work, each realized with its cheapest routes (see _realize)."""
 
-    def __init__(self, task: _Task, moving: int, moves: list[_Op], deadline: float):
-        self.task, self.routes = task, _Routes(task, moving, moves, deadline)
+    def __init__(self, task: _Task, moving: int, moves: list[_Op], clock: Clock):
+        self.task, self.routes = task, _Routes(task, moving, moves, clock)
 
     def schedule(self, work: list[_Op], bound: float) -> _Schedule | None:
         return _realize(self.task, self.routes, work, None, 0, bound)
@@ -406,7 +430,7 @@ class _Reorderer:
                     work = best.work
                     block, rest = work[i : i + size], work[:i] + work[i + size :]
                     for j in range(len(rest) + 1):
-                        if time.perf_counter() > self.routes.deadline:
+                        if self.routes.clock.over(len(rest)):  # a realization replays the work
                             return best
                         if j == i:
                             continue
@@ -443,10 +467,10 @@ class _Reorderer:
         return schedule
 
 
-def _reorderer(task: _Task, plan: list[_Op], deadline: float) -> _Reorderer | None:
+def _reorderer(task: _Task, plan: list[_Op], clock: Clock) -> _Reorderer | None:
     """The reorderer of the plan's moves and work, or None where the plan has no moves."""
     moving, moves = _moving_part(task, plan)
-    return _Reorderer(task, moving, moves, deadline) if moving else None
+    return _Reorderer(task, moving, moves, clock) if moving else None
 
 
 def _reorder(reorderer: _Reorderer, plan: list[_Op], restarts: bool) -> list[_Op]:
@@ -463,7 +487,7 @@ def _reorder(reorderer: _Reorderer, plan: list[_Op], restarts: bool) -> list[_Op
         return plan
     best = reorderer.descend(first)
     rng = random.Random(0)
-    while restarts and time.perf_counter() < reorderer.routes.deadline:
+    while restarts and not reorderer.routes.clock.over():
         found = reorderer.descend(reorderer.kick(best, rng))
         if found.cost() <= best.cost():
             best = found
@@ -473,36 +497,38 @@ def _reorder(reorderer: _Reorderer, plan: list[_Op], restarts: bool) -> list[_Op
 def improve(
     grounded: GroundProblem,
     steps: list[tuple[str, tuple[str, ...]]],
-    deadline: float,
+    deadline: float | None = None,
     depth: int = MAX_DEPTH,
     restarts: bool = False,
+    clock: Clock | None = None,
 ) -> list[tuple] | None:
     """A plan of `grounded` no costlier than `steps` ((action, args) pairs, a plan of it): its
     work reordered, then neighbourhood searches to `depth` and action elimination, until
-    `deadline` (perf_counter seconds) or until nothing more helps; with `restarts`, the rest of
-    the time goes to iterated local search over the order. None where the steps are not a plan
-    of this ground task."""
+    `deadline` (perf_counter seconds; or `clock`'s end) or until nothing more helps; with
+    `restarts`, the rest goes to iterated local search over the order. None where the steps
+    are not a plan of this ground task."""
+    clock = clock or Clock(deadline)
     task = _Task(grounded)
     plan = [task.ops[step] for step in steps if step in task.ops]  # the rest change nothing
     states = task.run(plan)
     if states is None or not task.is_goal(states[-1]):
         return None
-    reorderer = _reorderer(task, plan, deadline)
+    reorderer = _reorderer(task, plan, clock)
     if reorderer is not None:
         plan = _shorter(plan, _reorder(reorderer, plan, restarts=False))
-    plan = _eliminate(task, plan)
+    plan = _eliminate(task, plan, clock)
     states, level = task.run(plan), 1
-    while level <= depth and time.perf_counter() < deadline:
-        found = _neighbourhood(task, states, level, deadline)
+    while level <= depth and not clock.over():
+        found = _neighbourhood(task, states, level, clock)
         if found is None:
             break
-        found = _eliminate(task, found)
+        found = _eliminate(task, found, clock)
         if _cost(found) < _cost(plan):
             plan, states = found, task.run(found)
         else:
             level += 1
     if restarts and reorderer is not None:
-        plan = _eliminate(task, _shorter(plan, _reorder(reorderer, plan, restarts=True)))
+        plan = _eliminate(task, _shorter(plan, _reorder(reorderer, plan, restarts=True)), clock)
     return [(op.action.name, op.action.args) for op in plan]
 
 

@@ -109,7 +109,7 @@ def read_json(source: Source) -> Any:
     """JSON, with the syntax error's line and column, integers and nesting within the budgets."""
 
     def integer(digits: str) -> int:
-        return checked_int(digits, where=source.name)
+        return int(digits) if len(digits) <= MAX_INT_DIGITS else checked_int(digits, where=source.name)
 
     try:
         data = json.loads(source.text, parse_int=integer)
@@ -117,11 +117,23 @@ def read_json(source: Source) -> Any:
         raise TgcError(f"not valid JSON: {exc.msg}", Span(source, exc.lineno, exc.colno)) from None
     except RecursionError:
         raise nesting_error(None, source.name) from None
-    check_nesting(data, _json_children, lambda _: None, source.name)
+    _check_json_nesting(source.text, source.name)
     return data
 
 
-def _json_children(value: Any) -> Iterable[Any]:
-    if isinstance(value, dict):
-        return value.values()
-    return value if isinstance(value, list) else ()
+_JSON_STRING = re.compile(r'"[^"\\]*(?:\\.[^"\\]*)*"')
+_NOT_A_BRACKET = re.compile(r"[^\[\]{}]+")
+_INNERMOST = re.compile(r"\[\]|\{\}")
+
+
+def _check_json_nesting(text: str, where: str) -> None:
+    """check_nesting for a JSON text json.loads has read, at the speed of regular expressions:
+    its brackets outside strings, the innermost pairs removed once per level (a scene's
+    millions of numbers and strings are never visited one by one)."""
+    skeleton = _NOT_A_BRACKET.sub("", _JSON_STRING.sub("", text))
+    for _ in range(MAX_NESTING):
+        if not skeleton:
+            return
+        skeleton = _INNERMOST.sub("", skeleton)
+    if skeleton:
+        raise nesting_error(None, where)

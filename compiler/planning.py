@@ -26,16 +26,16 @@ FIRST_PLANNER, FIRST_PLAN_TIMEOUT = "fd-lama-first", 30.0
 
 def scrubbed_targets(domain: ir.Domain, problem: ir.Problem, mode: str | None) -> list[tuple[str | None, ir.Problem]]:
     """The problems to plan on, in order, each tried when the one before fails: the full
-    problem, a SCRUB mode's, or for `instances` that and then the complete `paths` SCRUB."""
+    problem, a SCRUB mode's, or for `instances` that and then the complete `routes` SCRUB."""
     if mode is None:
         return [(None, problem)]
     from tgc.passes.scrub import scrub
 
     first = scrub(domain, problem, mode)
-    if mode != "instances" or not domain.relations.instances:  # no instances: it is the paths mode
+    if mode != "instances" or not domain.relations.instances:  # no instances: it is the routes mode
         return [(mode, first)]
-    complete = scrub(domain, problem, "paths")
-    return [(mode, first)] if first == complete else [(mode, first), ("paths", complete)]
+    complete = scrub(domain, problem, "routes")
+    return [(mode, first)] if first == complete else [(mode, first), ("routes", complete)]
 
 
 def _after_scrub(report: PlanReport, mode: str) -> None:
@@ -72,8 +72,9 @@ def plan(
     and validate the plan on the full problem. The planner works in `workdir` where one is
     given (a caller that watches an anytime planner's plans), else in a temporary folder.
     Without `planner_name`, FIRST_PLANNER plans. With `improve` (by default: where no planner is
-    named), a satisficing planner's plan is improved (tgc.improve) for up to
-    tgc.attempt.IMPROVE_SECONDS. With a `budget` (seconds of wall from `started`), it is improved
+    named), a satisficing planner's plan is improved (tgc.improve) by
+    a fixed amount of work, tgc.attempt.IMPROVE_WORK: the same plan on any machine (within
+    IMPROVE_CAP seconds, else it says so). With a `budget` (seconds of wall from `started`), it is improved
     until the budget's end, less the time to validate it; an anytime planner stops in time for that, and
     where it has no plan by then, FIRST_PLANNER looks for the first one until `timeout`
     (FIRST_PLAN_TIMEOUT where none is given): the budget bounds the search for a better plan,

@@ -9,7 +9,7 @@ import time
 from conftest import ROOT, needs_bfws, run_tgc
 from tgc import ir
 from tgc.errors import read_source
-from tgc.improve import improve
+from tgc.improve import Clock, improve
 from tgc.loading import load_domain, load_problem
 from tgc.passes.ground import ground
 from tgc.pddl.reader import parse_domain, parse_problem
@@ -167,6 +167,27 @@ def test_restarts_keep_the_plan_valid_and_never_worse():
     for plan in (steps(FAR_FIRST), SHORTEST):
         better = improve(grounded, plan, time.perf_counter() + 0.3, restarts=True)
         assert validate_plan(domain, problem, [Step(*s) for s in better]) and len(better) <= len(plan)
+
+
+def test_a_clock_of_work_ends_by_work_and_never_by_the_wall():
+    clock = Clock(work=10)
+    assert not clock.over(10) and clock.over(1) and not clock.timed_out
+    walled = Clock(deadline=time.perf_counter() - 1)
+    assert walled.over() and walled.timed_out
+
+
+def test_the_default_improvement_gives_one_plan_whatever_the_wall_clock_says(monkeypatch):
+    """A work-bounded improvement reads no clock: the same plan with time frozen or racing (a
+    loaded machine), and a smaller amount of work stops it earlier the same way every time."""
+    domain, problem = delivery()
+    grounded = ground(domain, problem)
+    first = steps(FAR_FIRST)
+    normal = improve(grounded, first, restarts=True, clock=Clock(work=50_000))
+    ticks = iter(range(0, 10**9, 1000))
+    monkeypatch.setattr("tgc.improve.time.perf_counter", lambda: float(next(ticks)))
+    assert improve(grounded, first, restarts=True, clock=Clock(work=50_000)) == normal
+    small = [improve(grounded, first, clock=Clock(work=40)) for _ in range(2)]
+    assert small[0] == small[1] and validate_plan(domain, problem, [Step(*s) for s in small[0]])
 
 
 @needs_bfws

@@ -13,7 +13,7 @@ from conftest import OFFICIAL_PDDL, ROOT, needs_official, run_tgc, solve_lama_fi
 from tgc import ir
 from tgc.backends.pddl import render_domain, render_problem
 from tgc.errors import Source, TgcError
-from tgc.loading import load_domain, parse_goal
+from tgc.loading import load_domain, load_problem, parse_goal
 from tgc.passes.bind import Task, bind
 from tgc.scenes.generator import PRESETS, generate
 from tgc.scenes.load import load_scene
@@ -363,3 +363,45 @@ def test_source_detection_reads_content_not_names(tmp_path, gibson_file):
     disguised = tmp_path / "scene.yaml"
     disguised.write_bytes(gibson_file.read_bytes())
     assert load_scene(disguised).scene.name == "tinyville"
+
+
+def test_plan_straight_from_a_scene_plans_the_problem_compile_writes(tmp_path):
+    """`tgc plan DOMAIN --scene S --goal G` plans the problem `tgc compile --scene` writes: the
+    same plan, valid on it; a problem and a scene together, or neither, is one clear error."""
+    goal = "inreceptacle(item20_apple_smallitem, receptacle10_refrigerator)"
+    direct = run_tgc("plan", "rearrangement", "--scene", FLAT, "--goal", goal, "--scrub", "--json")
+    assert direct.returncode == 0, direct.stderr
+    compiled = run_tgc("compile", "rearrangement", "--scene", FLAT, "--goal", goal, "--out", tmp_path)
+    assert compiled.returncode == 0, compiled.stderr
+    again = run_tgc("plan", "rearrangement", tmp_path / "problem.pddl", "--scrub", "--json")
+    assert json.loads(direct.stdout)["plan"] == json.loads(again.stdout)["plan"]
+    domain = load_domain("rearrangement")
+    problem = load_problem(tmp_path / "problem.pddl", domain)
+    assert validate_plan(domain, problem, parse_plan(Source("plan", "\n".join(json.loads(direct.stdout)["plan"]))))
+    both = run_tgc("plan", "rearrangement", tmp_path / "problem.pddl", "--scene", FLAT)
+    neither = run_tgc("plan", "rearrangement")
+    stray = run_tgc("plan", "rearrangement", tmp_path / "problem.pddl", "--goal", goal)
+    for result, message in ((both, "not both"), (neither, "give a PROBLEM file, or --scene"), (stray, "--goal")):
+        assert result.returncode == 2 and message in result.stderr and "Traceback" not in result.stderr
+
+
+def test_a_scene_graphs_cached_views_follow_its_changes():
+    """of_kind and relations are computed once and dropped on a change; of_kind's list is the
+    caller's own."""
+    scene = load_scene(FLAT).scene
+    rooms = scene.of_kind("room")
+    rooms.append("not-a-room")
+    assert "not-a-room" not in scene.of_kind("room")
+    before = len(scene.relations()["parent"])
+    floor = scene.parent(scene.of_kind("room")[0])
+    scene.add_room("room99_attic", floor, 99, "attic")
+    assert "room99_attic" in scene.of_kind("room") and len(scene.relations()["parent"]) == before + 1
+    assert ("room99_attic", floor) in scene.relations()["within"]
+
+
+def test_json_strings_full_of_brackets_are_not_nesting(tmp_path):
+    scene = json.loads(json.dumps({"tgc_scene": 1, "name": "[" * 300, "rooms": [], "objects": []}))
+    path = tmp_path / "s.json"
+    path.write_text(json.dumps(scene))
+    result = run_tgc("scene", "info", path)
+    assert "nested deeper" not in result.stderr and "Traceback" not in result.stderr

@@ -22,7 +22,7 @@ from tgc.errors import Source, read_source
 from tgc.loading import load_domain, load_problem
 from tgc.passes.bind import bind
 from tgc.passes.sample import TaskSampler
-from tgc.passes.scrub import rooms_between, scrub
+from tgc.passes.scrub import rooms_between, scrub, steiner_rooms
 from tgc.pddl.reader import parse_problem
 from tgc.planning import plan
 from tgc.scenes.generator import generate
@@ -169,6 +169,38 @@ def test_rooms_between_are_the_rooms_on_simple_paths(size, density, data):
     assert rooms_between(rooms, {str(t) for t in terminals}) == {str(v) for v in expected}
 
 
+@settings(max_examples=200, deadline=None)
+@given(st.integers(1, 12), st.floats(0.05, 0.6), st.data())
+def test_steiner_rooms_join_the_terminals_within_the_rooms_on_simple_paths(size, density, data):
+    """The routes mode's rooms: connected within each component, every terminal, no room off
+    every simple path between terminals, the same rooms for the same graph, and on a tree
+    exactly the rooms on paths."""
+    graph = nx.gnp_random_graph(size, density, seed=data.draw(st.integers(0, 10**6)))
+    if data.draw(st.booleans()):
+        graph = nx.minimum_spanning_tree(graph)
+    terminals = {str(t) for t in data.draw(st.lists(st.sampled_from(range(size)), min_size=1, unique=True))}
+    start = {t for t in terminals if data.draw(st.booleans())}
+    rooms = {str(v): {str(u) for u in graph[v]} for v in graph}
+    kept = steiner_rooms(rooms, terminals, start)
+    assert terminals <= kept <= rooms_between(rooms, terminals)
+    assert kept == steiner_rooms(rooms, terminals, start)
+    joined = nx.relabel_nodes(graph, str).subgraph(kept)
+    for component in nx.connected_components(nx.relabel_nodes(graph, str)):
+        if component & terminals:
+            assert nx.is_connected(joined.subgraph(component & kept))
+    if nx.is_forest(graph):
+        assert kept == rooms_between(rooms, terminals)
+
+
+def test_routes_keep_one_route_across_a_grid_of_rooms():
+    """Opposite corners of a 6×6 grid: paths keeps all 36 rooms, routes one shortest route."""
+    grid = nx.grid_2d_graph(6, 6)
+    rooms = {f"{a}_{b}": {f"{c}_{d}" for c, d in grid[(a, b)]} for a, b in grid}
+    assert len(rooms_between(rooms, {"0_0", "5_5"})) == 36
+    route = steiner_rooms(rooms, {"0_0", "5_5"}, {"0_0"})
+    assert len(route) == 11 and nx.is_connected(grid.subgraph(tuple(map(int, r.split("_"))) for r in route))
+
+
 def generated_problem(sampler_name: str, params: dict[str, str], seed: int):
     sampler = load_sampler(sampler_name, params)
     domain = load_domain(sampler.domain, sampler.domain_params)
@@ -183,12 +215,14 @@ GENERATED = [("rearrangement", {"k": "3"}), ("courier", {}), ("lifted-rearrangem
 @given(st.sampled_from(GENERATED), st.integers(0, 1000))
 def test_scrubbed_plans_of_generated_tasks_solve_the_full_problem(case, seed):
     """Generated scene → sampled task → each SCRUB mode → fd-lama-first → valid on the full
-    problem, and instances ⊆ paths ⊆ authors."""
+    problem, and instances ⊆ routes ⊆ paths ⊆ authors."""
     domain, full = generated_problem(*case, seed)
-    kept = {mode: names(scrub(domain, full, mode)) for mode in ("authors", "paths", "instances")}
-    assert kept["instances"] <= kept["paths"] <= kept["authors"]
+    kept = {mode: names(scrub(domain, full, mode)) for mode in ("authors", "paths", "routes", "instances")}
+    assert kept["instances"] <= kept["routes"] <= kept["paths"] <= kept["authors"]
     lifted = domain.relations.instances
-    for mode in ("instances",) if lifted else ("authors", "paths"):  # FD needs minutes on lifted authors' ones
+    for mode in (
+        ("instances",) if lifted else ("authors", "paths", "routes")
+    ):  # FD needs minutes on lifted authors' ones
         small = scrub(domain, full, mode)
         report = plan(domain, small, "fd-lama-first", timeout=60)
         assert report.status == "solved", (mode, report.message)
@@ -197,7 +231,7 @@ def test_scrubbed_plans_of_generated_tasks_solve_the_full_problem(case, seed):
 
 
 def test_a_failed_instance_plan_falls_back_to_the_complete_scrub(monkeypatch):
-    """The instance mode's problem is refused once; the paths mode's plan is then reported."""
+    """The instance mode's problem is refused once; the routes mode's plan is then reported."""
     calls = []
     real = PLANNERS["fd-lama-first"]
 
@@ -211,8 +245,8 @@ def test_a_failed_instance_plan_falls_back_to_the_complete_scrub(monkeypatch):
     domain, full = generated_problem("lifted-rearrangement", {}, 3)
     report = plan(domain, full, "refuses-first", timeout=60, scrub="instances")
     assert len(calls) == 2 and calls[0] < calls[1]  # the instance problem is the smaller one
-    assert report.status == "solved" and report.scrub == "paths" and report.scrub_fallback
-    assert report.objects_kept == len(scrub(domain, full, "paths").objects)
+    assert report.status == "solved" and report.scrub == "routes" and report.scrub_fallback
+    assert report.objects_kept == len(scrub(domain, full, "routes").objects)
 
 
 def test_scrub_needs_declared_relations(tmp_path):
@@ -307,7 +341,7 @@ def test_unsolvable_after_scrub_only_with_a_proof(monkeypatch):
 
 def test_builtin_sections_declare_their_complete_modes():
     for name in ("flat-rearrangement", "rearrangement", "courier", "lifted-rearrangement", "lifted-courier"):
-        assert load_domain(name).relations.complete == ("authors", "paths")
+        assert load_domain(name).relations.complete == ("authors", "paths", "routes")
 
 
 def test_scrub_check_counts_kept_lost_and_undecided_on_given_problems():

@@ -98,7 +98,8 @@ def register(commands) -> None:
     bench.add_argument(
         "--improve",
         action="store_true",
-        help="run each planner as `tgc plan --improve` (its plan improved for up to 1 s); its rows are NAME+improve",
+        help="run each planner as `tgc plan --improve` (its plan improved by a fixed amount of work); "
+        "its rows are NAME+improve",
     )
     bench.add_argument("--memory", type=MEGABYTES, metavar="MB", help="planner memory limit")
     bench.add_argument(

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import sys
 import time
 from pathlib import Path
 
@@ -24,6 +25,20 @@ def _process_age() -> float:
         return max(0.0, time.clock_gettime(time.CLOCK_BOOTTIME) - started)
     except (OSError, ValueError, IndexError, AttributeError):
         return 0.0
+
+
+ENDS_PROCESS = False  # set where tgc runs as its own process (tgc.cli.run), not called in one
+
+
+def finished(code: int) -> int:
+    """A command's exit code; where tgc is its own process, the process' end right here, the
+    output flushed: what the command built is not freed one object at a time (a ground task of
+    gigabytes took half a minute), so --timeout bounds the process, not only the planner."""
+    if ENDS_PROCESS:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    return code
 
 
 STARTED = time.perf_counter() - _process_age()  # `tgc plan` counts its wall, --budget included, from here
@@ -99,7 +114,8 @@ def load_domain_and_problem(args: argparse.Namespace, required: bool = True):
 
 SCRUB_MODES_HELP = (
     "SCRUB mode: authors (the paper's: every room), paths (only rooms on paths between the agent and "
-    "the goal; complete), instances (paths, keeping one nearest instance per goal class)"
+    "the goal; complete), routes (the rooms of short routes between them: complete, one route where the "
+    "room graph has cycles), instances (routes, keeping one nearest instance per goal class)"
 )
 
 

@@ -16,6 +16,7 @@ from tgc.commands.common import (
     add_domain_and_problem,
     add_json,
     add_scrub,
+    finished,
     load_domain_and_problem,
     print_json,
     print_stats,
@@ -75,7 +76,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
             print(f"; {report.replanning_steps} planner call(s), the last on {report.objects_used} objects")
         if report.message:
             print("; " + report.message.replace("\n", "\n; "))
-    return EXIT_OK if report.status == "solved" else EXIT_FAILED
+    return finished(EXIT_OK if report.status == "solved" else EXIT_FAILED)
 
 
 def register(commands) -> None:
@@ -97,8 +98,9 @@ def register(commands) -> None:
     plan_.add_argument(
         "--improve",
         action=argparse.BooleanOptionalAction,
-        help="improve a satisficing planner's plan for up to 1 s: its work reordered where the routes between "
-        "cost least, then plan-neighbourhood search and action elimination (default: without --planner)",
+        help="improve a satisficing planner's plan by a fixed amount of work (the same plan on any machine): "
+        "its work reordered where the routes between cost least, then plan-neighbourhood search and action "
+        "elimination (default: without --planner)",
     )
     plan_.add_argument(
         "--budget",

@@ -284,6 +284,7 @@ class SceneQuery(Evaluator):
         self.domains = domains  # type → object names
         self.constants = constants
         self.index: dict[tuple[str, int], dict[str, list[tuple[str, ...]]]] = {}
+        self._free: dict[int, tuple[ir.Formula, list[str]]] = {}  # by id: a query asks it per solution
 
     def value(self, term: ir.Term, binding: dict[str, str]) -> str | None:
         if isinstance(term, ir.Variable):
@@ -357,8 +358,11 @@ class SceneQuery(Evaluator):
     ) -> Iterator[dict[str, str]]:
         """Every binding of `variables` (name → type) that satisfies `f`, including the variables
         `f` leaves unconstrained (they range over their type)."""
-        takes_values = [ir.Equals(ir.Variable(v), ir.Variable(v)) for v in variables]
-        yield from self._conjunction([f, *takes_values], binding or {}, variables)
+        parts = list(f.operands) if isinstance(f, ir.And) else [f]
+        generated = {a.name for p in parts if isinstance(p, ir.Atom) for a in p.args if isinstance(a, ir.Variable)}
+        # an atom of the conjunction gives its variables values (of their types); the rest range over their type
+        takes_values = [ir.Equals(ir.Variable(v), ir.Variable(v)) for v in variables if v not in generated]
+        yield from self._conjunction([*parts, *takes_values], binding or {}, variables)
 
     def _conjunction(self, parts: list[ir.Formula], binding, types) -> Iterator[dict[str, str]]:
         if not parts:
@@ -372,6 +376,13 @@ class SceneQuery(Evaluator):
             yield from self._conjunction(rest, extended, types)
 
     def free(self, f: ir.Formula) -> list[str]:
+        """`f`'s free variables in the order they appear (computed once per formula)."""
+        known = self._free.get(id(f))
+        if known is None or known[0] is not f:
+            known = self._free[id(f)] = (f, self._free_variables(f))
+        return known[1]
+
+    def _free_variables(self, f: ir.Formula) -> list[str]:
         out: list[str] = []
 
         def visit(node, bound: frozenset[str]):
@@ -439,21 +450,43 @@ class BoundScene:
 
     def __init__(self, domain: ir.Domain, scene: SceneGraph, kb: Knowledge | None = None):
         self.domain, self.scene, self.binding = domain, scene, _binding(domain)
-        kb = kb or knowledge()
-        types = ir.TypeHierarchy(domain)
-        self.objects = _objects(self.binding, scene, kb)
-        self.domains: dict[str, list[str]] = {}
-        for o in self.objects:
-            for t in types.ancestors(o.type):
-                self.domains.setdefault(t, []).append(o.name)
-        for kind, entities in scene_domains(scene).items():  # scene kinds the domain has no type for
-            self.domains.setdefault(kind, entities)
+        self.kb = kb = kb or knowledge()
+        self._index_objects()
         self.relations = dict(scene.relations())  # set inputs join them as they are chosen
         names = set(scene.graph) | {o.name for o in self.objects} | {c for k in CLASS_KINDS for c in self.domains[k]}
         scalars = {i.name for i in self.binding.inputs if not i.is_set}
         self.resolve = partial(resolve_values, names=names, classes=known_classes(scene, kb), inputs=scalars)
         self.values: dict[str, str | tuple[tuple[str, ...], ...]] = {}
         self.query = SceneQuery(self.relations, self.domains, self.values)
+
+    def _index_objects(self) -> None:
+        """The objects and what each type and scene kind ranges over, from the scene as it is."""
+        types = ir.TypeHierarchy(self.domain)
+        self.objects = _objects(self.binding, self.scene, self.kb)
+        self.domains: dict[str, list[str]] = {}
+        for o in self.objects:
+            for t in types.ancestors(o.type):
+                self.domains.setdefault(t, []).append(o.name)
+        for kind, entities in scene_domains(self.scene).items():  # scene kinds the domain has no type for
+            self.domains.setdefault(kind, entities)
+
+    def reindex(self) -> None:
+        """After objects were added to or removed from the scene (tgc.Session's updates)."""
+        self._index_objects()
+        self.query.domains = self.domains
+        self.query.index = {k: v for k, v in self.query.index.items() if k[0] != "domain"}
+
+    def changed(self, relation: str, added: set, removed: set) -> None:
+        """After `relation` changed in place by these tuples: the query's indexes of it too."""
+        for (name, position), table in self.query.index.items():
+            if name != relation:
+                continue
+            for t in removed:
+                rows = table.get(t[position])
+                if rows is not None and t in rows:
+                    rows.remove(t)
+            for t in added:
+                table.setdefault(t[position], []).append(t)
 
     def candidates(self, i: ir.SceneInput, extra: ir.Formula = ir.TRUE) -> list:
         """What input `i` may be here (its `where` and `extra`, over the inputs chosen so far): the
@@ -586,15 +619,13 @@ def bind(domain: ir.Domain, scene: SceneGraph, task: Task = Task(), kb: Knowledg
     """The problem of `domain` on `scene`: objects and initial facts from the spec's rules."""
     bound = BoundScene(domain, scene, kb)
     bound.bind_inputs(task.inputs)
-    query, relations = bound.query, bound.relations
+    relations = bound.relations
     init: list[ir.Atom] = []
     needed = _needed_predicates(domain, task.goal)
     for rule in bound.binding.facts:
         predicate = domain.predicate(rule.head.predicate)
         head_types = {a.name: p.type for a, p in zip(rule.head.args, predicate.parameters)}
-        found = set()
-        for solution in query.solutions(bound.resolve(rule.body), head_types):
-            found.add(tuple(solution[a.name] for a in rule.head.args))
+        found = rule_facts(bound, rule, bound.resolve(rule.body), head_types)
         asked = {n.predicate for n in ir.walk(rule.body) if isinstance(n, ir.Atom)}
         if not found and predicate.name in needed and all(relations[r] for r in asked):
             warn(
@@ -616,6 +647,11 @@ def bind(domain: ir.Domain, scene: SceneGraph, task: Task = Task(), kb: Knowledg
     )
     ir.check_problem(problem, domain)
     return problem
+
+
+def rule_facts(bound: BoundScene, rule: ir.FactRule, body: ir.Formula, head_types: dict[str, str]) -> set[tuple]:
+    """The argument tuples of the facts `rule` (its body resolved on the scene) makes true."""
+    return {tuple(s[a.name] for a in rule.head.args) for s in bound.query.solutions(body, head_types)}
 
 
 def _needed_predicates(domain: ir.Domain, goal: ir.Formula) -> set[str]:

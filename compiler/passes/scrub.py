@@ -15,7 +15,14 @@ declares them. Three modes:
   problem with its detours cut out is a plan here, and shortest routes, hence optimal plan
   lengths, survive. A plan of the result is a plan of the full problem (same facts on the
   kept objects), so this mode is sufficient and complete.
-- `instances`: `paths`, where a goal object with instances (declared `instances:` relations,
+- `routes`: keeps the rooms of short routes between those rooms: a Steiner tree of the room
+  graph by the greedy rule (from the agent's rooms, join the nearest room not yet joined by one
+  of its shortest paths; Takahashi & Matsuyama 1980, within twice the fewest rooms). Where the
+  room graph is a tree (Gibson's buildings) it is `paths`; where it has cycles (a grid of rooms,
+  a campus) `paths` keeps nearly every room and this mode one route: complete as `paths` is (any
+  connected set of rooms between the terminals carries every plan's work), but an optimal plan
+  of the full problem may take a route it dropped (`tgc scrub --check` counts those).
+- `instances`: `routes`, where a goal object with instances (declared `instances:` relations,
   e.g. a lifted goal's item and receptacle classes) keeps one instance per goal literal,
   instead of all of them: those a greedy tour of the room graph from the agent reaches first
   (see _nearest_instances). Sufficient but not
@@ -26,13 +33,13 @@ from __future__ import annotations
 
 import dataclasses
 from collections import Counter, defaultdict, deque
-from functools import cache
+from functools import cache, partial
 
 from tgc import ir
 from tgc.errors import TgcError, did_you_mean
 
-MODES = ("authors", "paths", "instances")
-COMPLETE_MODES = ("authors", "paths")  # instances keeps one instance a class: never complete
+MODES = ("authors", "paths", "routes", "instances")
+COMPLETE_MODES = ("authors", "paths", "routes")  # instances keeps one instance a class: never complete
 
 
 def proven_complete(domain: ir.Domain, mode: str | None) -> bool:
@@ -222,16 +229,47 @@ def scrub(
     agents = always_needed(domain, problem)
     literals = [[a.name for a in f.args] for f in ir.walk(problem.goal) if isinstance(f, ir.Atom)]
     kept = links.close(set(agents), agents)
+    agent_rooms = kept & links.rooms.keys()
     if mode == "instances":
-        kept |= _nearest_instances(links, literals, kept & links.rooms.keys())
+        kept |= _nearest_instances(links, literals, agent_rooms)
     kept |= {name for literal in literals for name in literal} | seeds
     kept = links.close(kept, kept)
     if mode == "authors":
         kept = links.close(kept | links.rooms.keys(), links.rooms.keys())
     else:
-        while not (between := rooms_between(links.rooms, kept & links.rooms.keys())) <= kept:
+        join = rooms_between if mode == "paths" else partial(steiner_rooms, start=agent_rooms)
+        while not (between := join(links.rooms, kept & links.rooms.keys())) <= kept:
             kept = links.close(kept | between, between - kept)
     return restrict(problem, kept)
+
+
+def steiner_rooms(graph: dict[str, set[str]], terminals: set[str], start: set[str] = frozenset()) -> set[str]:
+    """The rooms of a tree joining `terminals` within each component of the room graph: from
+    the first room of `start` in it (else its first terminal), the nearest terminal not yet joined
+    is joined by a shortest path from the tree (breadth first, neighbours in name order, so
+    the same tree every time), until all are."""
+    kept = set(terminals)
+    for component in _components(graph, sorted(terminals)):
+        inside = terminals & component
+        tree = {min(start & component or inside)}  # one room: the rest of start is joined as a terminal
+        inside |= start & component
+        while not inside <= tree:
+            parent = {room: None for room in sorted(tree)}
+            queue, reached = deque(sorted(tree)), None
+            while queue and reached is None:
+                room = queue.popleft()
+                for other in sorted(graph.get(room, ())):
+                    if other not in parent:
+                        parent[other] = room
+                        if other in inside:
+                            reached = other
+                            break
+                        queue.append(other)
+            while reached is not None and reached not in tree:
+                tree.add(reached)
+                reached = parent[reached]
+        kept |= tree
+    return kept
 
 
 def always_needed(domain: ir.Domain, problem: ir.Problem) -> set[str]:

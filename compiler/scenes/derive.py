@@ -203,13 +203,13 @@ def build_scene(raw: RawScene, kb: Knowledge | None = None) -> SceneGraph:
             f"room{r.id}_{pddl_name(r.category)}", f"floor{pddl_name(r.floor)}", r.id, pddl_name(r.category), r.centroid
         )
 
+    receptacles_in: dict[int, list[RawObject]] = {}  # by room: an item's supporter lies in its room
+    for rec, _ in receptacles:
+        receptacles_in.setdefault(rec.room, []).append(rec)
     supporter: dict[int, RawObject] = {}
     for item, _ in items:
-        near = [
-            (math.dist(item.position, rec.position), rec.id, rec)
-            for rec, _ in receptacles
-            if rec.room == item.room and math.dist(item.position, rec.position) <= radius
-        ]
+        near = [(math.dist(item.position, rec.position), rec.id, rec) for rec in receptacles_in.get(item.room, ())]
+        near = [t for t in near if t[0] <= radius]
         if near:
             supporter[item.id] = min(near, key=lambda t: (t[0], t[1]))[2]
 

@@ -13,6 +13,7 @@ A room names its door place (`door`) and a place its centre location (`center`).
 
 from __future__ import annotations
 
+import bisect
 from typing import Iterator
 
 import networkx as nx
@@ -38,12 +39,16 @@ class SceneGraph:
         self.source = source
         self.graph = nx.DiGraph()
         self.graph.add_node(name, kind="building")
-        self._relations: dict[str, set[tuple[str, ...]]] | None = None  # computed once, dropped on change
+        self._parent: dict[str, str] = {}  # the hierarchy, child → parent (a tree: one parent each)
+        self._derived: dict = {}  # relations and kinds' sorted names: computed once, dropped on change
 
     # ------------------------------------------------------------ building
 
+    def _changed(self) -> None:
+        self._derived = {}
+
     def _add(self, name: str, kind: str, parent: str, **attrs) -> str:
-        self._relations = None
+        self._changed()
         if name in self.graph:
             raise TgcError.in_file(self.source, f"{kind} '{name}' appears twice in the scene")
         if parent not in self.graph:
@@ -54,6 +59,7 @@ class SceneGraph:
             )
         self.graph.add_node(name, kind=kind, **attrs)
         self.graph.add_edge(parent, name, relation="contains")
+        self._parent[name] = parent
         return name
 
     def add_floor(self, label: str) -> str:
@@ -86,38 +92,155 @@ class SceneGraph:
     def set_door(self, room: str, place: str) -> None:
         self._require(room, "room", "a door")
         self._require(place, "place", f"the door of '{room}'")
-        self._relations = None
+        self._changed()
         self.graph.nodes[room]["door"] = place
 
     def set_center(self, place: str, location: str) -> None:
         self._require(place, "place", "a centre")
         self._require(location, "location", f"the centre of '{place}'")
-        self._relations = None
+        self._changed()
         self.graph.nodes[place]["center"] = location
 
     def connect(self, a: str, b: str) -> None:
         for end in (a, b):
             self._require(end, "room", "a connection")
-        self._relations = None
+        self._changed()
         self.graph.add_edge(a, b, relation="connects")
         self.graph.add_edge(b, a, relation="connects")
 
     def support(self, receptacle: str, item: str) -> None:
         self._require(receptacle, "receptacle", f"what holds '{item}'")
         self._require(item, "item", f"what '{receptacle}' holds")
-        self._relations = None
+        self._changed()
         self.graph.add_edge(receptacle, item, relation="supports")
+
+    # ------------------------------------------------------------ edits that keep what was derived
+
+    def _leaf_tuples(self, name: str) -> dict[str, set[tuple[str, ...]]]:
+        """The relation tuples that mention a receptacle or an item: all a change to it changes."""
+        data = self.graph.nodes[name]
+        out: dict[str, set[tuple[str, ...]]] = {
+            r: set() for r in ("parent", "within", "supports", "classof", "sized", "openable")
+        }
+        out["parent"].add((name, self._parent[name]))
+        node = self._parent.get(name)
+        while node is not None:
+            out["within"].add((name, node))
+            node = self._parent.get(node)
+        for u, v, r in (*self.graph.in_edges(name, data="relation"), *self.graph.out_edges(name, data="relation")):
+            if r == "supports":
+                out["supports"].add((u, v))
+        out["classof"].add((name, class_object(data["cls"])))
+        if data["kind"] == "item":
+            out["sized"].add((name, data["size"]))
+        elif data.get("openable"):
+            out["openable"].add((name,))
+        return out
+
+    def _edit_leaf(self, name: str, change) -> dict[str, tuple[set, set]]:
+        """Run `change` (which adds, removes or moves the leaf `name`) keeping the derived
+        relations and kinds, and return each changed relation's (added, removed) tuples."""
+        derived = self._derived  # _add drops it: kept here, and brought up to date below
+        kind = self.graph.nodes[name]["kind"] if name in self.graph else None
+        before = self._leaf_tuples(name) if name in self.graph else {}
+        change()
+        kind = kind or self.graph.nodes[name]["kind"]
+        after = self._leaf_tuples(name) if name in self.graph else {}
+        delta = {}
+        for relation in before.keys() | after.keys():
+            added = after.get(relation, set()) - before.get(relation, set())
+            removed = before.get(relation, set()) - after.get(relation, set())
+            if added or removed:
+                delta[relation] = (added, removed)
+        relations = derived.get("relations")
+        if relations is not None:
+            for relation, (added, removed) in delta.items():
+                relations[relation] -= removed
+                relations[relation] |= added
+        kinds = derived.get("kinds")
+        self._derived = {key: value for key, value in (("relations", relations), ("kinds", kinds)) if value is not None}
+        if kinds is not None:
+            names = kinds.setdefault(kind, [])
+            if name in self.graph and name not in names:
+                bisect.insort(names, name, key=natural_key)
+            elif name not in self.graph:
+                names.remove(name)
+        return delta
+
+    def add_leaf(self, kind: str, name: str, location: str, supporter: str | None = None, **attrs) -> dict:
+        """A receptacle or an item added at `location` (an item on `supporter`): the relation delta."""
+        if kind not in ("receptacle", "item"):
+            raise TgcError(f"only receptacles and items are added to a scene in place, not a {kind}")
+        self._require(location, "location", f"where '{name}' is")
+
+        def change():
+            self._add(name, kind, location, **attrs)
+            if supporter is not None:
+                self._require(supporter, "receptacle", f"what holds '{name}'")
+                self.graph.add_edge(supporter, name, relation="supports")
+
+        return self._edit_leaf(name, change)
+
+    def remove_leaf(self, name: str) -> dict:
+        """A receptacle (holding nothing) or an item taken out of the scene: the relation delta."""
+        kind = self.graph.nodes.get(name, {}).get("kind")
+        if kind not in ("receptacle", "item"):
+            raise TgcError(
+                f"'{name}' is {f'a {kind}' if kind else 'not in the scene'}: only receptacles and items are removed"
+            )
+        held = [v for _, v, r in self.graph.out_edges(name, data="relation") if r == "supports"]
+        if held:
+            raise TgcError(f"receptacle '{name}' holds {', '.join(held[:3])}", hint="move or remove those first")
+
+        def change():
+            self.graph.remove_node(name)
+            del self._parent[name]
+
+        return self._edit_leaf(name, change)
+
+    def move_leaf(self, name: str, location: str, supporter: str | None = None) -> dict:
+        """A receptacle or an item moved to `location` (an item onto `supporter`, or onto none):
+        the relation delta."""
+        kind = self.graph.nodes.get(name, {}).get("kind")
+        if kind not in ("receptacle", "item"):
+            raise TgcError(
+                f"'{name}' is {f'a {kind}' if kind else 'not in the scene'}: only receptacles and items move"
+            )
+        self._require(location, "location", f"where '{name}' moves")
+        if supporter is not None:
+            self._require(supporter, "receptacle", f"what holds '{name}'")
+
+        def change():
+            self.graph.remove_edge(self._parent[name], name)
+            self.graph.add_edge(location, name, relation="contains")
+            self._parent[name] = location
+            for u, _, r in list(self.graph.in_edges(name, data="relation")):
+                if r == "supports":
+                    self.graph.remove_edge(u, name)
+            if supporter is not None:
+                self.graph.add_edge(supporter, name, relation="supports")
+
+        return self._edit_leaf(name, change)
 
     # ------------------------------------------------------------ reading
 
     def of_kind(self, kind: str) -> list[str]:
-        return sorted((n for n, k in self.graph.nodes(data="kind") if k == kind), key=natural_key)
+        """The entities of `kind` in name order (a new list: the caller may change it)."""
+        return list(self._by_kind().get(kind, ()))
+
+    def _by_kind(self) -> dict[str, list[str]]:
+        if "kinds" not in self._derived:
+            kinds: dict[str, list[str]] = {}
+            for n, k in self.graph.nodes(data="kind"):
+                kinds.setdefault(k, []).append(n)
+            self._derived["kinds"] = {k: sorted(names, key=natural_key) for k, names in kinds.items()}
+        return self._derived["kinds"]
 
     def attrs(self, name: str) -> dict:
         return self.graph.nodes[name]
 
     def parent(self, name: str) -> str | None:
-        return next((u for u, _, r in self.graph.in_edges(name, data="relation") if r == "contains"), None)
+        return self._parent.get(name)
 
     def children(self, name: str) -> list[str]:
         return sorted(
@@ -131,9 +254,8 @@ class SceneGraph:
         return node
 
     def edges(self, relation: str) -> Iterator[tuple[str, str]]:
-        for u, v, r in sorted(self.graph.edges(data="relation"), key=lambda e: (natural_key(e[0]), natural_key(e[1]))):
-            if r == relation:
-                yield u, v
+        found = [(u, v) for u, v, r in self.graph.edges(data="relation") if r == relation]
+        yield from sorted(found, key=lambda e: (natural_key(e[0]), natural_key(e[1])))
 
     def supporter(self, item: str) -> str | None:
         return next((u for u, _, r in self.graph.in_edges(item, data="relation") if r == "supports"), None)
@@ -144,13 +266,13 @@ class SceneGraph:
         return (self.graph.nodes[self.name].get("vocabulary") or {}).get(which)
 
     def counts(self) -> dict[str, int]:
-        return {kind: len(self.of_kind(kind)) for kind in KINDS if kind != "building"}
+        return {kind: len(self._by_kind().get(kind, ())) for kind in KINDS if kind != "building"}
 
     def relations(self) -> dict[str, set[tuple[str, ...]]]:
         """The scene as relations, the vocabulary of a domain spec's `scene.facts` rules."""
-        if self._relations is None:
-            self._relations = self._compute_relations()
-        return self._relations
+        if "relations" not in self._derived:
+            self._derived["relations"] = self._compute_relations()
+        return self._derived["relations"]
 
     def _compute_relations(self) -> dict[str, set[tuple[str, ...]]]:
         nodes = self.graph.nodes
@@ -162,11 +284,11 @@ class SceneGraph:
                 rel["connected"].add((u, v))
             elif r == "supports":
                 rel["supports"].add((u, v))
-        for child, parent in list(rel["parent"]):
-            node = parent
+        for child, parent in self._parent.items():
+            node: str | None = parent
             while node is not None:
                 rel["within"].add((child, node))
-                node = self.parent(node)
+                node = self._parent.get(node)
         for name, data in nodes(data=True):
             kind = data["kind"]
             if kind == "room" and data.get("door"):
@@ -191,47 +313,38 @@ class SceneGraph:
     # ------------------------------------------------------------ checks
 
     def check(self) -> "SceneGraph":
-        """One building, a tree-shaped hierarchy, every entity reachable, rooms connected."""
+        """One building, a tree-shaped hierarchy, every entity reachable, rooms connected: one
+        pass over the nodes and one over the edges."""
         where = self.source or self.name
-        buildings = self.of_kind("building")
+        buildings = self._by_kind().get("building", [])
         if len(buildings) != 1:
             raise TgcError.in_file(where, f"a scene has one building, this one has {len(buildings)}")
-        for node, kind in self.graph.nodes(data="kind"):
-            if kind == "building":
+        parents: dict[str, list[str]] = {}
+        nodes = self.graph.nodes
+        for u, v, r in self.graph.edges(data="relation"):
+            if r == "contains":
+                parents.setdefault(v, []).append(u)
+            elif r == "supports" and (nodes[u]["kind"] != "receptacle" or nodes[v]["kind"] != "item"):
+                raise TgcError.in_file(where, f"'{u}' supports '{v}', but only receptacles hold items")
+        for node, data in nodes(data=True):  # in the order the scene was built: the first error is the same
+            kind, above = data.get("kind"), parents.get(node, [])
+            if node == self.name:
                 continue
-            parents = [u for u, _, r in self.graph.in_edges(node, data="relation") if r == "contains"]
-            if len(parents) != 1:
+            if len(above) != 1:
                 raise TgcError(
-                    f"{where}: {kind} '{node}' has {len(parents)} parents in the hierarchy",
+                    f"{where}: {kind} '{node}' has {len(above)} parents in the hierarchy",
                     hint="the hierarchy is a tree: each entity lies in exactly one parent",
                 )
             expected = PARENT_KIND[kind]
-            if self.graph.nodes[parents[0]]["kind"] != expected:
+            if nodes[above[0]]["kind"] != expected:
                 raise TgcError(
-                    f"{where}: {kind} '{node}' lies in {self.graph.nodes[parents[0]]['kind']} "
-                    f"'{parents[0]}', expected a {expected}"
+                    f"{where}: {kind} '{node}' lies in {nodes[above[0]]['kind']} '{above[0]}', expected a {expected}"
                 )
-        hierarchy = nx.DiGraph((u, v) for u, v, r in self.graph.edges(data="relation") if r == "contains")
-        hierarchy.add_nodes_from(self.graph)
-        unreachable = set(self.graph) - nx.descendants(hierarchy, self.name) - {self.name}
-        if unreachable:
-            first = min(unreachable, key=natural_key)
-            raise TgcError.in_file(
-                where,
-                f"{self.graph.nodes[first]['kind']} '{first}' is not reachable from the "
-                f"building ({len(unreachable)} entities are not)",
-            )
-        for room in self.of_kind("room"):
-            door = self.graph.nodes[room].get("door")
-            if door is None or self.parent(door) != room:
-                raise TgcError.in_file(where, f"room '{room}' has no door place", hint="every room needs a door place")
-        for place in self.of_kind("place"):
-            center = self.graph.nodes[place].get("center")
-            if center is None or self.parent(center) != place:
-                raise TgcError.in_file(where, f"place '{place}' has no centre location among its locations")
-        for receptacle, item in self.edges("supports"):
-            if self.graph.nodes[receptacle]["kind"] != "receptacle" or self.graph.nodes[item]["kind"] != "item":
-                raise TgcError.in_file(where, f"'{receptacle}' supports '{item}', but only receptacles hold items")
+            # each parent one level up (PARENT_KIND): every chain ends at the one building
+            if kind == "room" and (data.get("door") is None or self.parent(data["door"]) != node):
+                raise TgcError.in_file(where, f"room '{node}' has no door place", hint="every room needs a door place")
+            if kind == "place" and (data.get("center") is None or self.parent(data["center"]) != node):
+                raise TgcError.in_file(where, f"place '{node}' has no centre location among its locations")
         rooms = self.room_graph()
         if rooms.number_of_nodes() > 1 and not nx.is_connected(rooms):
             parts = sorted((sorted(c, key=natural_key) for c in nx.connected_components(rooms)), key=len)

@@ -3,6 +3,7 @@ naming rule for PDDL identifiers. Kept free of networkx so specs load without it
 
 from __future__ import annotations
 
+import functools
 import re
 import unicodedata
 
@@ -57,6 +58,7 @@ SCENE_RELATIONS = {
 }
 
 
+@functools.lru_cache(maxsize=1 << 16)  # a scene's labels repeat: 'cup' on thousands of objects
 def pddl_name(label: str) -> str:
     """The one rule that turns a scene label into a PDDL identifier: Unicode NFC (a composed
     'é' and 'e' with a combining accent are one label), lower case, runs of anything but letters
@@ -74,8 +76,13 @@ def cell_name(value: int) -> str:
     return f"pos{value}" if value >= 0 else f"neg{-value}"
 
 
-def natural_key(name: str):
+_DIGITS = re.compile(r"([0-9]+)")
+
+
+@functools.lru_cache(maxsize=1 << 18)
+def natural_key(name: str) -> tuple:
     """room2 before room10: numbers inside names compare as numbers (by length, then digits:
-    no conversion, so a name of 5,000 digits sorts too)."""
-    parts = re.split(r"([0-9]+)", name)
-    return [(len(part.lstrip("0")), part.lstrip("0")) if i % 2 else part for i, part in enumerate(parts)]
+    no conversion, so a name of 5,000 digits sorts too). Cached: a scene's names are sorted
+    many times over."""
+    parts = _DIGITS.split(name)
+    return tuple((len(part.lstrip("0")), part.lstrip("0")) if i % 2 else part for i, part in enumerate(parts))

@@ -90,4 +90,4 @@ scrub:
   follow: [atlocation, itematlocation, receptacleatlocation, inreceptacle]
   # items block nothing and receptacles hold any number, so a plan needs no other object than
   # these: no plan after SCRUB proves there is none (docs/scrub.md)
-  complete: [authors, paths]
+  complete: [authors, paths, routes]

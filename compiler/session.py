@@ -1,0 +1,345 @@
+"""A resident planner (tgc.Session): a domain and a scene graph held between plans.
+
+A robot asks for a plan, acts, sees its map change and asks again. A Session reads and binds
+the scene once; an update (objects added, removed or moved, the agent's start, facts of the
+robot's own state) changes the scene graph in place, the relations it binds from by the
+tuples that mention the changed objects, and the problem's facts rule by rule: a rule that
+reads none of the changed relations keeps its facts; a conjunction of relation atoms gets its
+new facts from the added tuples (semi-naive) and loses those whose every derivation used a
+removed one (over-delete, re-derive); any other rule is evaluated again. `plan` plans the
+current state as `tgc plan` does (SCRUB, improvement, validation on the full problem).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+from tgc import ir
+from tgc.errors import TgcError, did_you_mean
+
+
+@dataclasses.dataclass
+class _Rule:
+    rule: ir.FactRule
+    body: ir.Formula  # resolved on the scene (class spellings, inputs)
+    head_types: dict[str, str]
+    reads: frozenset[str]  # the relations its body names
+    conjunctive: bool  # a conjunction of atoms and tests whose atoms are all positive
+    parts: list[ir.Formula]  # its conjuncts, inside an `exists` (whose witnesses are projected away)
+    types: dict[str, str]  # the head's variables' types and the witnesses'
+    facts: set[tuple[str, ...]]
+
+
+class Session:
+    """`domain` (a built-in name, a spec or an ir.Domain) bound to `scene` (a scene file, a
+    LoadedScene or a SceneGraph) once, then updated and planned again and again."""
+
+    def __init__(self, domain, scene, inputs: dict[str, str] | None = None, params: dict[str, str] | None = None):
+        from tgc.loading import load_domain
+        from tgc.passes.bind import BoundScene
+        from tgc.scenes.load import load_scene
+        from tgc.scenes.model import SceneGraph
+        from tgc.scenes.pddl_problem import LoadedScene
+
+        loaded = load_scene(scene) if isinstance(scene, (str, Path)) else scene
+        if isinstance(loaded, SceneGraph):
+            loaded = LoadedScene(loaded)
+        self.domain = (
+            domain if isinstance(domain, ir.Domain) else load_domain(domain, {**loaded.params, **(params or {})})
+        )
+        self.scene = loaded.scene
+        declared = {i.name for i in self.domain.scene.inputs} if self.domain.scene else set()
+        self.inputs = {"start": loaded.start} if loaded.start and "start" in declared else {}
+        self.inputs.update(inputs or {})
+        self._bound = BoundScene(self.domain, self.scene)
+        self._bound.bind_inputs(self.inputs)
+        self._rules = [self._rule(rule) for rule in self._bound.binding.facts]
+        self.feedback: dict[ir.Atom, bool] = {}  # the robot's own state, over what the scene binds
+
+    def _rule(self, rule: ir.FactRule) -> _Rule:
+        from tgc.passes.bind import rule_facts
+
+        predicate = self.domain.predicate(rule.head.predicate)
+        head_types = {a.name: p.type for a, p in zip(rule.head.args, predicate.parameters)}
+        body = self._bound.resolve(rule.body)
+        types = dict(head_types)
+        core = body
+        if isinstance(body, ir.Exists):  # a projection: its witnesses range over the atoms' tuples too
+            types.update((v.name, v.type) for v in body.variables)
+            core = body.body
+        parts = list(core.operands) if isinstance(core, ir.And) else [core]
+        atoms = [n for n in ir.walk(body) if isinstance(n, ir.Atom)]
+        in_atoms = {t.name for p in parts if isinstance(p, ir.Atom) for t in p.args if isinstance(t, ir.Variable)}
+        variables = {t.name for t in _terms(body) if isinstance(t, ir.Variable)} | set(types)
+        # semi-naive where every solution comes from atoms' tuples (no variable ranges over a type)
+        conjunctive = all(isinstance(p, (ir.Atom, ir.Equals)) or _is_test(p) for p in parts) and variables <= in_atoms
+        facts = rule_facts(self._bound, rule, body, head_types)
+        reads = frozenset(a.predicate for a in atoms)
+        return _Rule(rule, body, head_types, reads, conjunctive, parts, types, facts)
+
+    # ------------------------------------------------------------ the state
+
+    def problem(self, goal: ir.Formula | str = ir.TRUE, name: str | None = None) -> ir.Problem:
+        """The problem of the current state: the bound facts, the feedback over them, `goal`."""
+        from tgc.loading import parse_goal
+
+        if isinstance(goal, str):
+            goal = parse_goal(goal, self.domain, "goal")
+        init = {ir.Atom(r.rule.head.predicate, tuple(map(ir.Constant, args))) for r in self._rules for args in r.facts}
+        init = (init - {a for a, value in self.feedback.items() if not value}) | {
+            a for a, v in self.feedback.items() if v
+        }
+        from tgc.scenes.vocabulary import natural_key
+
+        ordered = sorted(init, key=lambda a: (a.predicate, [natural_key(t.name) for t in a.args]))
+        problem = ir.Problem(
+            name or f"{self.scene.name}-{self.domain.name}",
+            self.domain.name,
+            tuple(self._bound.objects),
+            tuple(ordered),
+            goal,
+            metric=self.domain.has_costs,
+        )
+        self._check(problem, tuple(self.feedback))  # the bound facts were checked as bind made them
+        return problem
+
+    def _check(self, problem: ir.Problem, atoms: tuple[ir.Atom, ...]) -> None:
+        """The goal and `atoms` against the domain and the objects now: arity, names, types."""
+        ir.check_problem(dataclasses.replace(problem, init=atoms), self.domain)
+
+    def plan(self, goal: ir.Formula | str, planner: str | None = None, scrub: str | None = "instances", **options):
+        """A plan from the current state (tgc.plan's options: timeout, budget, improve, ...),
+        validated on the current full problem."""
+        from tgc.api import plan
+
+        return plan(self.domain, self.problem(goal), planner, scrub=scrub, **options)
+
+    # ------------------------------------------------------------ updates
+
+    def update(
+        self,
+        add: list[dict] = (),
+        remove: list[str] = (),
+        move: list[dict] = (),
+        inputs: dict[str, str] | None = None,
+        true: list[str] = (),
+        false: list[str] = (),
+        clear_feedback: bool = False,
+    ) -> dict[str, int]:
+        """Apply a map update and execution feedback; what changed, counted.
+
+        - `add`: {"kind": "item"|"receptacle", "name", "class", "location", "on" (an item's
+          receptacle), "size" (an item's), "openable" (a receptacle's)};
+        - `remove`: names of receptacles and items;
+        - `move`: {"name", "location", "on"} (an item onto a receptacle there, or none);
+        - `inputs`: the domain's scene inputs chosen again (the agent's `start`);
+        - `true` / `false`: ground atoms of the robot's own state ("holds(robot, item3_cup)")
+          set over what the scene binds, until `clear_feedback`.
+        """
+        from tgc.scenes.vocabulary import pddl_name
+
+        feedback = [(self._ground_atom(t), True) for t in true] + [(self._ground_atom(f), False) for f in false]
+        self._check_entries(add, remove, move)
+        changed_inputs = set(inputs or ())
+        if inputs:  # chosen again first: a value that does not fit leaves the session as it was
+            values, relations = dict(self._bound.values), dict(self._bound.relations)
+            try:
+                self._bound.values.clear()
+                self._bound.bind_inputs({**self.inputs, **inputs})
+            except TgcError:
+                self._bound.values.clear()
+                self._bound.values.update(values)
+                self._bound.relations.clear()
+                self._bound.relations.update(relations)
+                raise
+            self.inputs.update(inputs)
+        delta: dict[str, tuple[set, set]] = {}
+        objects_changed = False
+        for entry in add:
+            entry = dict(entry)
+            kind = entry.pop("kind", "item")
+            cls = pddl_name(_required(entry, "class", "add"))
+            attrs = {"cls": cls, "position": entry.get("position")}
+            if kind == "item":
+                attrs["size"] = entry.get("size") or self._bound_kb().item_size.get(cls) or "small"
+            else:
+                attrs["openable"] = bool(entry.get("openable", cls in self._bound_kb().openable))
+            name = _required(entry, "name", "add")
+            _merge(
+                delta, self.scene.add_leaf(kind, name, _required(entry, "location", "add"), entry.get("on"), **attrs)
+            )
+            objects_changed = True
+        for name in remove:
+            _merge(delta, self.scene.remove_leaf(name))
+            objects_changed = True
+        for entry in move:
+            _merge(
+                delta,
+                self.scene.move_leaf(
+                    _required(entry, "name", "move"), _required(entry, "location", "move"), entry.get("on")
+                ),
+            )
+        if objects_changed:
+            self._bound.reindex()
+        for relation, (added, removed) in delta.items():
+            self._bound.changed(relation, added, removed)
+        rules = 0
+        for rule in self._rules:
+            mentions_input = any(getattr(t, "name", None) in changed_inputs for t in _terms(rule.rule.body))
+            if mentions_input or rule.reads & changed_inputs or (objects_changed and not rule.conjunctive):
+                rule.facts = self._reevaluate(rule)
+            elif rule.reads & delta.keys():
+                rule.facts = self._delta(rule, delta) if rule.conjunctive else self._reevaluate(rule)
+            else:
+                continue
+            rules += 1
+        if clear_feedback:
+            self.feedback.clear()
+        self.feedback.update(feedback)
+        return {"relations": len(delta), "tuples": sum(len(a) + len(r) for a, r in delta.values()), "rules": rules}
+
+    def _check_entries(self, add, remove, move) -> None:
+        """Every entry of an update well-formed and naming what the scene has, before any is
+        applied: a bad update changes nothing."""
+        nodes = self.scene.graph.nodes
+        removed = set()
+
+        def require(name, kind, what):
+            if nodes.get(name, {}).get("kind") != kind or name in removed:
+                raise TgcError(f"{what}: '{name}' is not a {kind} of the scene", hint=did_you_mean(str(name), nodes))
+
+        for entry in add:
+            name = _required(entry, "name", "add")
+            if entry.get("kind", "item") not in ("item", "receptacle"):
+                raise TgcError(f"add '{name}': only receptacles and items are added, not a {entry.get('kind')}")
+            if name in nodes:
+                raise TgcError(f"add '{name}': the scene has it already", hint="move it instead")
+            _required(entry, "class", "add")
+            require(_required(entry, "location", "add"), "location", f"add '{name}'")
+            if entry.get("on") is not None:
+                require(entry["on"], "receptacle", f"add '{name}'")
+        for name in remove:
+            kind = nodes.get(name, {}).get("kind")
+            if kind not in ("item", "receptacle") or name in removed:
+                raise TgcError(
+                    f"remove '{name}': only receptacles and items are removed; it is {kind or 'not in the scene'}"
+                )
+            removed.add(name)
+        for entry in move:
+            name = _required(entry, "name", "move")
+            if nodes.get(name, {}).get("kind") not in ("item", "receptacle") or name in removed:
+                raise TgcError(f"move '{name}': it is not in the scene", hint=did_you_mean(str(name), nodes))
+            require(_required(entry, "location", "move"), "location", f"move '{name}'")
+            if entry.get("on") is not None:
+                require(entry["on"], "receptacle", f"move '{name}'")
+
+    def _bound_kb(self):
+        from tgc.scenes.knowledge import knowledge
+
+        return knowledge()
+
+    def _reevaluate(self, rule: _Rule) -> set[tuple[str, ...]]:
+        from tgc.passes.bind import rule_facts
+
+        return rule_facts(self._bound, rule.rule, rule.body, rule.head_types)
+
+    def _delta(self, rule: _Rule, delta: dict[str, tuple[set, set]]) -> set[tuple[str, ...]]:
+        """The rule's facts after `delta`: a derivation through an added tuple adds its fact; a
+        fact with a derivation through a removed tuple (in the relations before the change) is
+        dropped unless it is derived again now."""
+        query = self._bound.query
+        head = [a.name for a in rule.rule.head.args]
+        parts = rule.parts
+        facts = set(rule.facts)
+        before: dict[str, set] = {}  # the changed relations as they were, where a join reads them
+        reads_rest = {p.predicate for p in parts if isinstance(p, ir.Atom)}
+        if len([p for p in parts if isinstance(p, ir.Atom)]) > 1:
+            before = {
+                name: (query.relations[name] - added) | removed
+                for name, (added, removed) in delta.items()
+                if name in reads_rest
+            }
+        suspects = set()
+        for index, atom in enumerate(parts):
+            if not isinstance(atom, ir.Atom) or atom.predicate not in delta:
+                continue
+            added, removed = delta[atom.predicate]
+            rest = parts[:index] + parts[index + 1 :]
+            for t in removed:
+                suspects |= self._pinned(rest, atom, t, head, rule.types, before, removed=True)
+            for t in added:
+                facts |= self._pinned(rest, atom, t, head, rule.types, {}, removed=False)
+        for fact in suspects:
+            binding = dict(zip(head, fact))
+            if next(query.solutions(rule.body, rule.head_types, binding), None) is None:
+                facts.discard(fact)
+        return facts
+
+    def _pinned(self, rest, atom: ir.Atom, values: tuple, head, types, before: dict, removed: bool) -> set:
+        """The heads of the rule's solutions with `atom` the tuple `values`, the rest over the
+        relations now, or for a `removed` tuple over those `before` the change (its objects
+        may be gone from their types: no type check on them)."""
+        from tgc.passes.bind import SceneQuery
+
+        binding: dict[str, str] = {}
+        for term, value in zip(atom.args, values):
+            if isinstance(term, ir.Variable):
+                if binding.setdefault(term.name, value) != value:
+                    return set()
+                known = removed or value in self._bound.query.domain_set(types.get(term.name, ""))
+                if term.name in types and not known:  # a removed tuple's objects may be gone: no check
+                    return set()
+            elif self._bound.query.value(term, {}) != value:
+                return set()
+        query = self._bound.query
+        if before:
+            query = SceneQuery({**query.relations, **before}, query.domains, query.constants)
+        body = ir.combine(ir.And, rest)
+        return {tuple(s[h] for h in head) for s in query.solutions(body, types, binding)}
+
+    def _ground_atom(self, text: str) -> ir.Atom:
+        from tgc.loading import parse_goal
+
+        atom = parse_goal(text, self.domain, "feedback")
+        if not isinstance(atom, ir.Atom):
+            raise TgcError(
+                f"feedback '{text}' is not one atom", hint="give atoms such as holds(robot, item3_cup_smallitem)"
+            )
+        self._check(ir.Problem("feedback", self.domain.name, tuple(self._bound.objects), ()), (atom,))
+        return atom
+
+
+def _is_test(f: ir.Formula) -> bool:
+    """A condition that reads no relation: (in)equality of terms."""
+    return isinstance(f, ir.Not) and isinstance(f.operand, ir.Equals)
+
+
+def _terms(f: ir.Formula):
+    for node in ir.walk(f):
+        if isinstance(node, ir.Atom):
+            yield from node.args
+        elif isinstance(node, ir.Equals):
+            yield node.left
+            yield node.right
+
+
+def _merge(delta: dict[str, tuple[set, set]], more: dict[str, tuple[set, set]]) -> None:
+    for relation, (added, removed) in more.items():
+        old_added, old_removed = delta.setdefault(relation, (set(), set()))
+        for t in removed:
+            if t in old_added:
+                old_added.discard(t)
+            else:
+                old_removed.add(t)
+        for t in added:
+            if t in old_removed:
+                old_removed.discard(t)
+            else:
+                old_added.add(t)
+
+
+def _required(entry: dict, key: str, what: str):
+    if key not in entry:
+        raise TgcError(f"an '{what}' entry needs '{key}': {entry!r}"[:200])
+    return entry[key]

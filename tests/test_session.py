@@ -1,0 +1,129 @@
+"""tgc.Session: a scene bound once and updated in place plans what a fresh bind of the same
+scene would (the same problem, facts for facts), and its plans validate on that problem."""
+
+from __future__ import annotations
+
+import dataclasses
+import random
+
+import pytest
+
+from conftest import ROOT
+from tgc import Session, ir, plan
+from tgc.errors import Source, TgcError
+from tgc.passes.bind import Task, bind
+from tgc.scenes.generator import generate
+from tgc.validate import parse_plan, validate_plan
+
+FLAT = ROOT / "examples" / "scenes" / "flat.yaml"
+
+
+def _random_update(session: Session, rng: random.Random) -> dict:
+    scene = session.scene
+    items, receptacles = scene.of_kind("item"), scene.of_kind("receptacle")
+    locations = scene.of_kind("location")
+    choice = rng.randrange(5)
+    if choice == 4:  # the agent elsewhere: another room's door
+        doors = sorted(place for place, _ in scene.relations()["door"])
+        return {"inputs": {"start": rng.choice(doors)}}
+    if choice == 0 and items:
+        item, target = rng.choice(items), rng.choice(receptacles)
+        location = scene.parent(target)
+        return {"move": [{"name": item, "location": location, "on": target}]}
+    if choice == 1 and items:
+        return {"move": [{"name": rng.choice(items), "location": rng.choice(locations)}]}
+    if choice == 2:
+        target = rng.choice(receptacles)
+        number = rng.randrange(10**6)
+        return {
+            "add": [
+                {
+                    "kind": "item",
+                    "name": f"item{number}_cup_smallitem",
+                    "class": "cup",
+                    "location": scene.parent(target),
+                    "on": target,
+                }
+            ]
+        }
+    if items:
+        return {"remove": [rng.choice(items)]}
+    return {}
+
+
+def _fresh(session: Session) -> ir.Problem:
+    """The problem a fresh bind makes of a copy of the session's scene as it is now."""
+    from tgc.scenes.scenefile import dump_scene, load_scene_file
+
+    copy = load_scene_file(Source("copy.json", dump_scene(session.scene, "json")))
+    return bind(session.domain, copy, Task(dict(session.inputs)))
+
+
+@pytest.mark.parametrize("domain", ["rearrangement", "courier", "lifted-rearrangement"])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_updates_give_the_problem_a_fresh_bind_gives(domain, seed):
+    rng = random.Random(seed)
+    session = Session(domain, generate("tiny", seed), params={"bag_slots": "2"} if "courier" in domain else None)
+    for _ in range(25):
+        session.update(**_random_update(session, rng))
+        ours, fresh = session.problem(), _fresh(session)
+        assert set(ours.init) == set(fresh.init)
+        assert {o.name: o.type for o in ours.objects} == {o.name: o.type for o in fresh.objects}
+
+
+def test_a_session_plans_valid_plans_and_replans_after_a_move():
+    session = Session("rearrangement", FLAT)
+    goal = "inreceptacle(item20_apple_smallitem, receptacle10_refrigerator)"
+    first = session.plan(goal, timeout=60)
+    assert first.status == "solved"
+    assert validate_plan(session.domain, session.problem(goal), parse_plan(Source("plan", "\n".join(first.plan))))
+    table = "receptacle12_dining_table"
+    session.update(
+        move=[
+            {
+                "name": "item20_apple_smallitem",
+                "location": session.scene.parent("receptacle10_refrigerator"),
+                "on": "receptacle10_refrigerator",
+            }
+        ]
+    )
+    assert session.plan(goal, timeout=60).length == 0  # the map now says it is done
+    session.update(move=[{"name": "item20_apple_smallitem", "location": session.scene.parent(table), "on": table}])
+    again = session.plan(goal, timeout=60)
+    fresh = dataclasses.replace(_fresh(session), goal=session.problem(goal).goal)
+    assert again.status == "solved" and again.plan == plan(session.domain, fresh, timeout=60, scrub="instances").plan
+    assert validate_plan(session.domain, fresh, parse_plan(Source("plan", "\n".join(again.plan))))
+
+
+def test_feedback_sets_the_robots_own_state():
+    session = Session("rearrangement", FLAT)
+    session.update(
+        true=["holds(robot, item20_apple_smallitem)", "holdsany(robot)"],
+        false=["inreceptacle(item20_apple_smallitem, receptacle12_dining_table)"],
+    )
+    problem = session.problem()
+    assert ir.Atom("holds", (ir.Constant("robot"), ir.Constant("item20_apple_smallitem"))) in problem.init
+    session.update(clear_feedback=True)
+    assert ir.Atom("holds", (ir.Constant("robot"), ir.Constant("item20_apple_smallitem"))) not in session.problem().init
+
+
+@pytest.mark.parametrize(
+    "update, message",
+    [
+        ({"remove": ["room1_kitchen"]}, "only receptacles and items"),
+        ({"inputs": {"start": "room1_kitchen"}}, "start"),
+        (
+            {"remove": ["item20_apple_smallitem"], "move": [{"name": "item20_apple_smallitem", "location": "x"}]},
+            "not in the scene",
+        ),
+        ({"move": [{"name": "nothing", "location": "x"}]}, "not in the scene"),
+        ({"add": [{"kind": "item", "name": "item9_cup_smallitem", "class": "cup"}]}, "needs 'location'"),
+        ({"true": ["holds(robot)"]}, "holds"),
+    ],
+)
+def test_bad_updates_are_clear_errors_and_change_nothing(update, message):
+    session = Session("rearrangement", FLAT)
+    before = set(session.problem().init)
+    with pytest.raises(TgcError, match=message):
+        session.update(**update)
+    assert set(session.problem().init) == before
