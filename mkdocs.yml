@@ -17,6 +17,7 @@ nav:
   - SCRUB: scrub.md
   - Planners: planners.md
   - SAT: sat.md
+  - Resident sessions and tgc serve: sessions.md
   - Benchmarking: benchmarking.md
   - Learned planners: learned.md
   - Your own domain, end to end: own-domain.md

@@ -21,6 +21,7 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tests"))  # differential.py's UP checks
 
 
 def problems_of(folder: Path) -> list[tuple[Path, Path]]:
@@ -62,21 +63,14 @@ def _verdicts(domain: Path, problem: Path, plan_text: str) -> tuple[bool | None,
 
 
 def _up_valid(domain: Path, problem: Path, steps) -> bool | None:
+    """UP's validator on the plan, None where UP cannot read the files."""
     import warnings
+
+    from differential import up_problem, up_valid  # tests/differential.py: one way to ask UP
 
     warnings.filterwarnings("ignore")
     try:
-        from unified_planning.engines.plan_validator import SequentialPlanValidator
-        from unified_planning.io import PDDLReader
-        from unified_planning.plans import ActionInstance, SequentialPlan
-
-        up = PDDLReader().parse_problem(str(domain), str(problem))
-        actions = {a.name.lower(): a for a in up.actions}
-        objects = {o.name.lower(): o for o in up.all_objects}
-        plan = SequentialPlan([ActionInstance(actions[s.action], [objects[a] for a in s.args]) for s in steps])
-        validator = SequentialPlanValidator()
-        validator.skip_checks = True
-        return validator.validate(up, plan).status.name == "VALID"
+        return up_valid(up_problem(domain, problem), steps)
     except Exception:  # noqa: BLE001 - UP reads less than tgc and FD: no verdict then
         return None
 

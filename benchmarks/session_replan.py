@@ -85,7 +85,57 @@ def main(argv: list[str] | None = None) -> int:
             median, p99 = statistics.median(values) * 1000, _quantile(values, 0.99) * 1000
             print(f"{name:16s} median {median:8.1f} ms   p99 {p99:8.1f} ms")
         print(f"{checked} of {args.rounds} rounds checked against a fresh bind: same facts, plan valid")
+        _over_http(path, goal, items, receptacles, args, rng)
     return 0
+
+
+def _over_http(path: Path, goal: str, items, receptacles, args, rng) -> None:
+    """The same rounds through `tgc serve` on loopback (skipped without FastAPI)."""
+    import socket
+
+    from tgc.client import Client
+    from tgc.errors import TgcError
+
+    try:
+        import fastapi  # noqa: F401
+    except ImportError:
+        print("over HTTP: skipped (pip install 'tgc[serve]')")
+        return
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    server = subprocess.Popen([sys.executable, "-m", "tgc", "serve", "--port", str(port)], stderr=subprocess.DEVNULL)
+    try:
+        client = Client(f"http://127.0.0.1:{port}", timeout=args.timeout * 2)
+        for _ in range(300):
+            try:
+                client.health()
+                break
+            except TgcError:
+                time.sleep(0.1)
+        start = time.perf_counter()
+        remote = client.session("rearrangement", path)
+        made = time.perf_counter() - start
+        remote.plan(goal, timeout=args.timeout)
+        rounds = []
+        scene = tgc_scene(path)
+        for _ in range(args.rounds):
+            item, target = rng.choice(items), rng.choice(receptacles)
+            start = time.perf_counter()
+            remote.update(move=[{"name": item, "location": scene.parent(target), "on": target}])
+            remote.plan(goal, timeout=args.timeout)
+            rounds.append(time.perf_counter() - start)
+        median, p99 = statistics.median(rounds) * 1000, _quantile(rounds, 0.99) * 1000
+        print(f"over HTTP: session made in {made:.2f} s; update + replan median {median:.1f} ms, p99 {p99:.1f} ms")
+    finally:
+        server.terminate()
+        server.wait(timeout=30)
+
+
+def tgc_scene(path: Path):
+    import tgc
+
+    return tgc.load_scene(path).scene
 
 
 if __name__ == "__main__":

@@ -446,13 +446,9 @@ def _runner_alive(machine: str, pid: int, expires: float) -> bool:
         return False
     if machine != platform.node():
         return True
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        pass
-    return True
+    from tgc.files import process_alive
+
+    return process_alive(pid)
 
 
 def claim(db: sqlite3.Connection, job: Job, retry: frozenset[str]) -> bool:

@@ -10,7 +10,7 @@ import os
 import sys
 
 from tgc import __version__
-from tgc.commands import bench, plan, planners, report, sample, sat, scene, scrub, suites, train, validate
+from tgc.commands import bench, plan, planners, report, sample, sat, scene, scrub, serve, suites, train, validate
 from tgc.commands import compile as compile_
 from tgc.commands.common import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_OK
 from tgc.errors import STRICT_VARIABLE, TgcError, did_you_mean, forget_warnings
@@ -21,7 +21,7 @@ OUT_OF_MEMORY = (
 )
 _RESERVE: bytearray | None = bytearray(1 << 22)  # freed to say so when memory has run out
 
-COMMANDS = (compile_, scene, sample, plan, validate, scrub, planners, sat, bench, train, report, suites)
+COMMANDS = (compile_, scene, sample, plan, validate, scrub, planners, sat, bench, train, report, suites, serve)
 
 
 class Parser(argparse.ArgumentParser):

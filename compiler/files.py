@@ -77,7 +77,8 @@ def check_output(path: str | Path, folder: bool) -> Path:
     return path
 
 
-def _alive(pid: int) -> bool:
+def process_alive(pid: int) -> bool:
+    """Whether a process of this machine with that id runs (one of another user counts)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
@@ -95,7 +96,7 @@ def _own_leftovers(folder: Path, name: str) -> list[Path]:
         if (
             parts
             and parts[0].isdigit()
-            and not _alive(int(parts[0]))
+            and not process_alive(int(parts[0]))
             and (path.name.endswith(STAGED) or ".old" in path.name)
         ):
             found.append(path)

@@ -50,6 +50,10 @@ def pddl_grammar_words() -> list[str]:
     return sorted(words)
 
 
+# the smallest suite `tgc sample` makes (one training and one test problem on a generated scene); --out DIR follows
+TINY_SAMPLE = ("sample", "taskographyv2tiny1", "--generate", "tiny", "--train-problems", "1", "--test-problems", "1")
+
+
 def run_tgc(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
     """Run the `tgc` CLI in a fresh interpreter, as a user would."""
     return subprocess.run(

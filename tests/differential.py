@@ -266,13 +266,13 @@ def _fast_downward(alias: str, domain: Path, problem: Path, work: Path) -> tuple
     return f"error: {run.tail()[-300:]}", None
 
 
-def _up_problem(domain: Path, problem: Path):
+def up_problem(domain: Path, problem: Path):
     from unified_planning.io import PDDLReader
 
     return PDDLReader().parse_problem(str(domain), str(problem))
 
 
-def _up_valid(up_problem, steps) -> bool:
+def up_valid(up_problem, steps) -> bool:
     from unified_planning.engines.plan_validator import SequentialPlanValidator
     from unified_planning.plans import ActionInstance, SequentialPlan
 
@@ -323,13 +323,13 @@ def check(seed: int) -> Outcome:
         ):
             fail("tgc's PDDL output does not read back to itself")
         try:
-            up_original = _up_problem(*original)
+            up_original = up_problem(*original)
         except Exception as error:  # noqa: BLE001 - UP may refuse what tgc reads; then it says nothing
             up_original = None
             outcome.notes[f"UP cannot read the original: {type(error).__name__}"] += 1
         if up_original is not None:
             try:
-                _up_problem(*written)
+                up_problem(*written)
             except Exception as error:  # noqa: BLE001
                 fail(f"UP reads the original but not tgc's output: {error!r}"[:300])
         fd_status, fd_plan = _fast_downward("lama-first", *original, work / "fd")
@@ -360,7 +360,7 @@ def check(seed: int) -> Outcome:
                 fail(f"{name} says unsolvable; Fast Downward solves it")
             if report.status == "solved":
                 steps = parse_plan(Source("plan", "\n".join(report.plan)))
-                if up_original is not None and not _up_valid(up_original, steps):
+                if up_original is not None and not up_valid(up_original, steps):
                     fail(f"UP's validator rejects {name}'s plan {report.plan}")
                 if fd_status == "unsolvable":
                     fail(f"{name} has a plan; Fast Downward says unsolvable")

@@ -6,7 +6,7 @@ import json
 import subprocess
 import sys
 
-from conftest import ROOT, run_tgc
+from conftest import ROOT, TINY_SAMPLE, run_tgc
 from tgc.loading import load_domain, load_problem
 from tgc.resources import builtin_domains
 
@@ -151,21 +151,7 @@ def test_every_result_command_prints_json(tmp_path):
     scrubbed = as_json("scrub", "rearrangement", apartment, "--out", tmp_path / "s.pddl", "--stats")
     assert scrubbed["out"] == str(tmp_path / "s.pddl") and set(scrubbed["stats"]) == {"full", "scrubbed"}
     suite = tmp_path / "suite"
-    assert (
-        run_tgc(
-            "sample",
-            "taskographyv2tiny1",
-            "--generate",
-            "tiny",
-            "--train-problems",
-            "1",
-            "--test-problems",
-            "1",
-            "--out",
-            suite,
-        ).returncode
-        == 0
-    )
+    assert run_tgc(*TINY_SAMPLE, "--out", suite).returncode == 0
     bench = as_json(
         "bench",
         "--suite",

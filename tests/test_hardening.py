@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import OFFICIAL_PDDL, ROOT, assert_bad_input, needs_official, tgc_in_process
+from conftest import OFFICIAL_PDDL, ROOT, TINY_SAMPLE, assert_bad_input, needs_official, tgc_in_process
 
 APARTMENT = ROOT / "examples" / "apartment" / "problem.pddl"
 NEGATIVE = ROOT / "tests" / "data" / "features" / "negative.pddl"
@@ -61,18 +61,7 @@ def read_only(tmp_path):
     [
         ("compile", "rearrangement", "--problem", APARTMENT, "--out", "{ro}/out"),
         ("plan", NEGATIVE, NEGATIVE_PROBLEM, "--out", "{ro}/plan.txt"),
-        (
-            "sample",
-            "taskographyv2tiny1",
-            "--generate",
-            "tiny",
-            "--train-problems",
-            "1",
-            "--test-problems",
-            "1",
-            "--out",
-            "{ro}/suite",
-        ),
+        (*TINY_SAMPLE, "--out", "{ro}/suite"),
         ("scene", "draw", ROOT / "examples" / "scenes" / "flat.yaml", "--out", "{ro}/flat.png"),
         ("scene", "generate", "--preset", "tiny", "--out", "{ro}/scene.yaml"),
         ("scrub", "rearrangement", APARTMENT, "--out", "{ro}/small.pddl"),

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import dataclasses
 import random
+import subprocess
+import sys
 
 import pytest
 
@@ -127,3 +129,14 @@ def test_bad_updates_are_clear_errors_and_change_nothing(update, message):
     with pytest.raises(TgcError, match=message):
         session.update(**update)
     assert set(session.problem().init) == before
+
+
+def run_tgc_python(script):
+    return subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300)
+
+
+def test_the_robot_example_replans_as_its_map_changes():
+    result = run_tgc_python(ROOT / "examples" / "robot" / "replan.py")
+    assert result.returncode == 0, result.stderr
+    first, moved, removed = result.stdout.splitlines()
+    assert int(first.split()[2]) > int(moved.split()[4]) > 0 and "unknown object" in removed

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tgc.errors import TgcError, input_file, read_source
+from tgc.errors import Source, TgcError, input_file, read_source
 from tgc.scenes.derive import build_scene
 from tgc.scenes.model import SceneGraph
 from tgc.scenes.pddl_problem import LoadedScene, scene_from_problem
@@ -24,7 +24,11 @@ def detect(path: Path) -> str:
         raise TgcError.in_file(path, f"cannot read: {exc.strerror or exc}") from None
     if head.startswith(b"PK"):
         return "gibson"
-    text = head.decode("utf-8", errors="replace")
+    return kind_of_text(head.decode("utf-8", errors="replace"), path)
+
+
+def kind_of_text(text: str, where) -> str:
+    """'pddl', 'spark' or 'tgc' by a text's first lines."""
     for line in text.splitlines():
         stripped = line.strip()
         if not stripped or stripped.startswith((";", "#")):
@@ -38,29 +42,38 @@ def detect(path: Path) -> str:
         return "spark"
     if "tgc_scene" in text:
         return "tgc"
-    raise TgcError.in_file(path, "cannot tell what kind of scene file this is", hint=f"tgc reads {KINDS}")
+    raise TgcError.in_file(where, "cannot tell what kind of scene file this is", hint=f"tgc reads {KINDS}")
 
 
 def load_scene(path: str | Path, voxel: float | None = None) -> LoadedScene:
     """The scene in `path`; `voxel` (metres) overrides the grid of a raw scene's derivation."""
     path = Path(path)
     kind = detect(path)
-    if kind == "pddl":
-        if voxel is not None:
-            raise TgcError.in_file(path, "--voxel applies to raw scenes; a PDDL problem's locations are fixed")
-        return scene_from_problem(read_source(path))
     if kind == "gibson":
         from tgc.scenes.gibson import read_gibson
 
-        read = read_gibson(path)
-    elif kind == "spark":
+        return _built(read_gibson(path), voxel, path)
+    return load_scene_source(read_source(path), voxel, kind)
+
+
+def load_scene_source(source: Source, voxel: float | None = None, kind: str | None = None) -> LoadedScene:
+    """A scene given as text (a tgc scene file, a Spark-DSG graph or a PDDL problem), named as
+    its `source` is (`tgc serve`'s request body: no file of its own)."""
+    kind = kind or kind_of_text(source.text[:65536], source.name)
+    if kind == "pddl":
+        if voxel is not None:
+            raise TgcError.in_file(source.name, "--voxel applies to raw scenes; a PDDL problem's locations are fixed")
+        return scene_from_problem(source)
+    if kind == "spark":
         from tgc.scenes.spark import read_spark
 
-        read = read_spark(read_source(path))
-    else:
-        from tgc.scenes.scenefile import read_scene_file
+        return _built(read_spark(source), voxel, source.name)
+    from tgc.scenes.scenefile import read_scene_file
 
-        read = read_scene_file(read_source(path))
+    return _built(read_scene_file(source), voxel, source.name)
+
+
+def _built(read, voxel: float | None, path) -> LoadedScene:
     if isinstance(read, SceneGraph):
         if voxel is not None:
             raise TgcError.in_file(path, "--voxel applies to raw scenes; this full-form file's locations are fixed")
