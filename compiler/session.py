@@ -139,6 +139,14 @@ class Session:
         """
         from tgc.scenes.vocabulary import pddl_name
 
+        for what, atoms in (("true", true), ("false", false)):
+            if not isinstance(atoms, (list, tuple)) or not all(isinstance(a, str) for a in atoms):
+                raise TgcError(f"'{what}' is a list of atoms as text, not {_shown(atoms)}")
+        if inputs is not None and (
+            not isinstance(inputs, dict)
+            or not all(isinstance(v, str) and isinstance(k, str) for k, v in inputs.items())
+        ):
+            raise TgcError(f"'inputs' maps input names to values (text), not {_shown(inputs)}")
         feedback = [(self._ground_atom(t), True) for t in true] + [(self._ground_atom(f), False) for f in false]
         self._check_entries(add, remove, move)
         changed_inputs = set(inputs or ())
@@ -204,30 +212,44 @@ class Session:
         applied: a bad update changes nothing."""
         nodes = self.scene.graph.nodes
         removed = set()
+        for what, entries in (("add", add), ("remove", remove), ("move", move)):
+            if not isinstance(entries, (list, tuple)):
+                raise TgcError(f"'{what}' is a list, not {_shown(entries)}")
+            for entry in entries:
+                if what != "remove" and not isinstance(entry, dict):
+                    raise TgcError(f"an '{what}' entry is an object, not {_shown(entry)}")
+        for entry in add:
+            for key in ("kind", "size"):
+                if entry.get(key) is not None and not isinstance(entry[key], str):
+                    raise TgcError(f"an 'add' entry's '{key}' is a name, not {_shown(entry[key])}")
+            if entry.get("openable") is not None and not isinstance(entry["openable"], bool):
+                raise TgcError(f"an 'add' entry's 'openable' is true or false, not {_shown(entry['openable'])}")
 
         def require(name, kind, what):
+            if not isinstance(name, str):
+                raise TgcError(f"{what}: a name is text, not {_shown(name)}")
             if nodes.get(name, {}).get("kind") != kind or name in removed:
                 raise TgcError(f"{what}: '{name}' is not a {kind} of the scene", hint=did_you_mean(str(name), nodes))
 
         for entry in add:
-            name = _required(entry, "name", "add")
+            name = _text(_required(entry, "name", "add"), "an added object's name")
             if entry.get("kind", "item") not in ("item", "receptacle"):
                 raise TgcError(f"add '{name}': only receptacles and items are added, not a {entry.get('kind')}")
             if name in nodes:
                 raise TgcError(f"add '{name}': the scene has it already", hint="move it instead")
-            _required(entry, "class", "add")
+            _text(_required(entry, "class", "add"), f"the class of '{name}'")
             require(_required(entry, "location", "add"), "location", f"add '{name}'")
             if entry.get("on") is not None:
                 require(entry["on"], "receptacle", f"add '{name}'")
         for name in remove:
-            kind = nodes.get(name, {}).get("kind")
+            kind = nodes.get(_text(name, "a removed object's name"), {}).get("kind")
             if kind not in ("item", "receptacle") or name in removed:
                 raise TgcError(
                     f"remove '{name}': only receptacles and items are removed; it is {kind or 'not in the scene'}"
                 )
             removed.add(name)
         for entry in move:
-            name = _required(entry, "name", "move")
+            name = _text(_required(entry, "name", "move"), "a moved object's name")
             if nodes.get(name, {}).get("kind") not in ("item", "receptacle") or name in removed:
                 raise TgcError(f"move '{name}': it is not in the scene", hint=did_you_mean(str(name), nodes))
             require(_required(entry, "location", "move"), "location", f"move '{name}'")
@@ -337,6 +359,16 @@ def _merge(delta: dict[str, tuple[set, set]], more: dict[str, tuple[set, set]]) 
                 old_removed.discard(t)
             else:
                 old_added.add(t)
+
+
+def _shown(value) -> str:
+    return repr(value)[:60]
+
+
+def _text(value, what: str) -> str:
+    if not isinstance(value, str) or not value:
+        raise TgcError(f"{what} is a name, not {_shown(value)}")
+    return value
 
 
 def _required(entry: dict, key: str, what: str):

@@ -4,11 +4,14 @@ scene would (the same problem, facts for facts), and its plans validate on that 
 from __future__ import annotations
 
 import dataclasses
+import os
 import random
 import subprocess
 import sys
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from conftest import ROOT
 from tgc import Session, ir, plan
@@ -18,6 +21,7 @@ from tgc.scenes.generator import generate
 from tgc.validate import parse_plan, validate_plan
 
 FLAT = ROOT / "examples" / "scenes" / "flat.yaml"
+FUZZED = Session("rearrangement", FLAT)  # one session the fuzzer's updates accumulate on
 
 
 def _random_update(session: Session, rng: random.Random) -> dict:
@@ -140,3 +144,41 @@ def test_the_robot_example_replans_as_its_map_changes():
     assert result.returncode == 0, result.stderr
     first, moved, removed = result.stdout.splitlines()
     assert int(first.split()[2]) > int(moved.split()[4]) > 0 and "unknown object" in removed
+
+
+JSON_VALUES = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.text(max_size=30),
+    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=10), inner, max_size=4),
+    max_leaves=12,
+)
+NAMES = st.sampled_from(["item20_apple_smallitem", "receptacle10_refrigerator", "room1_kitchen", "nothing", ""])
+ENTRY = st.dictionaries(
+    st.sampled_from(["kind", "name", "class", "location", "on", "size", "openable"]), NAMES | JSON_VALUES
+)
+
+
+@settings(max_examples=int(os.environ.get("TGC_FUZZ_UPDATES", 150)), deadline=None)
+@given(
+    st.fixed_dictionaries(
+        {},
+        optional={
+            "add": st.lists(ENTRY, max_size=2),
+            "remove": st.lists(NAMES | JSON_VALUES, max_size=2),
+            "move": st.lists(ENTRY, max_size=2),
+            "inputs": st.dictionaries(st.sampled_from(["start", "other"]), NAMES | JSON_VALUES, max_size=2),
+            "true": st.lists(st.text(max_size=40) | st.just("holds(robot, item20_apple_smallitem)"), max_size=2),
+        },
+    )
+)
+def test_any_update_is_applied_or_one_clear_error_that_changes_nothing(update):
+    """What a client sends (tgc serve passes these on): either it applies, or a TgcError and
+    the session's problem is as it was; never another exception."""
+    session = FUZZED
+    before = set(session.problem().init)
+    try:
+        session.update(**update)
+    except TgcError:
+        assert set(session.problem().init) == before
+    else:  # applied: still the problem a fresh bind gives
+        assert set(session.problem().init) == set(_fresh(session).init) | {a for a, v in session.feedback.items() if v}
+        session.update(clear_feedback=True)
