@@ -3,6 +3,7 @@ over HTTP/JSON, errors raised as TgcError with the server's message and hint."""
 
 from __future__ import annotations
 
+import http.client
 import json
 import urllib.error
 import urllib.request
@@ -34,6 +35,8 @@ class Client:
             raise TgcError(f"{exc.code}: {said.get('error')}", hint=said.get("hint")) from None
         except urllib.error.URLError as exc:
             raise TgcError(f"cannot reach {self.url}: {exc.reason}", hint="is `tgc serve` running?") from None
+        except (http.client.HTTPException, OSError) as exc:  # the server went away mid-request
+            raise TgcError(f"{self.url} closed the connection: {exc or type(exc).__name__}") from None
         return json.loads(text) if text.startswith("{") else {"text": text}
 
     def health(self) -> dict:

@@ -223,6 +223,20 @@ def serve(host: str, port: int, token: str | None, max_sessions: int) -> None:
             f"serving on {host} needs a token",
             hint="give --token TOKEN (or TGC_SERVE_TOKEN); clients send Authorization: Bearer TOKEN",
         )
+    import socket
+
     import uvicorn
 
-    uvicorn.run(create_app(token, max_sessions), host=host, port=port, log_level="warning")
+    try:  # said here as bad input, before uvicorn would log it and exit
+        socket.create_server((host, port)).close()
+    except OSError as exc:
+        raise TgcError(f"cannot listen on {host}:{port}: {exc.strerror or exc}", hint="choose another --port") from None
+    from tgc.backends.planners.runner import stop_all
+
+    class Server(uvicorn.Server):
+        def handle_exit(self, sig, frame) -> None:  # SIGINT, SIGTERM: plans in flight end now, not in minutes
+            stop_all()
+            super().handle_exit(sig, frame)
+
+    config = uvicorn.Config(create_app(token, max_sessions), host=host, port=port, log_level="warning")
+    Server(config).run()

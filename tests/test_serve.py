@@ -149,3 +149,51 @@ def test_a_chunked_body_past_the_limit_is_refused_as_it_streams(server):
     with pytest.raises(urllib.error.HTTPError) as failed:
         urllib.request.urlopen(request)
     assert failed.value.code == 413 and "larger than" in json.loads(failed.value.read().decode())["error"]
+
+
+def test_a_port_in_use_is_bad_input():
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        result = run_tgc("serve", "--port", str(taken.getsockname()[1]))
+    assert result.returncode == 2 and "cannot listen on" in result.stderr and "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM, signal.SIGINT, signal.SIGHUP, signal.SIGQUIT])
+def test_a_server_killed_while_planning_leaves_no_process(tmp_path, sig):
+    """A long plan in flight (an optimal planner on a medium building's full problem), the server
+    killed by `sig`: its planner and supervisor go with it, within seconds."""
+    psutil = pytest.importorskip("psutil")
+    from tgc.scenes.generator import generate
+    from tgc.scenes.scenefile import dump_scene
+
+    port = _free_port()
+    process = subprocess.Popen([sys.executable, "-m", "tgc", "serve", "--port", str(port)], stderr=subprocess.DEVNULL)
+    client = Client(f"http://127.0.0.1:{port}", timeout=120)
+    for _ in range(200):
+        try:
+            client.health()
+            break
+        except TgcError:
+            time.sleep(0.1)
+    scene = generate("medium", 0)
+    items, receptacles = scene.of_kind("item"), scene.of_kind("receptacle")
+    goal = " and ".join(f"inreceptacle({i}, {r})" for i, r in zip(items[:6], reversed(receptacles)))
+    remote = client.session("rearrangement", json.loads(dump_scene(scene, "json")))
+    with ThreadPoolExecutor(1) as pool:
+        pending = pool.submit(remote.plan, goal, planner="fd-opt-lmcut", scrub=None, timeout=300)
+        descendants = []
+        for _ in range(300):
+            descendants = psutil.Process(process.pid).children(recursive=True)
+            if descendants:
+                break
+            time.sleep(0.1)
+        assert descendants, "no planner started"
+        process.send_signal(sig)
+        process.wait(timeout=30)
+        try:  # SIGTERM and SIGINT end the plan and answer (not solved); the others answer nothing
+            assert pending.result(timeout=60)["status"] != "solved" and sig in (signal.SIGTERM, signal.SIGINT)
+        except TgcError as exc:
+            assert "closed the connection" in str(exc) or "cannot reach" in str(exc)
+    gone, alive = psutil.wait_procs(descendants, timeout=15)
+    assert not alive, [p.cmdline()[:3] for p in alive]
