@@ -20,7 +20,8 @@ log = logging.getLogger(__name__)
 
 # how long a plan is improved at most without a budget (with one: to its end, with restarts),
 # and how deep the neighbourhood searches go (deeper ones rarely help after reordering)
-IMPROVE_WORK, IMPROVE_DEPTH = 1_000_000, 2  # the default improvement's work (tgc.improve.Clock), its search depth
+IMPROVE_WORK, IMPROVE_DEPTH = 1_000_000, 2  # the default improvement's work at most (tgc.improve.Clock), its depth
+IMPROVE_WORK_PER_STEP = 4_000  # and per step of the plan: a short plan of a small task is not held up
 IMPROVE_CAP = 10.0  # seconds: where the default improvement's work takes longer, it stops, and says so
 VALIDATE_RESERVE = 0.03  # with a budget: the time left to validate the improved plan
 
@@ -157,7 +158,7 @@ def attempt(
 
             before = time.perf_counter()
             if deadline is None:  # the default: a fixed amount of work, the same plan on any machine
-                clock = Clock(before + IMPROVE_CAP, IMPROVE_WORK)
+                clock = Clock(before + IMPROVE_CAP, min(IMPROVE_WORK, IMPROVE_WORK_PER_STEP * max(1, len(steps))))
             else:
                 clock = Clock(deadline - VALIDATE_RESERVE)
             report.first_length = len(steps)
