@@ -94,7 +94,6 @@ def _over_http(path: Path, goal: str, items, receptacles, args, rng) -> None:
     import socket
 
     from tgc.client import Client
-    from tgc.errors import TgcError
 
     try:
         import fastapi  # noqa: F401
@@ -107,12 +106,7 @@ def _over_http(path: Path, goal: str, items, receptacles, args, rng) -> None:
     server = subprocess.Popen([sys.executable, "-m", "tgc", "serve", "--port", str(port)], stderr=subprocess.DEVNULL)
     try:
         client = Client(f"http://127.0.0.1:{port}", timeout=args.timeout * 2)
-        for _ in range(300):
-            try:
-                client.health()
-                break
-            except TgcError:
-                time.sleep(0.1)
+        client.wait(30)
         start = time.perf_counter()
         remote = client.session("rearrangement", path)
         made = time.perf_counter() - start

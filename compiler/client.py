@@ -42,6 +42,19 @@ class Client:
     def health(self) -> dict:
         return self._call("GET", "/health")
 
+    def wait(self, seconds: float = 20) -> dict:
+        """/health once the server answers (a server just started), else the TgcError of the last try."""
+        import time
+
+        deadline = time.monotonic() + seconds
+        while True:
+            try:
+                return self.health()
+            except TgcError:
+                if time.monotonic() > deadline:
+                    raise
+                time.sleep(0.1)
+
     def session(self, domain: str, scene: str | Path | dict, **options) -> "RemoteSession":
         """A session of `domain` on `scene` (a scene file's path, or its JSON as a dict)."""
         if isinstance(scene, dict):

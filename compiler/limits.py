@@ -27,13 +27,18 @@ MAX_ALIAS_EXPANSIONS = 100_000  # YAML nodes reached again through aliases (a bi
 
 def max_input_bytes() -> int:
     """MAX_INPUT_MB, or TGC_MAX_INPUT_MB where it is set to a positive number."""
-    value = os.environ.get("TGC_MAX_INPUT_MB", "")
+    return megabytes_setting("TGC_MAX_INPUT_MB", MAX_INPUT_MB)
+
+
+def megabytes_setting(variable: str, default: float) -> int:
+    """Bytes: `default` megabytes, or the positive number of megabytes the environment `variable` sets."""
+    value = os.environ.get(variable, "")
     try:
-        megabytes = float(value) if value else MAX_INPUT_MB
+        megabytes = float(value) if value else default
     except ValueError:
-        raise TgcError(f"TGC_MAX_INPUT_MB={value!r} is not a number of megabytes") from None
+        raise TgcError(f"{variable}={value!r} is not a number of megabytes") from None
     if not megabytes > 0 or megabytes == float("inf"):
-        raise TgcError(f"TGC_MAX_INPUT_MB={value!r} must be a positive number of megabytes")
+        raise TgcError(f"{variable}={value!r} must be a positive number of megabytes")
     return int(megabytes * 2**20)
 
 

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import hmac
 import json
-import os
 import secrets
 import threading
 import time
@@ -30,12 +29,9 @@ LOOPBACK = ("127.0.0.1", "::1", "localhost")
 
 
 def max_body_bytes() -> int:
-    value = os.environ.get("TGC_SERVE_MAX_MB", "")
-    try:
-        megabytes = float(value) if value else MAX_BODY_MB
-    except ValueError:
-        raise TgcError(f"TGC_SERVE_MAX_MB={value!r} is not a number of megabytes") from None
-    return int(megabytes * 2**20)
+    from tgc.limits import megabytes_setting
+
+    return megabytes_setting("TGC_SERVE_MAX_MB", MAX_BODY_MB)
 
 
 class NoSession(Exception):

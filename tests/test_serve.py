@@ -46,13 +46,9 @@ def server():
         stderr=subprocess.PIPE,
     )
     client = Client(f"http://127.0.0.1:{port}", token="s3cret", timeout=120)
-    for _ in range(200):
-        try:
-            client.health()
-            break
-        except TgcError:
-            time.sleep(0.1)
-    else:
+    try:
+        client.wait(20)
+    except TgcError:
         process.kill()
         pytest.fail(f"tgc serve did not start: {process.stderr.read().decode()[-2000:]}")
     yield client
@@ -170,12 +166,7 @@ def test_a_server_killed_while_planning_leaves_no_process(tmp_path, sig):
     port = _free_port()
     process = subprocess.Popen([sys.executable, "-m", "tgc", "serve", "--port", str(port)], stderr=subprocess.DEVNULL)
     client = Client(f"http://127.0.0.1:{port}", timeout=120)
-    for _ in range(200):
-        try:
-            client.health()
-            break
-        except TgcError:
-            time.sleep(0.1)
+    client.wait(20)
     scene = generate("medium", 0)
     items, receptacles = scene.of_kind("item"), scene.of_kind("receptacle")
     goal = " and ".join(f"inreceptacle({i}, {r})" for i, r in zip(items[:6], reversed(receptacles)))
