@@ -206,6 +206,7 @@ def main(argv: list[str] | None = None) -> int:
     goal_sizes = [int(g) for g in args.goals.split(",")]
     names = ("read", "bind", "scrub", "plan", "validate")
     rows = []
+    _print_header(names, goal_sizes)
     with tempfile.TemporaryDirectory() as tmp:
         for size in sizes:
             path = Path(tmp) / f"scene{size}.json"
@@ -224,7 +225,7 @@ def main(argv: list[str] | None = None) -> int:
                 for g in goal_sizes
             ]  # fmt: skip
             rows.append((size, staged, info, plans))
-            _print_row(size, staged, info, plans, names, goal_sizes)
+            _print_row(size, staged, info, plans, names)
     print()
     print("log-log slope (1.0: linear) " + " ".join(f"{n}={_slope(sizes, [r[1].get(n) for r in rows])}" for n in names))
     print(
@@ -236,18 +237,19 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-def _print_row(size, staged, info, plans, names, goal_sizes) -> None:
-    if size == 0 or not hasattr(_print_row, "header"):
-        _print_row.header = True
-        print(
-            f"{'objects':>8} {'pddl':>7} {'kept':>6} "
-            + " ".join(f"{n:>8}" for n in names)
-            + f" {'peak MB':>8} | {'info cpu':>8} "
-            + " ".join(f"{'plan(' + str(g) + ') cpu/wall':>20}" for g in goal_sizes)
-            + "  status"
-        )
+def _print_header(names, goal_sizes) -> None:
+    print(
+        f"{'objects':>8} {'pddl':>7} {'kept':>6} "
+        + " ".join(f"{n:>8}" for n in names)
+        + f" {'peak MB':>8} | {'info cpu':>8} "
+        + " ".join(f"{'plan(' + str(g) + ') cpu/wall':>20}" for g in goal_sizes)
+        + "  status"
+    )
+
+
+def _print_row(size, staged, info, plans, names) -> None:
     cells = " ".join(f"{staged[n]:8.2f}" if n in staged else f"{'—':>8}" for n in names)
-    runs = " ".join(f"{cpu:9.2f} / {wall:8.2f}" + " " * 0 for cpu, wall, _ in plans)
+    runs = " ".join(f"{cpu:9.2f} / {wall:8.2f}" for cpu, wall, _ in plans)
     status = staged.get("status"), staged.get("length"), [tail[-60:] for _, _, tail in plans]
     print(
         f"{size:8d} {staged.get('objects', 0):7d} {staged.get('kept', 0):6d} {cells} {staged.get('peak_mb', 0):8.0f} |"

@@ -18,7 +18,7 @@ from tgc.validate import parse_plan, validate_plan
 
 log = logging.getLogger(__name__)
 
-# how long a plan is improved at most without a budget (with one: to its end, with restarts),
+# how much a plan is improved without a budget (with one: to the budget's end, with restarts),
 # and how deep the neighbourhood searches go (deeper ones rarely help after reordering)
 IMPROVE_WORK, IMPROVE_DEPTH = 1_000_000, 2  # the default improvement's work at most (tgc.improve.Clock), its depth
 IMPROVE_WORK_PER_STEP = 4_000  # and per step of the plan: a short plan of a small task is not held up

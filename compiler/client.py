@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import http.client
 import json
+import time
 import urllib.error
 import urllib.request
 from pathlib import Path
@@ -44,8 +45,6 @@ class Client:
 
     def wait(self, seconds: float = 20) -> dict:
         """/health once the server answers (a server just started), else the TgcError of the last try."""
-        import time
-
         deadline = time.monotonic() + seconds
         while True:
             try:

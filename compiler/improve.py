@@ -41,7 +41,7 @@ MAX_ROUTE_STATES = 20_000  # states one route search may settle: past it, no rou
 
 class Clock:
     """When improvement stops: at a wall `deadline` (a budget: what is found then depends on
-    the machine and its load), after `work` units (states searched, steps replayed: the same
+    the machine and its load), after `work` units (states generated, steps replayed: the same
     input gives the same plan on any machine), or at the first of both. `timed_out` says
     whether the wall ended it."""
 

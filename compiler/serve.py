@@ -114,6 +114,9 @@ def create_app(token: str | None = None, max_sessions: int = 50):
         counts["errors"] += 1
         return JSONResponse({"error": message, "hint": hint}, status_code=status)
 
+    def too_large() -> JSONResponse:
+        return error(413, f"the request is larger than {limit // 2**20} MB", "TGC_SERVE_MAX_MB raises the limit")
+
     @app.middleware("http")
     async def guard(request: Request, call_next):
         counts["requests"] += 1
@@ -125,17 +128,16 @@ def create_app(token: str | None = None, max_sessions: int = 50):
         if length is not None and (not length.isdigit() or int(length) > limit):
             async for _ in request.stream():  # drained, never held: the client reads the answer
                 pass
-            return error(413, f"the request is larger than {limit // 2**20} MB", "TGC_SERVE_MAX_MB raises the limit")
+            return too_large()
         if length is None and request.method in ("POST", "PUT", "PATCH"):
-            body, too_large = b"", False
-            async for chunk in request.stream():
-                too_large = too_large or len(body) + len(chunk) > limit
-                body = b"" if too_large else body + chunk
-            if too_large:
-                return error(
-                    413, f"the request is larger than {limit // 2**20} MB", "TGC_SERVE_MAX_MB raises the limit"
-                )
-            request._body = body  # read once, within the limit, for the handler
+            chunks, size = [], 0
+            async for chunk in request.stream():  # past the limit, the rest is drained, not held
+                size += len(chunk)
+                if size <= limit:
+                    chunks.append(chunk)
+            if size > limit:
+                return too_large()
+            request._body = b"".join(chunks)  # read once, within the limit, for the handler
         try:
             return await call_next(request)
         except Exception as exc:  # a bug in tgc: one line, no traceback to the client
@@ -171,8 +173,7 @@ def create_app(token: str | None = None, max_sessions: int = 50):
             return Session(request.domain, scene, request.inputs, request.params)
 
         session = await run_in_threadpool(make)
-        counts_of = session.scene.counts()
-        return {"session": sessions.add(session), "objects": len(session.problem().objects), "scene": counts_of}
+        return {"session": sessions.add(session), "objects": len(session.objects), "scene": session.scene.counts()}
 
     @app.post("/sessions/{key}/update")
     async def update(key: str, request: Update) -> dict:
@@ -191,13 +192,11 @@ def create_app(token: str | None = None, max_sessions: int = 50):
     @app.post("/sessions/{key}/plan")
     async def plan(key: str, request: PlanRequest) -> dict:
         session, lock = sessions.get(key)
-        options = request.model_dump()
-        goal, planner, scrub = options.pop("goal"), options.pop("planner"), options.pop("scrub")
 
         def run():
             with lock, planning:
                 start = time.perf_counter()
-                report = session.plan(goal, planner, scrub, **options)
+                report = session.plan(**request.model_dump())
                 counts["plans"] += 1
                 counts["plan_seconds"] += time.perf_counter() - start
                 return report.as_json()

@@ -25,6 +25,7 @@ class _Rule:
     body: ir.Formula  # resolved on the scene (class spellings, inputs)
     head_types: dict[str, str]
     reads: frozenset[str]  # the relations its body names
+    names: frozenset[str]  # the names its body's terms use (an input's name among them)
     conjunctive: bool  # a conjunction of atoms and tests whose atoms are all positive
     parts: list[ir.Formula]  # its conjuncts, inside an `exists` (whose witnesses are projected away)
     types: dict[str, str]  # the head's variables' types and the witnesses'
@@ -76,13 +77,20 @@ class Session:
         conjunctive = all(isinstance(p, (ir.Atom, ir.Equals)) or _is_test(p) for p in parts) and variables <= in_atoms
         facts = rule_facts(self._bound, rule, body, head_types)
         reads = frozenset(a.predicate for a in atoms)
-        return _Rule(rule, body, head_types, reads, conjunctive, parts, types, facts)
+        names = frozenset(t.name for t in _terms(rule.body))
+        return _Rule(rule, body, head_types, reads, names, conjunctive, parts, types, facts)
 
     # ------------------------------------------------------------ the state
+
+    @property
+    def objects(self) -> tuple[ir.TypedName, ...]:
+        """The problem's objects as the scene is now."""
+        return tuple(self._bound.objects)
 
     def problem(self, goal: ir.Formula | str = ir.TRUE, name: str | None = None) -> ir.Problem:
         """The problem of the current state: the bound facts, the feedback over them, `goal`."""
         from tgc.loading import parse_goal
+        from tgc.scenes.vocabulary import natural_key
 
         if isinstance(goal, str):
             goal = parse_goal(goal, self.domain, "goal")
@@ -90,13 +98,11 @@ class Session:
         init = (init - {a for a, value in self.feedback.items() if not value}) | {
             a for a, v in self.feedback.items() if v
         }
-        from tgc.scenes.vocabulary import natural_key
-
         ordered = sorted(init, key=lambda a: (a.predicate, [natural_key(t.name) for t in a.args]))
         problem = ir.Problem(
             name or f"{self.scene.name}-{self.domain.name}",
             self.domain.name,
-            tuple(self._bound.objects),
+            self.objects,
             tuple(ordered),
             goal,
             metric=self.domain.has_costs,
@@ -164,38 +170,28 @@ class Session:
             self.inputs.update(inputs)
         delta: dict[str, tuple[set, set]] = {}
         objects_changed = False
-        for entry in add:
-            entry = dict(entry)
-            kind = entry.pop("kind", "item")
-            cls = pddl_name(_required(entry, "class", "add"))
+        kb = self._bound.kb
+        for entry in add:  # every entry was checked above
+            kind, cls = entry.get("kind", "item"), pddl_name(entry["class"])
             attrs = {"cls": cls, "position": entry.get("position")}
             if kind == "item":
-                attrs["size"] = entry.get("size") or self._bound_kb().item_size.get(cls) or "small"
+                attrs["size"] = entry.get("size") or kb.item_size.get(cls) or "small"
             else:
-                attrs["openable"] = bool(entry.get("openable", cls in self._bound_kb().openable))
-            name = _required(entry, "name", "add")
-            _merge(
-                delta, self.scene.add_leaf(kind, name, _required(entry, "location", "add"), entry.get("on"), **attrs)
-            )
+                attrs["openable"] = bool(entry.get("openable", cls in kb.openable))
+            _merge(delta, self.scene.add_leaf(kind, entry["name"], entry["location"], entry.get("on"), **attrs))
             objects_changed = True
         for name in remove:
             _merge(delta, self.scene.remove_leaf(name))
             objects_changed = True
         for entry in move:
-            _merge(
-                delta,
-                self.scene.move_leaf(
-                    _required(entry, "name", "move"), _required(entry, "location", "move"), entry.get("on")
-                ),
-            )
+            _merge(delta, self.scene.move_leaf(entry["name"], entry["location"], entry.get("on")))
         if objects_changed:
             self._bound.reindex()
         for relation, (added, removed) in delta.items():
             self._bound.changed(relation, added, removed)
         rules = 0
         for rule in self._rules:
-            mentions_input = any(getattr(t, "name", None) in changed_inputs for t in _terms(rule.rule.body))
-            if mentions_input or rule.reads & changed_inputs or (objects_changed and not rule.conjunctive):
+            if (rule.names | rule.reads) & changed_inputs or (objects_changed and not rule.conjunctive):
                 rule.facts = self._reevaluate(rule)
             elif rule.reads & delta.keys():
                 rule.facts = self._delta(rule, delta) if rule.conjunctive else self._reevaluate(rule)
@@ -256,11 +252,6 @@ class Session:
             if entry.get("on") is not None:
                 require(entry["on"], "receptacle", f"move '{name}'")
 
-    def _bound_kb(self):
-        from tgc.scenes.knowledge import knowledge
-
-        return knowledge()
-
     def _reevaluate(self, rule: _Rule) -> set[tuple[str, ...]]:
         from tgc.passes.bind import rule_facts
 
@@ -274,14 +265,10 @@ class Session:
         head = [a.name for a in rule.rule.head.args]
         parts = rule.parts
         facts = set(rule.facts)
+        joined = {p.predicate for p in parts if isinstance(p, ir.Atom)}
         before: dict[str, set] = {}  # the changed relations as they were, where a join reads them
-        reads_rest = {p.predicate for p in parts if isinstance(p, ir.Atom)}
-        if len([p for p in parts if isinstance(p, ir.Atom)]) > 1:
-            before = {
-                name: (query.relations[name] - added) | removed
-                for name, (added, removed) in delta.items()
-                if name in reads_rest
-            }
+        if sum(isinstance(p, ir.Atom) for p in parts) > 1:
+            before = {name: (query.relations[name] - a) | r for name, (a, r) in delta.items() if name in joined}
         suspects = set()
         for index, atom in enumerate(parts):
             if not isinstance(atom, ir.Atom) or atom.predicate not in delta:
@@ -328,7 +315,7 @@ class Session:
             raise TgcError(
                 f"feedback '{text}' is not one atom", hint="give atoms such as holds(robot, item3_cup_smallitem)"
             )
-        self._check(ir.Problem("feedback", self.domain.name, tuple(self._bound.objects), ()), (atom,))
+        self._check(ir.Problem("feedback", self.domain.name, self.objects, ()), (atom,))
         return atom
 
 

@@ -118,24 +118,37 @@ class SceneGraph:
 
     def _leaf_tuples(self, name: str) -> dict[str, set[tuple[str, ...]]]:
         """The relation tuples that mention a receptacle or an item: all a change to it changes."""
-        data = self.graph.nodes[name]
-        out: dict[str, set[tuple[str, ...]]] = {
-            r: set() for r in ("parent", "within", "supports", "classof", "sized", "openable")
-        }
-        out["parent"].add((name, self._parent[name]))
-        node = self._parent.get(name)
-        while node is not None:
-            out["within"].add((name, node))
-            node = self._parent.get(node)
+        out: dict[str, set[tuple[str, ...]]] = {"parent": {(name, self._parent[name])}, "supports": set()}
+        out["within"] = set(self._within(name))
         for u, v, r in (*self.graph.in_edges(name, data="relation"), *self.graph.out_edges(name, data="relation")):
             if r == "supports":
                 out["supports"].add((u, v))
-        out["classof"].add((name, class_object(data["cls"])))
-        if data["kind"] == "item":
-            out["sized"].add((name, data["size"]))
-        elif data.get("openable"):
-            out["openable"].add((name,))
+        for relation, t in self._own_tuples(name, self.graph.nodes[name]):
+            out.setdefault(relation, set()).add(t)
         return out
+
+    def _within(self, name: str) -> Iterator[tuple[str, str]]:
+        """`within` of one entity: it and each of its ancestors."""
+        node = self._parent.get(name)
+        while node is not None:
+            yield name, node
+            node = self._parent.get(node)
+
+    @staticmethod
+    def _own_tuples(name: str, data: dict) -> Iterator[tuple[str, tuple[str, ...]]]:
+        """The relation tuples an entity's own attributes give: a room's door, a place's centre, a
+        receptacle's or an item's class, an item's size, an openable receptacle."""
+        kind = data["kind"]
+        if kind == "room" and data.get("door"):
+            yield "door", (data["door"], name)
+        elif kind == "place" and data.get("center"):
+            yield "center", (data["center"], name)
+        elif kind in ("receptacle", "item"):
+            yield "classof", (name, class_object(data["cls"]))
+            if kind == "item":
+                yield "sized", (name, data["size"])
+            elif data.get("openable"):
+                yield "openable", (name,)
 
     def _edit_leaf(self, name: str, change) -> dict[str, tuple[set, set]]:
         """Run `change` (which adds, removes or moves the leaf `name`) keeping the derived
@@ -284,24 +297,11 @@ class SceneGraph:
                 rel["connected"].add((u, v))
             elif r == "supports":
                 rel["supports"].add((u, v))
-        for child, parent in self._parent.items():
-            node: str | None = parent
-            while node is not None:
-                rel["within"].add((child, node))
-                node = self._parent.get(node)
+        for child in self._parent:
+            rel["within"].update(self._within(child))
         for name, data in nodes(data=True):
-            kind = data["kind"]
-            if kind == "room" and data.get("door"):
-                rel["door"].add((data["door"], name))
-            elif kind == "place" and data.get("center"):
-                rel["center"].add((data["center"], name))
-            elif kind == "receptacle":
-                rel["classof"].add((name, class_object(data["cls"])))
-                if data.get("openable"):
-                    rel["openable"].add((name,))
-            elif kind == "item":
-                rel["classof"].add((name, class_object(data["cls"])))
-                rel["sized"].add((name, data["size"]))
+            for relation, t in self._own_tuples(name, data):
+                rel[relation].add(t)
         return rel
 
     def room_graph(self) -> nx.Graph:
