@@ -103,15 +103,19 @@ def plan(
     budget: float | None = None,
     improve: bool | None = None,
     model: str | Path | None = None,
+    bound: float | None = None,
 ) -> PlanReport:
     """Plan as `tgc plan` does: with `planner` (default fd-lama-first, its plan improved unless
     `improve=False`), on the SCRUBbed problem where `scrub` names a mode, the best plan within
     `budget` seconds where one is given; the plan is validated on the full problem. The
-    report's `status` says how it ended ('solved', 'timeout', 'unsolvable', ...)."""
+    report's `status` says how it ended ('solved', 'timeout', 'unsolvable', ...); with `bound`,
+    its `bound` is a lower bound on the optimal cost found in that many seconds (tgc.bounds.Bound)."""
     from tgc.planning import plan as run
 
     model = str(model) if model is not None else None
-    return run(domain, problem, planner, timeout, scrub=scrub, budget=budget, improve=improve, model=model)
+    return run(
+        domain, problem, planner, timeout, scrub=scrub, budget=budget, improve=improve, model=model, bound_seconds=bound
+    )
 
 
 def validate_plan(domain: ir.Domain, problem: ir.Problem, plan: str | list[str]) -> Validation:
@@ -157,9 +161,11 @@ def bench(
     workers: int = 1,
     split: str = "test",
     reuse: bool = False,
+    bound: float | None = None,
 ) -> list[dict]:
     """Run `planners` over `suites` into the results database `db`, as `tgc bench` does (jobs
-    already there are skipped, `reuse` takes rows of other limits), and return the rows of these
+    already there are skipped, `reuse` takes rows of other limits; with `bound`, each row gains a
+    lower bound on its problem's optimal cost found in that many seconds), and return the rows of these
     jobs, a dict each (suite, problem, planner, scrub, status, length, the seconds, ...: a list a
     DataFrame takes as it is)."""
     import sqlite3
@@ -169,7 +175,8 @@ def bench(
 
     names = [suites] if isinstance(suites, (str, Path)) else suites
     chosen = [resolve_suite(str(ref), split) for ref in names]
-    jobs = jobs_for(chosen, [planners] if isinstance(planners, str) else planners, scrub, timeout, memory_mb, limit)
+    names = [planners] if isinstance(planners, str) else planners
+    jobs = jobs_for(chosen, names, scrub, timeout, memory_mb, limit, bound=bound)
     run(jobs, db, workers, None, quiet=True, reuse=reuse)
     wanted = {job.key for job in jobs} | ({job.reuse_id for job in jobs} if reuse else set())
     with sqlite3.connect(db) as connection:

@@ -13,6 +13,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from tgc import ir
+from tgc.bounds import Bound, as_fields
 from tgc.errors import Source, TgcError
 from tgc.validate import parse_plan, validate_plan
 
@@ -53,6 +54,7 @@ class PlanReport:
     objects_used: int | None = None  # learned planners: objects of the last attempt
     message: str = ""
     first_length: int | None = None  # where it was improved: the planner's own plan's length
+    bound: Bound | None = None  # with --bound: a lower bound on the optimal cost (tgc.bounds)
 
     def plan_objects(self) -> set[str]:
         """The objects the plan's steps name."""
@@ -63,7 +65,8 @@ class PlanReport:
         return self.compile_seconds + self.planner_seconds + self.improve_seconds + self.validate_seconds
 
     def as_json(self) -> dict:
-        return {**asdict(self), "wall_seconds": round(self.wall_seconds, 4)}
+        fields = {key: value for key, value in asdict(self).items() if key != "bound"}
+        return {**fields, **as_fields(self.bound, self.cost), "wall_seconds": round(self.wall_seconds, 4)}
 
 
 class _Grounding(threading.Thread):

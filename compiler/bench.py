@@ -63,6 +63,10 @@ COLUMNS = {
     "replanning_steps": "INTEGER",
     "objects_used": "INTEGER",
     "message": "TEXT",
+    "cost": "INTEGER",  # the plan's cost where the problem is judged by cost, else its length
+    "lower_bound": "INTEGER",  # with --bound: a lower bound on the problem's optimal cost (tgc.bounds)
+    "lower_bound_optimum": "INTEGER",  # 1: that bound is the optimum
+    "lower_bound_source": "TEXT",
     "tgc_version": "TEXT NOT NULL",
     "machine": "TEXT NOT NULL",
     "timestamp": "TEXT NOT NULL",
@@ -107,6 +111,7 @@ class Job:
     model: str | None = None
     budget: float | None = None  # `tgc plan --budget`: the best plan within this wall
     improve: bool = False  # `tgc plan --improve`: the planner's plan improved
+    bound: float | None = None  # `tgc plan --bound S`: a lower bound found in S seconds beside the plan
     problem_hash: str = ""
     domain_hash: str = ""
     suite_id: str = ""
@@ -129,7 +134,8 @@ class Job:
     def config(self) -> dict:
         """How it ran, beyond what reuse_id says: the limits and tgc's version (and the digests)."""
         limits = {"timeout": self.timeout, "memory_mb": self.memory_mb}
-        return {**limits, "budget": self.budget, "domain": self.domain_hash[:12], "tgc_version": __version__}
+        bound = {"bound": self.bound} if self.bound is not None else {}  # rows of older runs keep their keys
+        return {**limits, "budget": self.budget, **bound, "domain": self.domain_hash[:12], "tgc_version": __version__}
 
     @property
     def key(self) -> str:
@@ -257,6 +263,7 @@ def jobs_for(
     model: str | None = None,
     budget: float | None = None,
     improve: bool = False,
+    bound: float | None = None,
 ) -> list[Job]:
     from tgc.backends.planners import planner
 
@@ -276,6 +283,7 @@ def jobs_for(
             str(Path(model).resolve()) if model else None,
             budget,
             improve,
+            bound,
             file_digest(path),
             suite.domain_hash,
             suite.id,
@@ -297,16 +305,18 @@ def run_job(job: Job) -> dict:
     command = [sys.executable, "-m", "tgc", "plan", job.domain, job.path, "--planner", job.planner, "--json"]
     command += ["--timeout", str(job.timeout)] if job.budget is None else ["--budget", str(job.budget)]
     command += ["--improve"] if job.improve else []
+    command += ["--bound", str(job.bound)] if job.bound is not None else []
     command += ["--memory", str(job.memory_mb)] if job.memory_mb else []
     command += ["--scrub"] if job.scrub else []
     command += ["--model", job.model] if job.model else []
     for key, value in sorted(job.params.items()):
         command += ["--param", f"{key}={value}"]
     start = time.perf_counter()
-    run = run_limited(command, Path.cwd(), job.timeout + GRACE, None)  # the planner's own limits are inside
+    limit = job.timeout + GRACE + (job.bound or 0)  # the planner's own limits, and the bound's, are inside
+    run = run_limited(command, Path.cwd(), limit, None)
     out, err = run.stdout, run.stderr
     if run.timed_out:
-        out = json.dumps({"status": "timeout", "message": f"killed past {job.timeout + GRACE:.0f} s"})
+        out = json.dumps({"status": "timeout", "message": f"killed past {limit:.0f} s"})
     try:
         report = json.loads(out)
     except ValueError:  # no report (a crash, a message): the job's row says what it printed

@@ -66,6 +66,7 @@ def plan(
     workdir: Path | None = None,
     budget: float | None = None,
     improve: bool | None = None,
+    bound_seconds: float | None = None,
 ) -> PlanReport:
     """Solve `problem` (SCRUBbed first in mode `scrub`, falling back as scrubbed_targets says,
     then to the full problem where SCRUB left no plan and its mode is not declared complete)
@@ -78,7 +79,19 @@ def plan(
     until the budget's end, less the time to validate it; an anytime planner stops in time for that, and
     where it has no plan by then, FIRST_PLANNER looks for the first one until `timeout`
     (FIRST_PLAN_TIMEOUT where none is given): the budget bounds the search for a better plan,
-    never the chance of having one."""
+    never the chance of having one. With `bound_seconds`, the report gains a lower bound on the
+    optimal cost (tgc.bounds), found in that time after the plan, apart from its wall."""
+    report = _plan(
+        domain, problem, planner_name, timeout, memory_mb, scrub, started, stats, model, workdir, budget, improve
+    )
+    if bound_seconds is not None:
+        from tgc.bounds import lower_bound
+
+        report.bound = lower_bound(domain, problem, bound_seconds, memory_mb)
+    return report
+
+
+def _plan(domain, problem, planner_name, timeout, memory_mb, scrub, started, stats, model, workdir, budget, improve):
     from tgc.backends.planners import planner
 
     if improve is None:

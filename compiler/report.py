@@ -5,7 +5,9 @@ planners ran, also its Table 3 (%Succ., Len., %Used, Time, #Replan).
 Len. and Time are means over the solved jobs (Time: the planner's seconds; Table 3: the whole
 job's wall seconds, as the paper's), Fail the share of jobs not solved, %Used the mean share of
 objects the last attempt planned on, #Replan the planner calls beyond the first, summed; a
-planner run with SCRUB is its own row (`planner +scrub`).
+planner run with SCRUB is its own row (`planner +scrub`). Where `tgc bench --bound` found lower
+bounds, Gap is the mean of (cost - bound) / bound over the solved jobs, each against the best
+bound of its problem.
 """
 
 from __future__ import annotations
@@ -27,6 +29,31 @@ class Cell:
     time: float | None
     fail: float
     jobs: int
+    gap: float | None = None  # the mean gap of the solved jobs' costs to their problems' best lower bounds
+
+
+def best_bounds(rows: list[dict]) -> dict[tuple, int]:
+    """Each problem's best lower bound on its optimal cost (`bench --bound`), the largest any of
+    its rows found: every one is sound, so the largest is too, and every planner's plan of the
+    problem is measured against the same number."""
+    best: dict[tuple, int] = {}
+    for r in rows:
+        bound = r.get("lower_bound")
+        if isinstance(bound, int) and not isinstance(bound, bool):
+            key = _problem(r)
+            best[key] = max(best.get(key, bound), bound)
+    return best
+
+
+def _problem(row: dict) -> tuple:
+    return row["suite"], row.get("problem_hash") or row["problem"]
+
+
+def _gap(row: dict, bounds: dict[tuple, int]) -> float | None:
+    from tgc.bounds import gap
+
+    cost = row.get("cost") if row.get("cost") is not None else row.get("length")
+    return gap(cost, bounds.get(_problem(row)))
 
 
 def read_rows(db_path: str | Path) -> list[dict]:
@@ -91,7 +118,12 @@ def named_apart(rows: list[dict]) -> list[dict]:
     return out
 
 
-CONFIG_WORDS = {"timeout": ("timeout", " s"), "memory_mb": ("memory", " MB"), "budget": ("budget", " s")}
+CONFIG_WORDS = {
+    "timeout": ("timeout", " s"),
+    "memory_mb": ("memory", " MB"),
+    "budget": ("budget", " s"),
+    "bound": ("bound", " s"),
+}
 
 
 def _difference(config: dict, all_configs: list[dict]) -> str:
@@ -115,6 +147,7 @@ def label(row: dict) -> str:
 def cells(rows: list[dict]) -> tuple[list[str], list[str], dict[tuple[str, str], Cell]]:
     planners = sorted({label(r) for r in rows})
     suites = sorted({r["suite"] for r in rows})
+    bounds = best_bounds(rows)
     table = {}
     for p in planners:
         for s in suites:
@@ -127,8 +160,18 @@ def cells(rows: list[dict]) -> tuple[list[str], list[str], dict[tuple[str, str],
                 _mean(r["planner_seconds"] for r in solved),
                 1 - len(solved) / len(jobs),
                 len(jobs),
+                _mean(_gap(r, bounds) for r in solved),
             )
     return planners, suites, table
+
+
+def _attributes(table: dict) -> tuple[str, ...]:
+    """The table's columns per suite: Len., Time, Fail, and Gap where some job has a bound."""
+    return ("length", "time", "fail") + (("gap",) if any(c.gap is not None for c in table.values()) else ())
+
+
+HEADINGS = {"length": "Len.", "time": "Time", "fail": "Fail", "gap": "Gap %"}
+SHOWN = {"gap": 100}  # the tables show the gap in per cent (--json and CSV: the share)
 
 
 def _mean(values) -> float | None:
@@ -145,23 +188,25 @@ def _best(table: dict, suite: str, attribute: str):
 
 def render(rows: list[dict], fmt: str) -> str:
     planners, suites, table = cells(rows)
+    attributes = _attributes(table)
     if fmt == "csv":
         out = io.StringIO()
         writer = csv.writer(out, lineterminator="\n")
-        writer.writerow(["suite", "planner", "jobs", "length", "time", "fail"])
+        writer.writerow(["suite", "planner", "jobs", *attributes])
         for (p, s), c in sorted(table.items(), key=lambda item: (item[0][1], item[0][0])):
-            writer.writerow([s, p, c.jobs, _number(c.length), _number(c.time), f"{c.fail:.2f}"])
+            gap = [_number(c.gap)] if "gap" in attributes else []
+            writer.writerow([s, p, c.jobs, _number(c.length), _number(c.time), f"{c.fail:.2f}", *gap])
         return out.getvalue()
     mark = (lambda text: f"**{text}**") if fmt == "md" else (lambda text: f"\\textbf{{{text}}}")
     lines = []
-    header = ["Planner"] + [f"{s} {m}" for s in suites for m in ("Len.", "Time", "Fail")]
+    header = ["Planner"] + [f"{s} {HEADINGS[a]}" for s in suites for a in attributes]
     for p in planners:
         row = [p]
         for s in suites:
             c = table.get((p, s))
-            for attribute in ("length", "time", "fail"):
+            for attribute in attributes:
                 value = getattr(c, attribute) if c else None
-                text = "-" if value is None else f"{value:.2f}"
+                text = "-" if value is None else f"{value * SHOWN.get(attribute, 1):.2f}"
                 best = value is not None and value == _best(table, s, attribute)
                 row.append(mark(text) if best else text)
         lines.append(row)
@@ -169,15 +214,15 @@ def render(rows: list[dict], fmt: str) -> str:
         escaped = [[c.replace("|", "\\|") for c in r] for r in [header, ["---"] * len(header), *lines]]
         return "\n".join("| " + " | ".join(r) + " |" for r in escaped) + "\n"
     body = [" & ".join([latex(r[0]), *r[1:]]) + r" \\" for r in lines]
-    spec = "l" + "rrr" * len(suites)
-    multi = " & ".join(f"\\multicolumn{{3}}{{c}}{{{latex(s)}}}" for s in suites)
+    spec = "l" + "r" * len(attributes) * len(suites)
+    multi = " & ".join(f"\\multicolumn{{{len(attributes)}}}{{c}}{{{latex(s)}}}" for s in suites)
     return (
         "\n".join(
             [
                 f"\\begin{{tabular}}{{{spec}}}",
                 "\\toprule",
                 f" & {multi} \\\\",
-                "Planner & " + " & ".join(["Len. & Time & Fail"] * len(suites)) + r" \\",
+                "Planner & " + " & ".join([" & ".join(latex(HEADINGS[a]) for a in attributes)] * len(suites)) + r" \\",
                 "\\midrule",
                 *body,
                 "\\bottomrule",
@@ -235,7 +280,7 @@ def as_json(rows: list[dict]) -> dict:
     _, _, table = cells(rows)
     return {
         "table": [
-            {"suite": s, "planner": p, "jobs": c.jobs, "length": c.length, "time": c.time, "fail": c.fail}
+            {"suite": s, "planner": p, "jobs": c.jobs, "length": c.length, "time": c.time, "fail": c.fail, "gap": c.gap}
             for (p, s), c in sorted(table.items(), key=lambda item: (item[0][1], item[0][0]))
         ],
         "failures": failures(rows),

@@ -251,7 +251,7 @@ class Outcome:
 
 def _fast_downward(alias: str, domain: Path, problem: Path, work: Path) -> tuple[str, str | None]:
     """Fast Downward's own translator and search on the files: (status, plan text)."""
-    from tgc.backends.planners.fast_downward import UNSOLVABLE, aliases, translate_and_search
+    from tgc.backends.planners.fast_downward import aliases, proves_unsolvable, translate_and_search
     from tgc.backends.planners.runner import run_limited
 
     work.mkdir(parents=True, exist_ok=True)
@@ -261,7 +261,7 @@ def _fast_downward(alias: str, domain: Path, problem: Path, work: Path) -> tuple
         return "solved", plan.read_text()
     if run.timed_out:
         return "timeout", None
-    if run.returncode in UNSOLVABLE:
+    if proves_unsolvable(run):
         return "unsolvable", None
     return f"error: {run.tail()[-300:]}", None
 

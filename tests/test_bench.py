@@ -379,3 +379,41 @@ def test_a_job_whose_supervisor_is_killed_says_what_ended_it(tmp_path):
     with sqlite3.connect(db) as connection:
         ((status, message),) = connection.execute("SELECT status, message FROM results").fetchall()
     assert status == "error" and message == "the job's process was killed by SIGKILL and left no report"
+
+
+@needs_official
+def test_bound_rows_give_each_planner_its_gap_to_the_best_bound(tmp_path):
+    """`bench --bound` stores each problem's lower bound beside its plan; report's Gap measures
+    every planner's plans of a problem against the largest bound any row found."""
+    db = tmp_path / "r.sqlite"
+    result = run_tgc(
+        "bench", "--suite", SUITE, "--planners", "fd-lama-first,ff", "--scrub", "on", "--limit", "2",
+        "--bound", "10", "--db", db,
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    with sqlite3.connect(db) as connection:
+        stored = connection.execute("SELECT problem, planner, cost, lower_bound, lower_bound_optimum FROM results")
+        stored = stored.fetchall()
+    assert len(stored) == 4 and all(bound is not None and bound <= cost for _, _, cost, bound, _ in stored)
+    table = json.loads(run_tgc("report", "--db", db, "--json").stdout)["table"]
+    best = {problem: max(b for p, _, _, b, _ in stored if p == problem) for problem, *_ in stored}
+    for cell in table:
+        mine = [(p, cost) for p, planner, cost, _, _ in stored if f"{planner} +scrub" == cell["planner"]]
+        own = [(cost - best[p]) / best[p] for p, cost in mine]
+        assert cell["gap"] == pytest.approx(sum(own) / len(own))
+    md = run_tgc("report", "--db", db).stdout
+    assert "Gap %" in md.splitlines()[0]
+
+
+def test_report_takes_each_problems_largest_bound():
+    from tgc.report import best_bounds, cells
+
+    def row(planner, problem, cost, bound):
+        named = {"suite": "s", "problem": problem, "problem_hash": problem, "planner": planner, "scrub": 1}
+        return named | {"status": "solved", "length": cost, "cost": cost, "planner_seconds": 1.0, "lower_bound": bound}
+
+    rows = [row("a", "p1", 12, 10), row("b", "p1", 11, 8), row("a", "p2", 5, None), row("b", "p2", 6, 5)]
+    assert best_bounds(rows) == {("s", "p1"): 10, ("s", "p2"): 5}
+    _, _, table = cells(rows)
+    assert table[("a +scrub", "s")].gap == pytest.approx((0.2 + 0.0) / 2)
+    assert table[("b +scrub", "s")].gap == pytest.approx((0.1 + 0.2) / 2)

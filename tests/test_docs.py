@@ -38,6 +38,8 @@ PRINTS = {
     ],
     "tour.md": ["; status: solved", "| fd-lama-first +scrub |", "valid plan of"],
     "api.md": ["steps;", "objects after SCRUB"],
+    "planners.md": ["19 19 True 0.0"],
+    "benchmarking.md": ["Gap %"],
 }
 
 

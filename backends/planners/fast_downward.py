@@ -18,13 +18,17 @@ import re
 import shlex
 import sys
 from pathlib import Path
+from typing import Callable
 
 from tgc.backends.planners.base import Planner, Result, finish, limits_status
-from tgc.backends.planners.runner import run_limited
+from tgc.backends.planners.runner import Run, run_limited
 from tgc.ir.features import ALL
 
-# Fast Downward's exit codes (driver/returncodes.py)
-UNSOLVABLE = {11, 12}
+# Fast Downward's exit codes (driver/returncodes.py): 11 is a proof; 12, "unsolved incomplete", is
+# one only where the search says it explored the whole state space (else a search's own time
+# limit or an incomplete search ended it)
+UNSOLVABLE, UNSOLVED_INCOMPLETE = 11, 12
+EXPLORED = "Completely explored state space"
 OUT_OF_MEMORY = {20, 22, 24}
 OUT_OF_TIME = {23}
 DRIVERS = {"up-fast-downward": ("up_fast_downward", "downward"), "up-symk": ("up_symk", "symk")}
@@ -85,6 +89,12 @@ def translate_and_search(search_options: list[str], domain: Path, problem: Path)
     ]
 
 
+def proves_unsolvable(run: Run) -> bool:
+    """Whether Fast Downward's run proved its task unsolvable (by its exit code and, for exit 12,
+    its log)."""
+    return run.returncode == UNSOLVABLE or (run.returncode == UNSOLVED_INCOMPLETE and EXPLORED in run.stdout)
+
+
 class FastDownward(Planner):
     """A configuration of a Fast Downward driver: `--alias NAME`, or search options (SymK)."""
 
@@ -124,6 +134,12 @@ class FastDownward(Planner):
     def solve_ir(self, domain, problem, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:
         """tgc's own SAS+ translation, then the search; both in the planner's process, under
         its limits. Where tgc cannot translate the problem, Fast Downward's translator runs."""
+        run = self.run_ir(domain, problem, workdir, timeout, memory_mb, self.search_options)
+        return self._result(run, workdir, memory_mb)
+
+    def run_ir(self, domain, problem, workdir: Path, timeout, memory_mb, options: Callable[[], list[str]]) -> Run:
+        """The run of solve_ir, with the search options `options()` gives once the task is
+        translated (a search that stops itself in time can be told the time left then)."""
 
         def prepare():
             from tgc.backends.sas import translate
@@ -134,11 +150,11 @@ class FastDownward(Planner):
             if task is None:
                 from tgc.backends.pddl import write_pddl
 
-                return translate_and_search(self.search_options(), *write_pddl(domain, problem, workdir)), None
+                return translate_and_search(options(), *write_pddl(domain, problem, workdir)), None
             (workdir / "output.sas").write_text(task)
-            return search(self.search_options()), workdir / "output.sas"
+            return search(options()), workdir / "output.sas"
 
-        return self._result(run_limited(prepare, workdir, timeout, memory_mb), workdir, memory_mb)
+        return run_limited(prepare, workdir, timeout, memory_mb)
 
     def _result(self, run, workdir: Path, memory_mb: int | None) -> Result:
         plans = sorted(workdir.glob("plan*"), key=lambda p: int(p.suffix[1:]) if p.suffix[1:].isdigit() else 0)
@@ -151,7 +167,7 @@ class FastDownward(Planner):
         if status is None:
             if text is not None:
                 status = "solved"
-            elif run.returncode in UNSOLVABLE:
+            elif proves_unsolvable(run):
                 status = "unsolvable"
             elif run.returncode in OUT_OF_MEMORY:
                 status = "memout"

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from tgc.bounds import DEFAULT_SECONDS as DEFAULT_BOUND_SECONDS
 from tgc.commands.common import (
     COUNT,
     EXIT_FAILED,
@@ -33,6 +34,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
         args.model,
         args.budget,
         args.improve,
+        args.bound,
     )
     retry = frozenset(filter(None, args.retry.split(","))) if args.retry else frozenset()
     unknown = sorted(retry - set(STATUSES) - {"solved"})
@@ -100,6 +102,16 @@ def register(commands) -> None:
         action="store_true",
         help="run each planner as `tgc plan --improve` (its plan improved by a fixed amount of work); "
         "its rows are NAME+improve",
+    )
+    bench.add_argument(
+        "--bound",
+        type=SECONDS,
+        nargs="?",
+        const=DEFAULT_BOUND_SECONDS,
+        metavar="S",
+        help="with each plan, a lower bound on the problem's optimal cost found in S seconds (default "
+        f"{DEFAULT_BOUND_SECONDS:g}; `tgc plan --bound`): `tgc report` then gives each planner's mean gap to the "
+        "best bound of each problem",
     )
     bench.add_argument("--memory", type=MEGABYTES, metavar="MB", help="planner memory limit")
     bench.add_argument(

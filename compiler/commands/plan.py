@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from tgc.bounds import DEFAULT_SECONDS as DEFAULT_BOUND_SECONDS
 from tgc.commands.common import (
     DOMAIN_HELP,
     EXIT_FAILED,
@@ -41,6 +42,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         args.model,
         budget=args.budget,
         improve=args.improve,
+        bound_seconds=args.bound,
     )
     if args.out and report.status == "solved":  # never a plan the validator rejected: it would look like any other
         out = Path(args.out)
@@ -74,9 +76,22 @@ def cmd_plan(args: argparse.Namespace) -> int:
             print_stats(report.stats, "; ")
         if report.replanning_steps is not None:
             print(f"; {report.replanning_steps} planner call(s), the last on {report.objects_used} objects")
+        if report.bound is not None:
+            print_bound(report)
         if report.message:
             print("; " + report.message.replace("\n", "\n; "))
     return finished(EXIT_OK if report.status == "solved" else EXIT_FAILED)
+
+
+def print_bound(report) -> None:
+    """The lower bound's line of the text report: its value, the plan's gap to it, its source."""
+    bound, gap = report.bound, report.as_json()["gap"]
+    if bound.value is None:
+        print(f"; lower bound {bound.source} ({bound.seconds:.1f} s)")
+        return
+    said = "optimum" if bound.optimum else "lower bound"
+    gap_said = f", the plan {100 * gap:.1f} % above it" if gap is not None else ""
+    print(f"; {said} {bound.value}{gap_said} ({bound.source}, {bound.seconds:.1f} s)")
 
 
 def register(commands) -> None:
@@ -108,6 +123,18 @@ def register(commands) -> None:
         metavar="S",
         help="the best plan within S seconds of wall (the whole process): the plan is improved until then, "
         "with restarts, and validated (an anytime planner stops in time for that)",
+    )
+    plan_.add_argument(
+        "--bound",
+        type=SECONDS,
+        nargs="?",
+        const=DEFAULT_BOUND_SECONDS,
+        metavar="S",
+        help="after the plan, a lower bound on the optimal cost (length where the problem is judged by length) "
+        f"found in S seconds (default {DEFAULT_BOUND_SECONDS:g}), not counted in the plan's wall: A* with LM-cut, "
+        "its optimum where it finishes, else the f-value it reached; on the SCRUBbed problem where the domain "
+        "declares its mode keeps optimal plans (scrub: optimal:). --json adds lower_bound, lower_bound_optimum, "
+        "lower_bound_source, lower_bound_seconds and gap ((cost - bound) / bound)",
     )
     plan_.add_argument("--timeout", type=SECONDS, metavar="S", help="wall-clock limit in seconds for the planner")
     plan_.add_argument("--memory", type=MEGABYTES, metavar="MB", help="memory limit in MB for the planner")

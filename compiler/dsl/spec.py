@@ -45,6 +45,7 @@ SCRUB_KEYS = {
     "connectivity": False,
     "instances": False,
     "complete": False,
+    "optimal": False,
 }
 SECTIONS = (
     ("parameters", "types", "constants", "predicates", "derived", "actions")

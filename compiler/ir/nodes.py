@@ -276,7 +276,9 @@ class ScrubRelations:
     (`follow_back`); the room graph's predicates (`connectivity`); and p(instance, class)
     relations whose classes may stand for one instance each (`instances`, lifted goals); and the
     SCRUB modes that keep a plan wherever the full problem has one (`complete`), so that no plan
-    after them proves there is none (otherwise tgc plans the full problem to know)."""
+    after them proves there is none (otherwise tgc plans the full problem to know), and those that
+    keep an optimal plan of it (`optimal`: the scrubbed problem's optimum is the full one's, which
+    `tgc plan --bound` reads on the smaller problem)."""
 
     keep: tuple[str, ...] = ()
     follow: tuple[str, ...] = ()
@@ -284,6 +286,7 @@ class ScrubRelations:
     connectivity: tuple[str, ...] = ()
     instances: tuple[str, ...] = ()
     complete: tuple[str, ...] = ()
+    optimal: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -44,8 +44,17 @@ COMPLETE_MODES = ("authors", "paths", "routes")  # instances keeps one instance 
 
 def proven_complete(domain: ir.Domain, mode: str | None) -> bool:
     """Whether the domain's spec declares that SCRUB's `mode` keeps a plan wherever the full
-    problem has one (`scrub: complete:`; the built-in domains do, tgc scrub --check tests it)."""
-    return mode is None or (domain.relations is not None and mode in domain.relations.complete)
+    problem has one (`scrub: complete:`, or `optimal:`, which keeps more; the built-in domains
+    do, tgc scrub --check tests it)."""
+    relations = domain.relations
+    return mode is None or (relations is not None and mode in relations.complete + relations.optimal)
+
+
+def optimal_mode(domain: ir.Domain) -> str | None:
+    """A SCRUB mode the domain's spec declares to keep an optimal plan of every problem
+    (`scrub: optimal:`, checked by tgc scrub --check), whose smaller problem has the full one's
+    optimum; None where it declares none."""
+    return domain.relations.optimal[0] if domain.relations is not None and domain.relations.optimal else None
 
 
 def check_scrub_relations(domain: ir.Domain, entries) -> None:
@@ -57,10 +66,11 @@ def check_scrub_relations(domain: ir.Domain, entries) -> None:
             if key == "keep":
                 types.require(name, node.span)
                 continue
-            if key == "complete":
+            if key in ("complete", "optimal"):
                 if name not in COMPLETE_MODES:
+                    kept = "every plan" if key == "complete" else "an optimal plan"
                     raise node.error(
-                        f"scrub.complete lists SCRUB modes that keep every plan; '{name}' is not one",
+                        f"scrub.{key} lists SCRUB modes that keep {kept}; '{name}' is not one",
                         did_you_mean(name, COMPLETE_MODES) or "modes: " + ", ".join(COMPLETE_MODES),
                     )
                 continue

@@ -91,3 +91,6 @@ scrub:
   # items block nothing and receptacles hold any number, so a plan needs no other object than
   # these: no plan after SCRUB proves there is none (docs/scrub.md)
   complete: [authors, paths, routes]
+  # and paths keeps every room of a shortest route between them, so an optimal plan too: its
+  # optimum is the full problem's (tgc plan --bound searches it; tgc scrub --check tests it)
+  optimal: [paths]

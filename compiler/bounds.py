@@ -1,0 +1,135 @@
+"""Lower bounds on a problem's optimal cost (its length where it is judged by length): what
+`tgc plan --bound` and `tgc bench --bound` report beside a plan, so that its distance from the
+optimum is a measured number.
+
+Every bound here is sound for the full problem. Fast Downward's A* with LM-cut, an admissible
+heuristic, searches with re-opening, so every state it expands has f = g + h no greater than the
+optimal cost: where it finishes, its plan's cost is the optimum; where its time ends, the
+largest f it reached (at least h of the initial state) is a lower bound. It searches the
+problem of a SCRUB mode the domain declares to keep an optimal plan (`scrub: optimal:`, which
+`tgc scrub --check` tests): the same optimum on fewer objects, so deeper in the same time; else
+the full problem. Features LM-cut takes no part of are compiled away first, as for
+fd-opt-lmcut (the one action a goal that is not a conjunction adds is taken off the bound);
+where they cannot be (recursive derived predicates), A* searches blind (h = 0: its f-layers are
+the costs it has explored to).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from tgc import ir
+from tgc.errors import Source, TgcError
+
+BOUND_PLANNER = "fd-opt-lmcut"
+BLIND_PLANNER = "fd-lama-first"  # only what it is handed (all of ADL): the search is blind A*
+F_LAYER = re.compile(r"\bf = (\d+)")
+ROOT = re.compile(r"Initial heuristic value for \w+: (\d+|infinity)")
+DEFAULT_SECONDS = 60.0  # `--bound` without a number
+
+
+@dataclass(frozen=True)
+class Bound:
+    """A lower bound on the optimal cost (None where there is no plan to bound: unsolvable, or
+    the search failed before its first heuristic value), whether it is the optimum itself, how
+    it was found, and its seconds."""
+
+    value: int | None
+    optimum: bool
+    source: str
+    seconds: float
+
+
+def gap(cost: int | None, bound: int | None) -> float | None:
+    """How far a plan's cost lies above a lower bound, as a share of the bound (0.05 is 5 %)."""
+    if cost is None or bound is None:
+        return None
+    if bound == 0:
+        return 0.0 if cost == 0 else None
+    return (cost - bound) / bound
+
+
+def lower_bound(domain: ir.Domain, problem: ir.Problem, seconds: float, memory_mb: int | None = None) -> Bound:
+    """The best lower bound A* with LM-cut reaches on `problem` within `seconds` (see the
+    module's docstring)."""
+    from tgc.backends.planners import planner
+    from tgc.passes.costs import drop_costs
+    from tgc.passes.scrub import optimal_mode, scrub
+    from tgc.validate import validate_plan
+
+    start = time.perf_counter()
+    if validate_plan(domain, problem, []):
+        return Bound(0, True, "the goal holds initially", 0.0)
+    mode = optimal_mode(domain)
+    target = scrub(domain, problem, mode) if mode else problem
+    where = (
+        f"the SCRUBbed problem ({mode}: {len(target.objects)} of {len(problem.objects)} objects; the domain's "
+        "scrub: optimal: declares its optimum the full problem's)"
+        if mode
+        else "the full problem"
+    )
+    searched = (domain, target) if ir.judged_by_cost(domain, target) else drop_costs(domain, target)
+    engine, heuristic, search = planner(BOUND_PLANNER), "lmcut()", "A* with LM-cut"
+    try:
+        handed = engine.prepare(*searched)
+    except TgcError:  # what LM-cut takes no part of cannot be compiled away: blind A* takes it all
+        engine, heuristic, search = planner(BLIND_PLANNER), "blind()", "blind A*"
+        handed = engine.prepare(*searched)
+    offset = _goal_action_cost(handed.domain)
+    deadline = start + seconds
+
+    def options() -> list[str]:  # called once the task is translated: the search's time is what is left
+        left = max(1, int(deadline - time.perf_counter()))
+        return ["--search", f"astar({heuristic}, max_time={left})"]
+
+    with tempfile.TemporaryDirectory(prefix="tgc-bound-") as tmp:
+        work = Path(tmp)
+        run = engine.run_ir(handed.domain, handed.problem, work, seconds + 5, memory_mb, options)
+        result = engine._result(run, work, memory_mb)
+    spent = time.perf_counter() - start
+    if result.status == "solved" and result.plan is not None:
+        from tgc.validate import parse_plan
+
+        steps = handed.restore(parse_plan(Source("bound plan", result.plan)))
+        verdict = validate_plan(domain, problem, steps)
+        if verdict:
+            return Bound(verdict.cost, True, f"optimum: {search} solved {where}", spent)
+    if result.status == "unsolvable":
+        return Bound(None, True, f"none: {search} proved {where} unsolvable", spent)
+    reached = [int(f) for f in F_LAYER.findall(run.stdout)]
+    root = ROOT.search(run.stdout)
+    if root and root.group(1) == "infinity":
+        return Bound(None, True, f"none: {search} proved {where} unsolvable at the initial state", spent)
+    if root:
+        reached.append(int(root.group(1)))
+    if not reached:
+        ended = "its time ended" if result.status == "timeout" else f"it ended in {result.status}"
+        return Bound(None, False, f"none: {search} reached no heuristic value on {where} ({ended})", spent)
+    how = "f-layer" if len(reached) > 1 else "heuristic value of the initial state"
+    return Bound(max(0, max(reached) - offset), False, f"{search}: the {how} reached on {where}", spent)
+
+
+def _goal_action_cost(domain: ir.Domain) -> int:
+    """What the action a goal that is not a conjunction compiles to (tgc.passes.strips) adds to
+    every plan's cost: 0 where the domain has costs (it costs nothing), else a step."""
+    from tgc.passes.strips import GOAL_ACTION
+
+    if not any(a.name == GOAL_ACTION for a in domain.actions):
+        return 0
+    return 0 if domain.has_costs else 1
+
+
+def as_fields(bound: Bound | None, cost: int | None) -> dict:
+    """The report's fields of `bound` for a plan of `cost`: the keys of `tgc plan --json` and
+    of bench rows (lower_bound, lower_bound_optimum, _source, _seconds, and the gap)."""
+    if bound is None:
+        return {}
+    fields = {f"lower_bound_{key}": value for key, value in dataclasses.asdict(bound).items()}
+    fields["lower_bound"] = fields.pop("lower_bound_value")
+    fields["lower_bound_seconds"] = round(bound.seconds, 3)
+    return fields | {"gap": gap(cost, bound.value)}

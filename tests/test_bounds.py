@@ -1,0 +1,144 @@
+"""`tgc plan --bound`: lower bounds on the optimal cost, checked against optima that two optimal
+planners agree on (Fast Downward's own translator and LM-cut search on the files, SymK through
+tgc), on the feature domains, generated cases and official problems."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from differential import Generator
+from tgc.backends.planners.fast_downward import proves_unsolvable, translate_and_search
+from tgc.backends.planners.runner import run_limited
+from tgc.bounds import gap, lower_bound
+from tgc.errors import Source
+from tgc.loading import load_domain, load_problem
+from tgc.planning import plan
+from tgc.validate import parse_plan, validate_plan
+
+DATA = Path(__file__).parent / "data"
+FEATURES = sorted(p for p in (DATA / "features").glob("*.pddl") if not p.stem.endswith("-problem"))
+SHARED = Path(__file__).resolve().parents[2] / "shared" / "benchmark" / "taskography-pddl"
+
+
+def fd_optimum(domain_file: Path, problem_file: Path, domain, problem, work: Path) -> int | str:
+    """The optimal cost by Fast Downward's own translator and blind A* on the files (not tgc's
+    translation, nor LM-cut: blind search takes axioms and conditional effects), or "unsolvable",
+    or why it has neither."""
+    work.mkdir(parents=True, exist_ok=True)
+    run = run_limited(translate_and_search(["--search", "astar(blind())"], domain_file, problem_file), work, 60, 2000)
+    if (work / "plan").is_file():
+        return validate_plan(domain, problem, parse_plan(Source("fd", (work / "plan").read_text()))).cost
+    return "unsolvable" if proves_unsolvable(run) else f"{run.returncode}: {run.tail()}"
+
+
+@pytest.mark.parametrize("domain_file", FEATURES, ids=lambda p: p.stem)
+def test_the_bound_is_the_optimum_two_optimal_planners_agree_on(domain_file, tmp_path):
+    problem_file = domain_file.with_name(f"{domain_file.stem}-problem.pddl")
+    domain = load_domain(str(domain_file))
+    problem = load_problem(problem_file, domain)
+    optimum = fd_optimum(domain_file, problem_file, domain, problem, tmp_path)
+    symk = plan(domain, problem, "symk", timeout=30)
+    assert symk.status == "solved" and symk.cost == optimum  # the two optimal planners agree
+    bound = lower_bound(domain, problem, 30)
+    assert bound.optimum and bound.value == optimum, bound
+
+
+@pytest.mark.parametrize("seed", range(24))
+def test_generated_bounds_never_exceed_the_optimum(seed, tmp_path):
+    """Generated domains (every construct of tests/differential.py): a bound is at most Fast
+    Downward's optimum, equal where it says it is the optimum, and none where there is no plan."""
+    domain_text, problem_text = Generator(seed).case()
+    files = tmp_path / "domain.pddl", tmp_path / "problem.pddl"
+    files[0].write_text(domain_text)
+    files[1].write_text(problem_text)
+    domain = load_domain(str(files[0]))
+    problem = load_problem(files[1], domain)
+    optimum = fd_optimum(*files, domain, problem, tmp_path / "fd")
+    bound = lower_bound(domain, problem, 10)
+    if optimum == "unsolvable":
+        assert bound.value is None, bound
+    elif isinstance(optimum, int):
+        assert bound.value is not None and bound.value <= optimum, (bound, optimum)
+        if bound.optimum:
+            assert bound.value == optimum, (bound, optimum)
+
+
+def test_a_short_search_gives_a_bound_below_the_plan_not_a_verdict():
+    """One second is too short for A* on an official rearrangement(10) problem: the bound is
+    the f-value it reached, below the validated plan's length, and never called the optimum."""
+    if not SHARED.is_dir():
+        pytest.skip("the official benchmark (../shared/benchmark/taskography-pddl) is not beside this checkout")
+    domain = load_domain(str(SHARED / "taskographyv2tiny10.pddl"))
+    problem = load_problem(SHARED / "taskographyv2tiny10" / "problem1.pddl", domain)
+    report = plan(domain, problem, scrub="instances", bound_seconds=1)
+    assert report.status == "solved"
+    assert not report.bound.optimum and 0 < report.bound.value < report.cost
+    assert "f-layer" in report.bound.source or "initial state" in report.bound.source
+    assert report.as_json()["gap"] == pytest.approx((report.cost - report.bound.value) / report.bound.value)
+
+
+def test_the_declared_scrub_mode_gives_the_optimum_on_fewer_objects():
+    if not SHARED.is_dir():
+        pytest.skip("the official benchmark (../shared/benchmark/taskography-pddl) is not beside this checkout")
+    domain = load_domain(str(SHARED / "taskographyv2tiny1.pddl"))
+    problem = load_problem(SHARED / "taskographyv2tiny1" / "problem1.pddl", domain)
+    bound = lower_bound(domain, problem, 30)
+    assert bound.optimum and "SCRUBbed problem (paths" in bound.source
+    undeclared = dataclasses.replace(domain, relations=dataclasses.replace(domain.relations, optimal=()))
+    full = lower_bound(undeclared, problem, 120)  # the full problem's optimum: the declaration holds here
+    assert full.optimum and "the full problem" in full.source and full.value == bound.value
+
+
+def test_gap():
+    assert gap(105, 100) == pytest.approx(0.05)
+    assert gap(0, 0) == 0.0 and gap(3, 0) is None and gap(None, 4) is None and gap(4, None) is None
+
+
+def test_plan_bound_on_the_command_line(tmp_path):
+    domain, problem = DATA / "features" / "costs.pddl", DATA / "features" / "costs-problem.pddl"
+    command = [sys.executable, "-m", "tgc", "plan", str(domain), str(problem), "--bound", "20"]
+    done = subprocess.run([*command, "--json"], capture_output=True, text=True, timeout=120)
+    report = json.loads(done.stdout)
+    assert report["lower_bound_optimum"] and report["lower_bound"] <= report["cost"]
+    assert report["gap"] == pytest.approx((report["cost"] - report["lower_bound"]) / report["lower_bound"])
+    assert {"lower_bound_source", "lower_bound_seconds"} <= set(report)
+    text = subprocess.run(command, capture_output=True, text=True, timeout=120).stdout
+    assert "; optimum " in text and "above it" in text
+    plain = subprocess.run(command[:-2] + ["--json"], capture_output=True, text=True, timeout=120).stdout
+    assert "lower_bound" not in json.loads(plain)  # asked for only
+
+
+def test_a_search_that_stops_itself_is_no_proof_of_unsolvability(tmp_path):
+    """Fast Downward's exit 12 ("unsolved incomplete") is a proof only where its log says it
+    explored the whole state space: a search stopped by its own max_time is not."""
+    if not SHARED.is_dir():
+        pytest.skip("the official benchmark (../shared/benchmark/taskography-pddl) is not beside this checkout")
+    from tgc.backends.planners.fast_downward import FastDownward
+
+    domain = load_domain(str(SHARED / "taskographyv2tiny10.pddl"))
+    problem = load_problem(SHARED / "taskographyv2tiny10" / "problem1.pddl", domain)
+    stopped = FastDownward("blind-1s", ["--search", "astar(blind(), max_time=1)"], optimal=True)
+    result = stopped.solve_ir(domain, problem, tmp_path, 60, None)
+    assert result.status not in ("unsolvable", "solved"), result
+    from tgc.backends.planners.runner import Run
+
+    def run(code: int, log: str) -> Run:
+        return Run(code, log, "", 0.1, False)
+
+    assert proves_unsolvable(run(11, "")) and proves_unsolvable(run(12, "Completely explored state space -- no solution!"))
+    assert not proves_unsolvable(run(12, "Time limit reached. Abort search.")) and not proves_unsolvable(run(23, ""))
+
+
+def test_the_api_gives_the_bound_with_the_plan():
+    import tgc
+
+    domain = tgc.load_domain(str(DATA / "features" / "costs.pddl"))
+    problem = tgc.load_problem(DATA / "features" / "costs-problem.pddl", domain)
+    report = tgc.plan(domain, problem, bound=20)
+    assert report.bound.optimum and report.bound.value <= report.cost
