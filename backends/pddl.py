@@ -10,8 +10,6 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Iterable
 
-import jinja2
-
 from tgc import ir
 from tgc.ir.check import RESERVED_TYPES
 from tgc.resources import templates_dir
@@ -102,7 +100,11 @@ def requirements(domain: ir.Domain) -> list[str]:
 
 
 @lru_cache(maxsize=1)
-def _environment() -> jinja2.Environment:
+def _environment():
+    """The templates' environment, loaded on first use: a plan's path (a validator's message, the
+    SAS+ backend) formats formulas without Jinja2's 14 ms import."""
+    import jinja2
+
     env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(templates_dir() / "pddl")),
         undefined=jinja2.StrictUndefined,

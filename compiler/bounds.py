@@ -30,7 +30,6 @@ BOUND_PLANNER = "fd-opt-lmcut"
 BLIND_PLANNER = "fd-lama-first"  # only what it is handed (all of ADL): the search is blind A*
 F_LAYER = re.compile(r"\bf = (\d+)")
 ROOT = re.compile(r"Initial heuristic value for \w+: (\d+|infinity)")
-DEFAULT_SECONDS = 60.0  # `--bound` without a number
 
 
 @dataclass(frozen=True)
@@ -66,7 +65,10 @@ def lower_bound(domain: ir.Domain, problem: ir.Problem, seconds: float, memory_m
     if validate_plan(domain, problem, []):
         return Bound(0, True, "the goal holds initially", 0.0)
     mode = optimal_mode(domain)
-    target = scrub(domain, problem, mode) if mode else problem
+    try:
+        target = scrub(domain, problem, mode) if mode else problem
+    except TgcError:  # the relations do not apply to this problem: the full one, then
+        mode, target = None, problem
     where = (
         f"the SCRUBbed problem ({mode}: {len(target.objects)} of {len(problem.objects)} objects; the domain's "
         "scrub: optimal: declares its optimum the full problem's)"

@@ -90,6 +90,7 @@ class PlanRequest(BaseModel):
     timeout: float | None = Field(default=60, gt=0, le=3600)
     budget: float | None = Field(default=None, gt=0, le=3600)
     improve: bool | None = None
+    bound: float | None = Field(default=None, gt=0, le=3600)  # seconds for a lower bound (tgc plan --bound)
 
 
 def create_app(token: str | None = None, max_sessions: int = 50):

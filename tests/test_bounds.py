@@ -131,7 +131,9 @@ def test_a_search_that_stops_itself_is_no_proof_of_unsolvability(tmp_path):
     def run(code: int, log: str) -> Run:
         return Run(code, log, "", 0.1, False)
 
-    assert proves_unsolvable(run(11, "")) and proves_unsolvable(run(12, "Completely explored state space -- no solution!"))
+    assert proves_unsolvable(run(11, "")) and proves_unsolvable(
+        run(12, "Completely explored state space -- no solution!")
+    )
     assert not proves_unsolvable(run(12, "Time limit reached. Abort search.")) and not proves_unsolvable(run(23, ""))
 
 

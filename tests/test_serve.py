@@ -64,6 +64,8 @@ def test_a_remote_session_plans_what_a_local_one_plans(server):
     remote = server.session("rearrangement", FLAT)
     local = Session("rearrangement", FLAT)
     assert remote.plan(GOAL, timeout=60)["plan"] == local.plan(GOAL, timeout=60).plan
+    bounded = remote.plan(GOAL, timeout=60, bound=10)  # a lower bound on the optimum, as tgc plan --bound
+    assert bounded["lower_bound"] == local.plan(GOAL, timeout=60, bound=10).bound.value <= bounded["cost"]
     move = {"name": "item20_apple_smallitem", "location": local.scene.parent("receptacle10_refrigerator")}
     remote.update(move=[{**move, "on": "receptacle10_refrigerator"}])
     local.update(move=[{**move, "on": "receptacle10_refrigerator"}])

@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from tgc.bounds import DEFAULT_SECONDS as DEFAULT_BOUND_SECONDS
 from tgc.commands.common import (
     COUNT,
+    DEFAULT_BOUND_SECONDS,
     EXIT_FAILED,
     EXIT_OK,
     MEGABYTES,

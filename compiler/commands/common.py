@@ -77,6 +77,7 @@ OUT_FILE, OUT_FOLDER = output(folder=False), output(folder=True)
 SECONDS = bounded(float, 0.001, 1e7)
 MEGABYTES = bounded(int, 1, 10**7)
 COUNT = bounded(int, 1, 10**9)
+DEFAULT_BOUND_SECONDS = 60.0  # `--bound` without a number (tgc.bounds)
 
 
 def parse_params(pairs: list[str], option: str = "--param") -> dict[str, str]:

@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from tgc.bounds import DEFAULT_SECONDS as DEFAULT_BOUND_SECONDS
 from tgc.commands.common import (
+    DEFAULT_BOUND_SECONDS,
     DOMAIN_HELP,
     EXIT_FAILED,
     EXIT_OK,
