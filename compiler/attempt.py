@@ -95,9 +95,9 @@ class _Grounding(threading.Thread):
         from tgc.improve import improve
         from tgc.validate import Step
 
-        self.join(max(0.0, clock.deadline - time.perf_counter()))
-        if self.grounded is None or time.perf_counter() >= clock.deadline:
-            late = self.is_alive() and clock.work is not None  # the default's cap, not a budget, ended it
+        self.join(max(0.0, clock.waits_until - time.perf_counter()))
+        if self.grounded is None or time.perf_counter() >= clock.waits_until:
+            late = self.is_alive() and clock.cap == clock.waits_until  # the cap, not a budget, ended it
             return (
                 steps,
                 "the ground task for improving the plan was not ready within the cap: not improved" if late else "",
@@ -106,7 +106,7 @@ class _Grounding(threading.Thread):
             self.grounded, [(s.action, s.args) for s in steps], depth=IMPROVE_DEPTH, restarts=restarts, clock=clock
         )
         note = ""
-        if clock.timed_out and clock.work is not None:
+        if clock.capped:
             note = f"plan improvement stopped at its {IMPROVE_CAP:g} s cap: this plan may differ from run to run"
         return (steps if better is None else [Step(name, args) for name, args in better]), note
 
@@ -160,10 +160,11 @@ def attempt(
             from tgc.improve import Clock
 
             before = time.perf_counter()
+            work = min(IMPROVE_WORK, IMPROVE_WORK_PER_STEP * max(1, len(steps)))
             if deadline is None:  # the default: a fixed amount of work, the same plan on any machine
-                clock = Clock(before + IMPROVE_CAP, min(IMPROVE_WORK, IMPROVE_WORK_PER_STEP * max(1, len(steps))))
-            else:
-                clock = Clock(deadline - VALIDATE_RESERVE)
+                clock = Clock(work=work, cap=before + IMPROVE_CAP)
+            else:  # to the budget's end, and never less than the default's work: never a worse plan
+                clock = Clock(deadline - VALIDATE_RESERVE, floor=work, cap=max(deadline, before + IMPROVE_CAP))
             report.first_length = len(steps)
             steps, late = grounding.improved(steps, clock, restarts=deadline is not None)
             report.message = "\n".join(filter(None, (report.message, late)))

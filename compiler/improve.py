@@ -42,20 +42,35 @@ MAX_ROUTE_STATES = 20_000  # states one route search may settle: past it, no rou
 class Clock:
     """When improvement stops: at a wall `deadline` (a budget: what is found then depends on
     the machine and its load), after `work` units (states generated, steps replayed: the same
-    input gives the same plan on any machine), or at the first of both. `timed_out` says
-    whether the wall ended it."""
+    input gives the same plan on any machine), or at the first of both; a `floor` of units is
+    done whatever the deadline (a budget's plan is never worse than the default's), and `cap`
+    ends it all (the default's limit on a slow machine). `timed_out` says whether the wall
+    ended it, `capped` whether the cap did."""
 
-    def __init__(self, deadline: float | None = None, work: int | None = None):
-        self.deadline, self.work, self.spent, self.timed_out = deadline, work, 0, False
+    def __init__(
+        self, deadline: float | None = None, work: int | None = None, floor: int = 0, cap: float | None = None
+    ):
+        self.deadline, self.work, self.floor, self.cap = deadline, work, floor, cap
+        self.spent, self.timed_out, self.capped = 0, False, False
 
     def over(self, units: int = 1) -> bool:
         self.spent += units
         if self.work is not None and self.spent > self.work:
             return True
-        if self.deadline is not None and time.perf_counter() > self.deadline:
+        now = time.perf_counter()
+        if self.deadline is not None and now > self.deadline and self.spent >= self.floor:
             self.timed_out = True
             return True
+        if self.cap is not None and now > self.cap:
+            self.timed_out = self.capped = True
+            return True
         return False
+
+    @property
+    def waits_until(self) -> float | None:
+        """How long a caller may wait for what improvement needs (the ground task): to the cap
+        where work is owed (a floor, or work without a deadline), else to the deadline."""
+        return self.cap if self.cap is not None and (self.floor or self.deadline is None) else self.deadline
 
 
 @dataclass(frozen=True)

@@ -134,6 +134,10 @@ def test_a_search_that_stops_itself_is_no_proof_of_unsolvability(tmp_path):
     assert proves_unsolvable(run(11, "")) and proves_unsolvable(
         run(12, "Completely explored state space -- no solution!")
     )
+    assert proves_unsolvable(run(12, "BOUND: 2147483647 < 2147483647 [0/1 plans], dir: BW"))  # SymK's proof
+    assert not proves_unsolvable(
+        run(12, "BOUND: 41 < 2147483647 [0/1 plans]\nSearch stopped without finding a solution.")
+    )
     assert not proves_unsolvable(run(12, "Time limit reached. Abort search.")) and not proves_unsolvable(run(23, ""))
 
 

@@ -107,7 +107,7 @@ def documented_json_keys() -> dict[str, tuple[set[str], dict[str, set[str]]]]:
 def test_every_result_command_prints_json(tmp_path):
     """--json on each command that prints results: one object, with exactly the keys docs/cli.md
     documents, and the same facts as the text output."""
-    import json
+    import re
 
     from conftest import ROOT, run_tgc
 
@@ -144,6 +144,9 @@ def test_every_result_command_prints_json(tmp_path):
     apartment = ROOT / "examples" / "apartment" / "problem.pddl"
     plan = tmp_path / "plan"
     assert as_json("plan", "rearrangement", apartment, "--out", plan)["status"] == "solved"
+    bounded = json.loads(run_tgc("plan", "rearrangement", apartment, "--bound", "10", "--json").stdout)
+    with_bound = (ROOT / "docs" / "cli.md").read_text().split("with `--bound` also (")[1].split(")")[0]
+    assert set(bounded) - documented["tgc plan"][0] == set(re.findall(r"`(\w+)`", with_bound))
     verdict = as_json("validate", "rearrangement", apartment, plan)
     assert verdict["valid"] and verdict["length"] == verdict["cost"] > 0 and verdict["failed_step"] is None
     plan.write_text("(gotolocation nobody)\n")

@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 import time
 
-from conftest import ROOT, needs_bfws, run_tgc
+from conftest import OFFICIAL_PDDL, ROOT, needs_bfws, needs_official, run_tgc
 from tgc import ir
 from tgc.errors import read_source
 from tgc.improve import Clock, improve
@@ -203,3 +203,31 @@ def test_plan_improves_by_default_and_a_chosen_planner_plans_alone():
     assert improved["length"] == 10 and improved["first_length"] == alone["length"]
     raw = json.loads(run_tgc("plan", *files, "--json", "--no-improve").stdout)
     assert raw["first_length"] is None
+
+
+def test_a_budget_clock_owes_the_floor_before_its_deadline_counts():
+    """A budget's improvement does the default's work (its floor) however early the deadline,
+    so a budget's plan is never worse than the default's; the cap still ends it all."""
+    past = time.perf_counter() - 1
+    owed = Clock(past, floor=5, cap=time.perf_counter() + 60)
+    assert not any(owed.over() for _ in range(4)) and owed.over() and owed.timed_out and not owed.capped
+    capped = Clock(past, floor=10**9, cap=past)
+    assert capped.over() and capped.capped
+    assert (
+        Clock(work=3, cap=past + 100).waits_until == past + 100
+        and Clock(past + 5, cap=past + 100).waits_until == past + 5
+    )
+
+
+@needs_official
+def test_a_budget_too_short_for_the_default_gives_no_worse_a_plan():
+    """A budget that ends before the first plan arrives: the plan is still improved by the
+    default's work, never returned as the planner gave it, nor worse than the default's."""
+    from tgc.planning import plan
+
+    domain = load_domain(str(OFFICIAL_PDDL / "taskographyv2tiny10.pddl"))
+    problem = load_problem(OFFICIAL_PDDL / "taskographyv2tiny10" / "problem1.pddl", domain)
+    default = plan(domain, problem, scrub="instances")
+    short = plan(domain, problem, scrub="instances", budget=0.01, started=time.perf_counter())
+    assert short.status == default.status == "solved" and short.first_length > default.length
+    assert short.length <= default.length

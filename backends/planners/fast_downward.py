@@ -29,6 +29,7 @@ from tgc.ir.features import ALL
 # limit or an incomplete search ended it)
 UNSOLVABLE, UNSOLVED_INCOMPLETE = 11, 12
 EXPLORED = "Completely explored state space"
+INFINITE_BOUND = re.compile(r"BOUND: 2147483647 <")
 OUT_OF_MEMORY = {20, 22, 24}
 OUT_OF_TIME = {23}
 DRIVERS = {"up-fast-downward": ("up_fast_downward", "downward"), "up-symk": ("up_symk", "symk")}
@@ -90,9 +91,11 @@ def translate_and_search(search_options: list[str], domain: Path, problem: Path)
 
 
 def proves_unsolvable(run: Run) -> bool:
-    """Whether Fast Downward's run proved its task unsolvable (by its exit code and, for exit 12,
-    its log)."""
-    return run.returncode == UNSOLVABLE or (run.returncode == UNSOLVED_INCOMPLETE and EXPLORED in run.stdout)
+    """Whether Fast Downward's (or SymK's) run proved its task unsolvable: by its exit code and,
+    for exit 12, its log (SymK's proof is its lower bound grown to infinity, INT_MAX)."""
+    if run.returncode == UNSOLVABLE:
+        return True
+    return run.returncode == UNSOLVED_INCOMPLETE and (EXPLORED in run.stdout or INFINITE_BOUND.search(run.stdout))
 
 
 class FastDownward(Planner):
