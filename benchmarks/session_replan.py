@@ -6,7 +6,11 @@ Prints the first plan's seconds beside `tgc plan --scene … --scrub` as a whole
 the medians and 99th percentiles of the update alone, the replan alone and both, and each
 replan's check against a fresh bind of the same scene (the same problem, the plan valid on it).
 
-    python benchmarks/session_replan.py [--objects 5000] [--goals 10] [--rounds 30]
+With --sessions N, then N sessions on one `tgc serve`, each moving an item of its own and planning
+at once: the server's memory, the plans' seconds, and each plan against a local session given
+that session's move alone.
+
+    python benchmarks/session_replan.py [--objects 5000] [--goals 10] [--rounds 30] [--sessions 50]
 """
 
 from __future__ import annotations
@@ -42,6 +46,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--goals", type=int, default=10)
     parser.add_argument("--rounds", type=int, default=30)
     parser.add_argument("--timeout", type=float, default=120)
+    parser.add_argument("--sessions", type=int, default=0, help="also N sessions on one server at once")
     args = parser.parse_args(argv)
     rng = random.Random(0)
     with tempfile.TemporaryDirectory() as tmp:
@@ -86,6 +91,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{name:16s} median {median:8.1f} ms   p99 {p99:8.1f} ms")
         print(f"{checked} of {args.rounds} rounds checked against a fresh bind: same facts, plan valid")
         _over_http(path, goal, items, receptacles, args, rng)
+        if args.sessions:
+            _concurrent(path, goal, items, receptacles, args)
     return 0
 
 
@@ -124,6 +131,73 @@ def _over_http(path: Path, goal: str, items, receptacles, args, rng) -> None:
     finally:
         server.terminate()
         server.wait(timeout=30)
+
+
+def _rss_mb(pid: int) -> float:
+    """A process's resident memory in MB (Linux /proc)."""
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024
+    return float("nan")
+
+
+def _concurrent(path: Path, goal: str, items, receptacles, args) -> None:
+    """`--sessions N` sessions on one `tgc serve`, each moving an item of its own and planning at
+    once: the server's memory after making them and after the plans, each plan's seconds, and
+    each plan against a local session given only that session's move (no cross-talk: the same
+    plan)."""
+    import socket
+    from concurrent.futures import ThreadPoolExecutor
+
+    import tgc
+    from tgc.client import Client
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    command = [sys.executable, "-m", "tgc", "serve", "--port", str(port), "--max-sessions", str(args.sessions)]
+    server = subprocess.Popen(command, stderr=subprocess.DEVNULL)
+    try:
+        client = Client(f"http://127.0.0.1:{port}", timeout=args.timeout * args.sessions)
+        client.wait(30)
+        idle = _rss_mb(server.pid)
+        start = time.perf_counter()
+        remotes = [client.session("rearrangement", path) for _ in range(args.sessions)]
+        made, loaded = time.perf_counter() - start, _rss_mb(server.pid)
+        local = tgc.Session("rearrangement", path)
+        moves = [
+            {"name": items[n % len(items)], "location": local.scene.parent(t), "on": t}
+            for n, t in enumerate(receptacles[n % len(receptacles)] for n in range(args.sessions))
+        ]
+
+        def one(pair):
+            remote, move = pair
+            remote.update(move=[move])
+            start = time.perf_counter()
+            report = remote.plan(goal, timeout=args.timeout)
+            return report, time.perf_counter() - start
+
+        start = time.perf_counter()
+        with ThreadPoolExecutor(args.sessions) as pool:
+            results = list(pool.map(one, zip(remotes, moves)))
+        wall, planned = time.perf_counter() - start, _rss_mb(server.pid)
+        same = 0
+        for move, (report, _) in zip(moves, results):
+            name = move["name"]
+            before = {"name": name, "location": local.scene.parent(name), "on": local.scene.supporter(name)}
+            local.update(move=[move])
+            same += local.plan(goal, timeout=args.timeout).plan == report["plan"]
+            local.update(move=[before])
+        seconds = [s for _, s in results]
+        print(
+            f"{args.sessions} sessions on one server: made in {made:.1f} s; server memory {idle:.0f} MB idle, "
+            f"{loaded:.0f} MB with the sessions, {planned:.0f} MB after their plans at once ({wall:.1f} s wall; "
+            f"plan median {statistics.median(seconds):.2f} s, slowest {max(seconds):.2f} s); "
+            f"{same} of {args.sessions} plans are a local session's given that session's move alone"
+        )
+    finally:
+        server.terminate()
+        server.wait(timeout=60)
 
 
 def tgc_scene(path: Path):
