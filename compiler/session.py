@@ -57,6 +57,7 @@ class Session:
         self._bound.bind_inputs(self.inputs)
         self._rules = [self._rule(rule) for rule in self._bound.binding.facts]
         self.feedback: dict[ir.Atom, bool] = {}  # the robot's own state, over what the scene binds
+        self._plans: dict[tuple, object] = {}  # the last plan's PlanReport, by what decided it (_reuse_key)
 
     def _rule(self, rule: ir.FactRule) -> _Rule:
         from tgc.passes.bind import rule_facts
@@ -116,10 +117,62 @@ class Session:
 
     def plan(self, goal: ir.Formula | str, planner: str | None = None, scrub: str | None = "instances", **options):
         """A plan from the current state (tgc.plan's options: timeout, budget, improve, ...),
-        validated on the current full problem."""
+        validated on the current full problem. Where the update left the SCRUBbed problems as
+        they were when this session last planned them the same way (an object moved that the
+        goal does not reach), planning them again would give the same plan: it is reused, and
+        validated on the current full problem (a plan that fails there is planned afresh)."""
+        import time
+
         from tgc.api import plan
 
-        return plan(self.domain, self.problem(goal), planner, scrub=scrub, **options)
+        start = time.perf_counter()
+        problem = self.problem(goal)
+        key = self._reuse_key(problem, planner, scrub, options)
+        if key is not None and key in self._plans:
+            reused = self._reused(self._plans[key], problem, start)
+            if reused is not None:
+                return reused
+        report = plan(self.domain, problem, planner, scrub=scrub, **options)
+        if key is not None and report.status == "solved" and "may differ" not in report.message:
+            self._plans = {key: report}  # the last plan only: a robot's next ask is about the state it left
+        return report
+
+    def _reuse_key(self, problem: ir.Problem, planner, scrub, options) -> tuple | None:
+        """What decides a plan (the SCRUBbed problems tgc plan would plan on, the planner and its
+        options), or None where the plan depends on more than that (a budget's wall, a model, a
+        bound's search) and is planned every time."""
+        from tgc.planning import scrubbed_targets
+
+        if scrub is None or any(options.get(k) is not None for k in ("budget", "model", "bound")):
+            return None
+        targets = tuple((mode, t.objects, t.init, t.goal) for mode, t in scrubbed_targets(self.domain, problem, scrub))
+        return targets, planner, tuple(sorted(options.items()))
+
+    def _reused(self, earlier, problem: ir.Problem, start: float):
+        """`earlier`'s plan as the report of planning `problem`, validated on it; None where it
+        fails there."""
+        import time
+
+        from tgc.errors import Source
+        from tgc.validate import parse_plan, validate_plan
+
+        compiled = time.perf_counter()
+        verdict = validate_plan(self.domain, problem, parse_plan(Source("plan", "\n".join(earlier.plan))))
+        if not verdict:
+            return None
+        said = "the SCRUBbed problem is the one this session planned last: its plan, validated on the current problem"
+        return dataclasses.replace(
+            earlier,
+            cost=verdict.cost,
+            compile_seconds=compiled - start,
+            planner_seconds=0.0,
+            improve_seconds=0.0,
+            validate_seconds=time.perf_counter() - compiled,
+            expansions=None,
+            objects_total=len(problem.objects),
+            facts_total=len(problem.init),
+            message="\n".join(filter(None, (earlier.message, said))),
+        )
 
     # ------------------------------------------------------------ updates
 

@@ -182,3 +182,24 @@ def test_any_update_is_applied_or_one_clear_error_that_changes_nothing(update):
     else:  # applied: still the problem a fresh bind gives
         assert set(session.problem().init) == set(_fresh(session).init) | {a for a, v in session.feedback.items() if v}
         session.update(clear_feedback=True)
+
+
+def test_a_replan_the_update_did_not_touch_reuses_the_plan_a_fresh_one_equals():
+    """A move outside the SCRUBbed problem leaves it as it was: the session's replan is the last
+    plan, validated on the current problem, and the plan tgc plan gives on a fresh bind; a move
+    of the goal's item changes it, and it is planned again."""
+    session = Session("rearrangement", FLAT)
+    goal = "inreceptacle(item20_apple_smallitem, receptacle10_refrigerator)"
+    first = session.plan(goal, timeout=60)
+    bed = "receptacle13_bed"
+    session.update(move=[{"name": "item23_teddy_bear_mediumitem", "location": session.scene.parent(bed), "on": bed}])
+    again = session.plan(goal, timeout=60)
+    fresh = dataclasses.replace(_fresh(session), goal=session.problem(goal).goal)
+    assert "planned last" in again.message and again.planner_seconds == 0
+    assert again.plan == first.plan == plan(session.domain, fresh, timeout=60, scrub="instances").plan
+    table = "receptacle12_dining_table"
+    session.update(move=[{"name": "item20_apple_smallitem", "location": session.scene.parent(table), "on": table}])
+    moved = session.plan(goal, timeout=60)
+    assert "planned last" not in moved.message and moved.status == "solved" and moved.plan != first.plan
+    budgeted = session.plan(goal, budget=1)  # a budget's plan depends on the wall: planned every time
+    assert "planned last" not in budgeted.message
