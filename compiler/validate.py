@@ -219,4 +219,21 @@ def _pddl(f: ir.Formula) -> str:
 
 
 def validate_plan(domain: ir.Domain, problem: ir.Problem, plan: list[Step]) -> Validation:
-    return _Simulator(domain, problem).run(plan)
+    return _simulator(domain, problem).run(plan)
+
+
+_last: tuple[ir.Domain, ir.Problem, _Simulator] | None = None
+
+
+def _simulator(domain: ir.Domain, problem: ir.Problem) -> _Simulator:
+    """The simulator of the problem validated last where it is this one (the very objects, held
+    here so that they stay those): tgc plan validates one problem twice, the empty plan first (a
+    goal that holds already) and its plan last, and a large problem's simulator takes a tenth of
+    a second to make. The entry is read once, so a server's threads never take another's."""
+    global _last
+    last = _last
+    if last is not None and last[0] is domain and last[1] is problem:
+        return last[2]
+    simulator = _Simulator(domain, problem)
+    _last = (domain, problem, simulator)
+    return simulator
