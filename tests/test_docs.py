@@ -36,7 +36,12 @@ PRINTS = {
         "16 jobs: 0 already in wipe.sqlite, 16 run (16 solved)",
         "| fd-lama-first +scrub |",
     ],
-    "tour.md": ["; status: solved", "| fd-lama-first +scrub |", "valid plan of"],
+    "tour.md": [
+        "; status: solved",
+        "| fd-lama-first +scrub |",
+        "valid plan of",
+        "; optimum 31, the plan 0.0 % above it",
+    ],
     "api.md": ["steps;", "objects after SCRUB"],
     "planners.md": ["19 19 True 0.0"],
     "benchmarking.md": ["Gap %"],
