@@ -92,7 +92,7 @@ def lower_bound(domain: ir.Domain, problem: ir.Problem, seconds: float, memory_m
     with tempfile.TemporaryDirectory(prefix="tgc-bound-") as tmp:
         work = Path(tmp)
         run = engine.run_ir(handed.domain, handed.problem, work, seconds + 5, memory_mb, options)
-        result = engine._result(run, work, memory_mb)
+        result = engine.result_of(run, work, memory_mb)
     spent = time.perf_counter() - start
     if result.status == "solved" and result.plan is not None:
         from tgc.validate import parse_plan

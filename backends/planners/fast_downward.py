@@ -132,13 +132,13 @@ class FastDownward(Planner):
         else:
             command = [sys.executable, str(driver(self.wheel)), "--plan-file", "plan", str(domain), str(problem)]
             command += self.options
-        return self._result(run_limited(command, workdir, timeout, memory_mb), workdir, memory_mb)
+        return self.result_of(run_limited(command, workdir, timeout, memory_mb), workdir, memory_mb)
 
     def solve_ir(self, domain, problem, workdir: Path, timeout: float | None, memory_mb: int | None) -> Result:
         """tgc's own SAS+ translation, then the search; both in the planner's process, under
         its limits. Where tgc cannot translate the problem, Fast Downward's translator runs."""
         run = self.run_ir(domain, problem, workdir, timeout, memory_mb, self.search_options)
-        return self._result(run, workdir, memory_mb)
+        return self.result_of(run, workdir, memory_mb)
 
     def run_ir(self, domain, problem, workdir: Path, timeout, memory_mb, options: Callable[[], list[str]]) -> Run:
         """The run of solve_ir, with the search options `options()` gives once the task is
@@ -159,7 +159,8 @@ class FastDownward(Planner):
 
         return run_limited(prepare, workdir, timeout, memory_mb)
 
-    def _result(self, run, workdir: Path, memory_mb: int | None) -> Result:
+    def result_of(self, run: Run, workdir: Path, memory_mb: int | None) -> Result:
+        """The Result of a run in `workdir`: its status, its best complete plan, its expansions."""
         plans = sorted(workdir.glob("plan*"), key=lambda p: int(p.suffix[1:]) if p.suffix[1:].isdigit() else 0)
         complete = (text for text in map(Path.read_text, reversed(plans)) if "; cost = " in text)  # not cut off
         text = next(complete, None)  # an anytime search's last plan is its best
