@@ -32,6 +32,20 @@ class _Rule:
     facts: set[tuple[str, ...]]
 
 
+def _order_key(fact: tuple) -> tuple:
+    """Where a (predicate, argument names) fact stands in a problem's initial facts: by predicate,
+    then the names' natural order, then the names themselves (two names of one natural key)."""
+    from tgc.scenes.vocabulary import natural_key
+
+    predicate, args = fact
+    return predicate, [natural_key(a) for a in args], args
+
+
+def _atom(key: tuple) -> ir.Atom:
+    predicate, _, args = key
+    return ir.Atom(predicate, tuple(map(ir.Constant, args)))
+
+
 class Session:
     """`domain` (a built-in name, a spec or an ir.Domain) bound to `scene` (a scene file, a
     LoadedScene or a SceneGraph) once, then updated and planned again and again."""
@@ -58,6 +72,7 @@ class Session:
         self._rules = [self._rule(rule) for rule in self._bound.binding.facts]
         self.feedback: dict[ir.Atom, bool] = {}  # the robot's own state, over what the scene binds
         self._plans: dict[tuple, object] = {}  # the last plan's PlanReport, by what decided it (_reuse_key)
+        self._facts: tuple[set, list, list] = (set(), [], [])  # the last initial facts, their order keys, atoms
 
     def _rule(self, rule: ir.FactRule) -> _Rule:
         from tgc.passes.bind import rule_facts
@@ -91,25 +106,49 @@ class Session:
     def problem(self, goal: ir.Formula | str = ir.TRUE, name: str | None = None) -> ir.Problem:
         """The problem of the current state: the bound facts, the feedback over them, `goal`."""
         from tgc.loading import parse_goal
-        from tgc.scenes.vocabulary import natural_key
 
         if isinstance(goal, str):
             goal = parse_goal(goal, self.domain, "goal")
-        init = {ir.Atom(r.rule.head.predicate, tuple(map(ir.Constant, args))) for r in self._rules for args in r.facts}
-        init = (init - {a for a, value in self.feedback.items() if not value}) | {
-            a for a, v in self.feedback.items() if v
-        }
-        ordered = sorted(init, key=lambda a: (a.predicate, [natural_key(t.name) for t in a.args]))
         problem = ir.Problem(
             name or f"{self.scene.name}-{self.domain.name}",
             self.domain.name,
             self.objects,
-            tuple(ordered),
+            self._initial_facts(),
             goal,
             metric=self.domain.has_costs,
         )
         self._check(problem, tuple(self.feedback))  # the bound facts were checked as bind made them
         return problem
+
+    def _initial_facts(self) -> tuple[ir.Atom, ...]:
+        """The bound facts with the feedback over them, in the problem's order (by predicate,
+        then the arguments' natural order). Kept between calls and changed by what changed: an
+        update moves a handful of a large scene's tens of thousands of facts, and making and
+        sorting them all again was half of a replan's time."""
+        from bisect import bisect_left
+
+        def fact(atom: ir.Atom) -> tuple:
+            return atom.predicate, tuple(t.name for t in atom.args)
+
+        current = {(r.rule.head.predicate, args) for r in self._rules for args in r.facts}
+        current -= {fact(a) for a, value in self.feedback.items() if not value}
+        current |= {fact(a) for a, value in self.feedback.items() if value}
+        kept, keys, atoms = self._facts
+        added, removed = current - kept, kept - current
+        if len(added) + len(removed) > len(current) // 10:  # many changed (or the first call): sort them all
+            keys = sorted(map(_order_key, current))
+            atoms = [_atom(key) for key in keys]
+        else:
+            keys, atoms = list(keys), list(atoms)
+            for gone in map(_order_key, removed):
+                at = bisect_left(keys, gone)
+                del keys[at], atoms[at]
+            for new in map(_order_key, added):
+                at = bisect_left(keys, new)
+                keys.insert(at, new)
+                atoms.insert(at, _atom(new))
+        self._facts = (current, keys, atoms)
+        return tuple(atoms)
 
     def _check(self, problem: ir.Problem, atoms: tuple[ir.Atom, ...]) -> None:
         """The goal and `atoms` against the domain and the objects now: arity, names, types."""

@@ -57,12 +57,16 @@ def _random_update(session: Session, rng: random.Random) -> dict:
     return {}
 
 
-def _fresh(session: Session) -> ir.Problem:
-    """The problem a fresh bind makes of a copy of the session's scene as it is now."""
+def _copy(session: Session):
+    """A copy of the session's scene as it is now, through its JSON form."""
     from tgc.scenes.scenefile import dump_scene, load_scene_file
 
-    copy = load_scene_file(Source("copy.json", dump_scene(session.scene, "json")))
-    return bind(session.domain, copy, Task(dict(session.inputs)))
+    return load_scene_file(Source("copy.json", dump_scene(session.scene, "json")))
+
+
+def _fresh(session: Session) -> ir.Problem:
+    """The problem a fresh bind makes of a copy of the session's scene as it is now."""
+    return bind(session.domain, _copy(session), Task(dict(session.inputs)))
 
 
 @pytest.mark.parametrize("domain", ["rearrangement", "courier", "lifted-rearrangement"])
@@ -74,6 +78,8 @@ def test_updates_give_the_problem_a_fresh_bind_gives(domain, seed):
         session.update(**_random_update(session, rng))
         ours, fresh = session.problem(), _fresh(session)
         assert set(ours.init) == set(fresh.init)
+        # the facts kept in order between updates: the order a new session sorts them into at once
+        assert ours.init == Session(session.domain, _copy(session), dict(session.inputs)).problem().init
         assert {o.name: o.type for o in ours.objects} == {o.name: o.type for o in fresh.objects}
 
 
