@@ -139,3 +139,32 @@ def test_timeouts_and_exit_codes_pass_through(tmp_path):
     assert run.timed_out and run.stdout == "started\n" and time.perf_counter() - start < 3
     run = run_limited(["no-such-planner"], tmp_path, 10, None)
     assert run.returncode == 127 and "cannot run no-such-planner" in run.stderr
+
+
+def test_stop_all_ends_a_run_whatever_moment_it_comes():
+    """stop_all just as a run starts, in a process that handles SIGTERM itself (a server): the
+    run ends at once. Its supervisor inherited that handler and ran it in place of its own where
+    the signal came before its handlers were set (9 of 60 runs went on for their full time)."""
+    import threading
+    from pathlib import Path
+
+    from tgc.backends.planners.runner import stop_all
+
+    me, before = psutil.Process(), signal.signal(signal.SIGTERM, lambda *_: None)
+    others = {c.pid for c in me.children()}
+    try:
+        for _ in range(40):
+            done = []
+            sleeper = (["sleep", "30"], Path("/tmp"), 60, None)
+            run = threading.Thread(target=lambda out=done: out.append(run_limited(*sleeper)))
+            run.start()
+            while not {c.pid for c in me.children()} - others:
+                time.sleep(0)
+            stop_all()
+            run.join(10)
+            assert done and done[0].wall < 10, "a run went on after stop_all"
+            deadline = time.monotonic() + 5
+            while {c.pid for c in me.children()} - others and time.monotonic() < deadline:
+                time.sleep(0.01)  # its supervisor reaped: the next run's is the new child
+    finally:
+        signal.signal(signal.SIGTERM, before)

@@ -26,6 +26,7 @@ import resource
 import selectors
 import signal
 import sys
+import threading
 import time
 import traceback
 from dataclasses import dataclass
@@ -43,6 +44,7 @@ _PR_SET_PDEATHSIG = 1
 _prctl = ctypes.CDLL(None, use_errno=True).prctl if sys.platform.startswith("linux") else None
 _ENDING_SIGNALS = (signal.SIGTERM, signal.SIGINT, signal.SIGHUP, signal.SIGALRM)
 _running: set[int] = set()  # the supervisors of this process's runs, for stop_all
+_forking = threading.RLock()  # a supervisor forked and entered in _running, as one step for stop_all
 
 
 @dataclass
@@ -77,12 +79,20 @@ def run_limited(
     out_read, out_write = os.pipe()
     err_read, err_write = os.pipe()
     parent = os.getpid()
-    pid = os.fork()
-    if pid == 0:  # the supervisor: never returns
-        _supervise(command, cwd, timeout, memory_mb, parent, out_write, err_write, (out_read, err_read))
+    # the ending signals wait until the supervisor has its handlers (else one that came at once
+    # would run this process's handler there, and the planner would start regardless), and
+    # stop_all waits until the supervisor is in _running (else it would miss one just forked)
+    mask = signal.pthread_sigmask(signal.SIG_BLOCK, _ENDING_SIGNALS)
+    try:
+        with _forking:
+            pid = os.fork()
+            if pid == 0:  # the supervisor: never returns
+                _supervise(command, cwd, timeout, memory_mb, parent, out_write, err_write, (out_read, err_read), mask)
+            _running.add(pid)
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
     os.close(out_write)
     os.close(err_write)
-    _running.add(pid)
     status = None
     try:
         deadline = None if timeout is None else start + timeout
@@ -108,7 +118,9 @@ def run_limited(
 
 def stop_all() -> None:
     """Stop every run in flight (other threads' too): their run_limited calls return, timed out."""
-    for supervisor in list(_running):
+    with _forking:
+        supervisors = list(_running)
+    for supervisor in supervisors:
         try:
             os.kill(supervisor, signal.SIGTERM)
         except ProcessLookupError:
@@ -123,7 +135,7 @@ def _die_with_parent(sig: int, parent: int) -> None:
         os._exit(128 + signal.SIGTERM)
 
 
-def _supervise(command, cwd: Path, timeout, memory_mb, parent: int, out_write: int, err_write: int, unused):
+def _supervise(command, cwd: Path, timeout, memory_mb, parent: int, out_write: int, err_write: int, unused, mask):
     """In the forked supervisor: a session of its own, the planner forked in a group of its own,
     its wait status passed on as ours. Its parent's death, a signal or the alarm past the limit
     kill the planner's group."""
@@ -138,6 +150,7 @@ def _supervise(command, cwd: Path, timeout, memory_mb, parent: int, out_write: i
         os.setsid()
         for sig in _ENDING_SIGNALS:
             signal.signal(sig, end)
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)  # what came since the fork ends us now
         _die_with_parent(signal.SIGTERM, parent)
         if timeout is not None:
             signal.alarm(math.ceil(timeout + SUPERVISOR_SLACK))
