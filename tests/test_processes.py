@@ -152,10 +152,10 @@ def test_stop_all_ends_a_run_whatever_moment_it_comes():
 
     me, before = psutil.Process(), signal.signal(signal.SIGTERM, lambda *_: None)
     others = {c.pid for c in me.children()}
+    sleeper = (["sleep", "30"], Path("/tmp"), 60, None)
     try:
         for _ in range(40):
             done = []
-            sleeper = (["sleep", "30"], Path("/tmp"), 60, None)
             run = threading.Thread(target=lambda out=done: out.append(run_limited(*sleeper)))
             run.start()
             while not {c.pid for c in me.children()} - others:
