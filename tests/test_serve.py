@@ -157,6 +157,13 @@ def test_a_port_in_use_is_bad_input():
     assert result.returncode == 2 and "cannot listen on" in result.stderr and "Traceback" not in result.stderr
 
 
+def _default_signals() -> None:
+    """The five signals at their default action in a child, whatever this process inherited (a
+    suite started under nohup, or in the background of a script, ignores SIGHUP or SIGQUIT)."""
+    for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP, signal.SIGQUIT):
+        signal.signal(sig, signal.SIG_DFL)
+
+
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM, signal.SIGINT, signal.SIGHUP, signal.SIGQUIT])
 def test_a_server_killed_while_planning_leaves_no_process(tmp_path, sig):
     """A long plan in flight (an optimal planner on a medium building's full problem), the server
@@ -166,7 +173,11 @@ def test_a_server_killed_while_planning_leaves_no_process(tmp_path, sig):
     from tgc.scenes.scenefile import dump_scene
 
     port = _free_port()
-    process = subprocess.Popen([sys.executable, "-m", "tgc", "serve", "--port", str(port)], stderr=subprocess.DEVNULL)
+    process = subprocess.Popen(
+        [sys.executable, "-m", "tgc", "serve", "--port", str(port)],
+        stderr=subprocess.DEVNULL,
+        preexec_fn=_default_signals,  # as a service starts: not ignoring what nohup or `&` ignore
+    )
     client = Client(f"http://127.0.0.1:{port}", timeout=120)
     client.wait(20)
     scene = generate("medium", 0)
