@@ -7,11 +7,11 @@ import sys
 
 from tgc.commands.common import (
     COUNT,
-    DEFAULT_BOUND_SECONDS,
     EXIT_FAILED,
     EXIT_OK,
     MEGABYTES,
     SECONDS,
+    add_bound,
     add_json,
     bounded,
     print_json,
@@ -103,15 +103,10 @@ def register(commands) -> None:
         help="run each planner as `tgc plan --improve` (its plan improved by a fixed amount of work); "
         "its rows are NAME+improve",
     )
-    bench.add_argument(
-        "--bound",
-        type=SECONDS,
-        nargs="?",
-        const=DEFAULT_BOUND_SECONDS,
-        metavar="S",
-        help="with each plan, a lower bound on the problem's optimal cost found in S seconds (default "
-        f"{DEFAULT_BOUND_SECONDS:g}; `tgc plan --bound`): `tgc report` then gives each planner's mean gap to the "
-        "best bound of each problem",
+    add_bound(
+        bench,
+        "with each plan, a lower bound on the problem's optimal cost (`tgc plan --bound`): `tgc report` then gives "
+        "each planner's mean gap to the best bound of each problem",
     )
     bench.add_argument("--memory", type=MEGABYTES, metavar="MB", help="planner memory limit")
     bench.add_argument(

@@ -176,6 +176,18 @@ def add_scene_source(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--voxel", type=float, metavar="M", help=VOXEL_HELP)
 
 
+def add_bound(parser: argparse.ArgumentParser, help_text: str) -> None:
+    """`--bound [S]`: a lower bound on the optimal cost found in S seconds (tgc.bounds)."""
+    parser.add_argument(
+        "--bound",
+        type=SECONDS,
+        nargs="?",
+        const=DEFAULT_BOUND_SECONDS,
+        metavar="S",
+        help=f"{help_text} (S: its seconds, default {DEFAULT_BOUND_SECONDS:g})",
+    )
+
+
 def add_json(parser: argparse.ArgumentParser, what: str) -> None:
     parser.add_argument("--json", action="store_true", help=f"print one JSON object: {what}")
 

@@ -6,7 +6,6 @@ import argparse
 from pathlib import Path
 
 from tgc.commands.common import (
-    DEFAULT_BOUND_SECONDS,
     DOMAIN_HELP,
     EXIT_FAILED,
     EXIT_OK,
@@ -14,6 +13,7 @@ from tgc.commands.common import (
     OUT_FILE,
     SECONDS,
     STARTED,
+    add_bound,
     add_domain_and_problem,
     add_json,
     add_scrub,
@@ -85,7 +85,10 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
 def print_bound(report) -> None:
     """The lower bound's line of the text report: its value, the plan's gap to it, its source."""
-    bound, gap = report.bound, report.as_json()["gap"]
+    from tgc.bounds import gap as gap_to
+
+    bound = report.bound
+    gap = gap_to(report.cost, bound.value)
     if bound.value is None:
         print(f"; lower bound {bound.source} ({bound.seconds:.1f} s)")
         return
@@ -124,17 +127,12 @@ def register(commands) -> None:
         help="the best plan within S seconds of wall (the whole process): the plan is improved until then, "
         "with restarts, and validated (an anytime planner stops in time for that)",
     )
-    plan_.add_argument(
-        "--bound",
-        type=SECONDS,
-        nargs="?",
-        const=DEFAULT_BOUND_SECONDS,
-        metavar="S",
-        help="after the plan, a lower bound on the optimal cost (length where the problem is judged by length) "
-        f"found in S seconds (default {DEFAULT_BOUND_SECONDS:g}), not counted in the plan's wall: A* with LM-cut, "
-        "its optimum where it finishes, else the f-value it reached; on the SCRUBbed problem where the domain "
-        "declares its mode keeps optimal plans (scrub: optimal:). --json adds lower_bound, lower_bound_optimum, "
-        "lower_bound_source, lower_bound_seconds and gap ((cost - bound) / bound)",
+    add_bound(
+        plan_,
+        "after the plan, a lower bound on the optimal cost (length where the problem is judged by length), not "
+        "counted in the plan's wall: A* with LM-cut, its optimum where it finishes, else the f-value it reached; on "
+        "the SCRUBbed problem where the domain declares its mode keeps optimal plans (scrub: optimal:). --json adds "
+        "lower_bound, lower_bound_optimum, lower_bound_source, lower_bound_seconds and gap ((cost - bound) / bound)",
     )
     plan_.add_argument("--timeout", type=SECONDS, metavar="S", help="wall-clock limit in seconds for the planner")
     plan_.add_argument("--memory", type=MEGABYTES, metavar="MB", help="memory limit in MB for the planner")
