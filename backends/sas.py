@@ -552,6 +552,8 @@ def translate(domain, problem) -> str | None:
     see benchmarks/sas_translation.py). Fast Downward's own translator then reads the PDDL."""
     from tgc.passes.ground import ground
 
+    if _fluent_conditions(domain):
+        return None  # known before grounding: a large ADL task grounds in seconds for nothing
     try:
         grounded = ground(domain, problem)
     except TgcError:
@@ -562,3 +564,17 @@ def translate(domain, problem) -> str | None:
         return sas_task(grounded)
     except TgcError:
         return None
+
+
+def _fluent_conditions(domain) -> bool:
+    """Whether an effect's condition reads a predicate some action changes: grounding keeps
+    such a condition (static ones are decided there), so the task has conditional effects."""
+    from tgc import ir
+    from tgc.ir.features import fluent_predicates
+
+    fluents = fluent_predicates(domain)
+    return any(
+        isinstance(effect, ir.When)
+        and any(isinstance(n, ir.Atom) and n.predicate in fluents for n in ir.walk(effect.condition))
+        for effect in ir.walk_effects(e for a in domain.actions for e in a.effects)
+    )

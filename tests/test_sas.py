@@ -119,6 +119,27 @@ def test_what_tgc_cannot_translate_goes_to_fast_downwards_translator(tmp_path):
     assert report.status == "solved" and report.length == 2
 
 
+CONDITIONAL = """(define (domain switch)
+  (:requirements :strips :conditional-effects)
+  (:predicates (on ?x) (off ?x) (done) (wired ?x))
+  (:action flip :parameters (?x) :precondition (off ?x)
+    :effect (and (on ?x) (not (off ?x)) (when (CONDITION) (done)))))
+"""
+
+
+@pytest.mark.parametrize("condition, translated", [("off ?x", False), ("wired ?x", True)])
+def test_conditional_effects_are_known_before_grounding(condition, translated, tmp_path, monkeypatch):
+    """A condition on a fluent goes to Fast Downward's translator without grounding first
+    (assembly's problems ground for a third of a second for nothing); one on a static
+    predicate is decided by grounding, and tgc's translation takes it."""
+    domain, problem = switches(tmp_path, CONDITIONAL.replace("CONDITION", condition), "(done)")
+    if not translated:
+        monkeypatch.setattr("tgc.passes.ground.ground", lambda *_: pytest.fail("grounded"))
+    assert (translate(domain, problem) is not None) is translated
+    report = plan(domain, problem, "fd-lama-first", timeout=60)
+    assert report.status == ("solved" if not translated else "unsolvable"), report.message
+
+
 def reachable_states(state: list[int], operators: list[Operator]) -> set[tuple[int, ...]]:
     """Every state the operators reach from `state` (a breadth-first search)."""
     seen, frontier = {tuple(state)}, [tuple(state)]
