@@ -46,6 +46,28 @@ def _atom(key: tuple) -> ir.Atom:
     return ir.Atom(predicate, tuple(map(ir.Constant, args)))
 
 
+@dataclasses.dataclass
+class _Verdict:
+    """A plan's validation on a problem of the session, and the ground atoms it looked up: on a
+    problem with the same objects, goal and costs whose facts differ in none of those atoms,
+    validating the plan again would look up the same answers and give the same verdict."""
+
+    plan: list[str]
+    verdict: object  # tgc.validate.Validation
+    problem: ir.Problem
+    facts: set[tuple]  # the problem's facts, as Session._facts keeps them
+    reads: set[tuple[str, ...]]
+
+    def holds_for(self, problem: ir.Problem, facts: set[tuple]) -> bool:
+        if (problem.objects, problem.goal, problem.function_values) != (
+            self.problem.objects,
+            self.problem.goal,
+            self.problem.function_values,
+        ):
+            return False
+        return not any((predicate, *args) in self.reads for predicate, args in facts ^ self.facts)
+
+
 class Session:
     """`domain` (a built-in name, a spec or an ir.Domain) bound to `scene` (a scene file, a
     LoadedScene or a SceneGraph) once, then updated and planned again and again."""
@@ -73,6 +95,8 @@ class Session:
         self.feedback: dict[ir.Atom, bool] = {}  # the robot's own state, over what the scene binds
         self._plans: dict[tuple, object] = {}  # the last plan's PlanReport, by what decided it (_reuse_key)
         self._facts: tuple[set, list, list] = (set(), [], [])  # the last initial facts, their order keys, atoms
+        self._verdict: _Verdict | None = None  # the reused plan's last validation, and what it read
+        self._checked: tuple | None = None  # the objects, feedback and goal _check last passed
 
     def _rule(self, rule: ir.FactRule) -> _Rule:
         from tgc.passes.bind import rule_facts
@@ -151,8 +175,12 @@ class Session:
         return tuple(atoms)
 
     def _check(self, problem: ir.Problem, atoms: tuple[ir.Atom, ...]) -> None:
-        """The goal and `atoms` against the domain and the objects now: arity, names, types."""
-        ir.check_problem(dataclasses.replace(problem, init=atoms), self.domain)
+        """The goal and `atoms` against the domain and the objects now: arity, names, types
+        (not again where none of them changed since they passed: a replan after a move)."""
+        checked = (problem.objects, atoms, problem.goal)
+        if checked != self._checked:
+            ir.check_problem(dataclasses.replace(problem, init=atoms), self.domain)
+            self._checked = checked
 
     def plan(self, goal: ir.Formula | str, planner: str | None = None, scrub: str | None = "instances", **options):
         """A plan from the current state (tgc.plan's options: timeout, budget, improve, ...),
@@ -196,7 +224,15 @@ class Session:
         from tgc.validate import parse_plan, validate_plan
 
         compiled = time.perf_counter()
-        verdict = validate_plan(self.domain, problem, parse_plan(Source("plan", "\n".join(earlier.plan))))
+        facts = self._facts[0]
+        last = self._verdict
+        if last is not None and last.plan == earlier.plan and last.holds_for(problem, facts):
+            verdict = last.verdict  # the update changed no fact the plan's validation looked at
+        else:
+            reads: set[tuple[str, ...]] = set()
+            steps = parse_plan(Source("plan", "\n".join(earlier.plan)))
+            verdict = validate_plan(self.domain, problem, steps, reads)
+            self._verdict = _Verdict(earlier.plan, verdict, problem, set(facts), reads)
         if not verdict:
             return None
         said = "the SCRUBbed problem is the one this session planned last: its plan, validated on the current problem"

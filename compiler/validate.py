@@ -7,6 +7,7 @@ and why, so every plan tgc hands out is validated against the full problem.
 
 from __future__ import annotations
 
+import copy
 import re
 from dataclasses import dataclass
 from typing import Iterable
@@ -57,6 +58,8 @@ class Validation:
 
 
 class _Simulator(Evaluator):
+    reads: set[GroundAtom] | None = None  # where set: every atom a state was asked for, gathered
+
     def __init__(self, domain: ir.Domain, problem: ir.Problem):
         try:  # derived predicates inlined where they can be: no closure to compute per state
             self.domain, self.problem = inline_derived(domain, problem)
@@ -74,7 +77,10 @@ class _Simulator(Evaluator):
         return (a.predicate, *(self.value(t, binding) for t in a.args))
 
     def atom(self, a: ir.Atom, binding: dict[str, str], state: set[GroundAtom]) -> bool:
-        return self.ground(a, binding) in state
+        ground = self.ground(a, binding)
+        if self.reads is not None:
+            self.reads.add(ground)
+        return ground in state
 
     def quantified(self, f, binding: dict[str, str], state: set[GroundAtom]) -> bool:
         test = any if isinstance(f, ir.Exists) else all
@@ -113,6 +119,8 @@ class _Simulator(Evaluator):
                     parameters = axiom.predicate.parameters
                     for binding in self.bindings(parameters, {}):
                         atom = (axiom.predicate.name, *(binding[p.name] for p in parameters))
+                        if self.reads is not None:
+                            self.reads.add(atom)
                         if atom not in closed and self.holds(axiom.body, binding, closed):
                             closed.add(atom)
                             grown = True
@@ -218,8 +226,18 @@ def _pddl(f: ir.Formula) -> str:
     return formula(f)
 
 
-def validate_plan(domain: ir.Domain, problem: ir.Problem, plan: list[Step]) -> Validation:
-    return _simulator(domain, problem).run(plan)
+def validate_plan(
+    domain: ir.Domain, problem: ir.Problem, plan: list[Step], reads: set[GroundAtom] | None = None
+) -> Validation:
+    """The plan's verdict on the problem. With `reads`, every ground atom the verdict looked up
+    is added to it: the verdict depends on the initial state through those alone, so another
+    problem with the same objects, goal and costs whose initial state differs from this one's
+    in none of them gets the same verdict (tgc.Session reuses a plan by it)."""
+    simulator = _simulator(domain, problem)
+    if reads is not None:
+        simulator = copy.copy(simulator)  # its own: the shared one may be validating in another thread
+        simulator.reads = reads
+    return simulator.run(plan)
 
 
 _last: tuple[ir.Domain, ir.Problem, _Simulator] | None = None

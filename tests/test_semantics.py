@@ -115,3 +115,82 @@ def test_validator_rejects_a_broken_plan():
     assert not up_validates(to_up(domain, problem), "\n".join(good[1:]))
     short = validate_plan(domain, problem, parse_plan(Source("plan", "\n".join(good[:2]))))
     assert not short and "goal" in short.message
+
+
+def _random_steps(domain: Domain, problem: Problem, rng) -> list[str]:
+    """A few steps of type-correct random actions: most fail somewhere, some run to the end."""
+    from tgc.ir import TypeHierarchy
+
+    types = TypeHierarchy(domain)
+    names = [*domain.constants, *problem.objects]
+    steps = []
+    for _ in range(rng.randrange(1, 6)):
+        action = rng.choice(domain.actions)
+        args = []
+        for parameter in action.parameters:
+            fitting = [o.name for o in names if types.is_subtype(o.type, parameter.type)]
+            if not fitting:
+                return steps
+            args.append(rng.choice(fitting))
+        steps.append(f"({action.name} {' '.join(args)})")
+    return steps
+
+
+def _ground_atoms(domain: Domain, problem: Problem) -> list[tuple[str, ...]]:
+    from itertools import product
+
+    from tgc.ir import TypeHierarchy
+
+    types = TypeHierarchy(domain)
+    names = [*domain.constants, *problem.objects]
+    derived = {d.predicate.name for d in domain.derived}
+    atoms = []
+    for predicate in domain.predicates:
+        if predicate.name in derived:
+            continue
+        columns = [[o.name for o in names if types.is_subtype(o.type, p.type)] for p in predicate.parameters]
+        atoms += [(predicate.name, *args) for args in product(*columns)]
+    return atoms
+
+
+def _renamed(message: str) -> str:
+    """A message with the variables that inlining names afresh (?q1_4, ?y_317) named alike."""
+    import re
+
+    return re.sub(r"\?(\w+?)_\d+\b", r"?\1", message)
+
+
+def test_a_verdict_depends_on_the_initial_state_through_the_atoms_it_read():
+    """validate_plan's `reads` (what tgc.Session reuses a verdict by): on generated domains of
+    every construct (quantifiers, conditional effects, derived predicates, costs), an initial
+    state changed in atoms the validation did not read gets the same verdict, to the message;
+    changed in one it read, it sometimes does not (the reads are no more than needed)."""
+    import random
+
+    from differential import Generator
+    from tgc.ir import Atom, Constant
+
+    changed_by_a_read = 0
+    for seed in range(40):
+        rng = random.Random(seed)
+        domain_text, problem_text = Generator(seed).case()
+        domain = parse_domain(Source("domain.pddl", domain_text))
+        problem = parse_problem(Source("problem.pddl", problem_text), domain)
+        universe = _ground_atoms(domain, problem)
+        for _ in range(3):
+            steps = parse_plan(Source("plan", "\n".join(_random_steps(domain, problem, rng))))
+            reads: set = set()
+            verdict = validate_plan(domain, problem, steps, reads)
+            for atom in rng.sample(universe, min(len(universe), 25)):
+                fact = Atom(atom[0], tuple(map(Constant, atom[1:])))
+                init = tuple(f for f in problem.init if f != fact) if fact in problem.init else (*problem.init, fact)
+                again = validate_plan(domain, dataclasses.replace(problem, init=init), steps)
+                if atom not in reads:
+                    assert (again.valid, _renamed(again.message), again.cost) == (
+                        verdict.valid,
+                        _renamed(verdict.message),
+                        verdict.cost,
+                    )
+                elif (again.valid, _renamed(again.message)) != (verdict.valid, _renamed(verdict.message)):
+                    changed_by_a_read += 1
+    assert changed_by_a_read > 20

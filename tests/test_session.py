@@ -190,7 +190,7 @@ def test_any_update_is_applied_or_one_clear_error_that_changes_nothing(update):
         session.update(clear_feedback=True)
 
 
-def test_a_replan_the_update_did_not_touch_reuses_the_plan_a_fresh_one_equals():
+def test_a_replan_the_update_did_not_touch_reuses_the_plan_a_fresh_one_equals(monkeypatch):
     """A move outside the SCRUBbed problem leaves it as it was: the session's replan is the last
     plan, validated on the current problem, and the plan tgc plan gives on a fresh bind; a move
     of the goal's item changes it, and it is planned again."""
@@ -203,6 +203,16 @@ def test_a_replan_the_update_did_not_touch_reuses_the_plan_a_fresh_one_equals():
     fresh = dataclasses.replace(_fresh(session), goal=session.problem(goal).goal)
     assert "planned last" in again.message and again.planner_seconds == 0
     assert again.plan == first.plan == plan(session.domain, fresh, timeout=60, scrub="instances").plan
+    # another such move changes no fact that validation read: its verdict stands, unvalidated
+    sink = "receptacle11_sink"
+    session.update(move=[{"name": "item23_teddy_bear_mediumitem", "location": session.scene.parent(sink), "on": sink}])
+    validations = []
+    monkeypatch.setattr("tgc.validate.validate_plan", lambda *args: validations.append(args))
+    third = session.plan(goal, timeout=60)
+    monkeypatch.undo()
+    assert "planned last" in third.message and third.plan == first.plan and not validations
+    fresh = dataclasses.replace(_fresh(session), goal=session.problem(goal).goal)
+    assert validate_plan(session.domain, fresh, parse_plan(Source("plan", "\n".join(third.plan))))
     table = "receptacle12_dining_table"
     session.update(move=[{"name": "item20_apple_smallitem", "location": session.scene.parent(table), "on": table}])
     moved = session.plan(goal, timeout=60)

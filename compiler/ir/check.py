@@ -65,6 +65,7 @@ class TypeHierarchy:
 
     def __init__(self, domain: ir.Domain):
         self.parent: dict[str, str | None] = {ir.OBJECT: None}
+        self._chains: dict[str, tuple[str, ...]] = {}
         for t in domain.types:
             if t.name in self.parent and t.name != ir.OBJECT:
                 raise TgcError(f"type '{t.name}' is declared twice", t.span)
@@ -87,13 +88,17 @@ class TypeHierarchy:
         if name not in self.parent:
             raise TgcError(f"unknown type '{name}'", span, did_you_mean(name, self.parent))
 
-    def ancestors(self, name: str) -> list[str]:
-        """`name` and all its supertypes, nearest first."""
-        chain = []
-        current: str | None = name
-        while current is not None:
-            chain.append(current)
-            current = self.parent.get(current)
+    def ancestors(self, name: str) -> tuple[str, ...]:
+        """`name` and all its supertypes, nearest first (worked out once a type: every object
+        of a large problem asks for its type's)."""
+        chain = self._chains.get(name)
+        if chain is None:
+            found = []
+            current: str | None = name
+            while current is not None:
+                found.append(current)
+                current = self.parent.get(current)
+            chain = self._chains[name] = tuple(found)
         return chain
 
     def is_subtype(self, name: str, of: str) -> bool:

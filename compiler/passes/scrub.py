@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections import Counter, defaultdict, deque
+from collections.abc import Iterable, Iterator
 from functools import cache, partial
 
 from tgc import ir
@@ -103,17 +104,20 @@ class _Links:
         self.instances: dict[str, list[str]] = defaultdict(list)  # class → its instances
         self.rooms: dict[str, set[str]] = defaultdict(set)  # the room graph, undirected
         skip_back = set(relations.instances) if mode == "instances" else set()
+        follow, instances, connectivity = set(relations.follow), set(relations.instances), set(relations.connectivity)
+        back = set(relations.follow_back) - skip_back
+        read = follow | back | instances | connectivity
         for fact in problem.init:
-            if len(fact.args) != 2:
+            if fact.predicate not in read or len(fact.args) != 2:  # most facts of a building: one test
                 continue
-            a, b = (t.name for t in fact.args)
-            if fact.predicate in relations.follow:
+            a, b = fact.args[0].name, fact.args[1].name
+            if fact.predicate in follow:
                 self.forward[a].append(b)
-            if fact.predicate in relations.follow_back and fact.predicate not in skip_back:
+            if fact.predicate in back:
                 self.backward[b].append(a)
-            if fact.predicate in relations.instances:
+            if fact.predicate in instances:
                 self.instances[b].append(a)
-            if fact.predicate in relations.connectivity:
+            if fact.predicate in connectivity:
                 self.rooms[a].add(b)
                 self.rooms[b].add(a)
 
@@ -285,8 +289,9 @@ def steiner_rooms(graph: dict[str, set[str]], terminals: set[str], start: set[st
 def always_needed(domain: ir.Domain, problem: ir.Problem) -> set[str]:
     """The objects of the `keep` types (the agent, bag slots), which every plan may need."""
     types = ir.TypeHierarchy(domain)
-    keep = _relations(domain).keep
-    return {o.name for o in problem.objects if any(types.is_subtype(o.type, t) for t in keep)}
+    keep = set(_relations(domain).keep)
+    kept_types = {t for t in {o.type for o in problem.objects} if keep.intersection(types.ancestors(t))}
+    return {o.name for o in problem.objects if o.type in kept_types}
 
 
 def ancestors(domain: ir.Domain, problem: ir.Problem, names: set[str]) -> set[str]:
@@ -305,9 +310,20 @@ def rooms_by_object(domain: ir.Domain, problem: ir.Problem) -> dict[str, set[str
 def restrict(problem: ir.Problem, kept: set[str]) -> ir.Problem:
     """`problem` with only the `kept` objects and the facts and function values over them."""
     objects = tuple(o for o in problem.objects if o.name in kept)
-    init = tuple(f for f in problem.init if all(a.name in kept for a in f.args))
+    init = tuple(_within(problem.init, kept))
     values = tuple((t, v) for t, v in problem.function_values if all(a.name in kept for a in t.args))
     return dataclasses.replace(problem, objects=objects, init=init, function_values=values)
+
+
+def _within(facts: Iterable[ir.Atom], kept: set[str]) -> Iterator[ir.Atom]:
+    """The facts all of whose arguments are kept (a plain loop: a fourth of `all()`'s time over
+    a large building's facts, most of which fail on their first argument)."""
+    for fact in facts:
+        for term in fact.args:
+            if term.name not in kept:
+                break
+        else:
+            yield fact
 
 
 def _nearest_instances(links: _Links, literals: list[list[str]], start: set[str]) -> set[str]:
