@@ -127,15 +127,22 @@ def read_json(source: Source) -> Any:
 
 
 _JSON_STRING = re.compile(r'"[^"\\]*(?:\\.[^"\\]*)*"')
+_UNESCAPED_STRING = re.compile(r'"[^"]*"')
 _NOT_A_BRACKET = re.compile(r"[^\[\]{}]+")
 _INNERMOST = re.compile(r"\[\]|\{\}")
+_QUOTES_AND_BRACKETS = str.maketrans("", "", "".join(chr(c) for c in range(128) if chr(c) not in '"[]{}'))
 
 
 def _check_json_nesting(text: str, where: str) -> None:
     """check_nesting for a JSON text json.loads has read, at the speed of regular expressions:
     its brackets outside strings, the innermost pairs removed once per level (a scene's
-    millions of numbers and strings are never visited one by one)."""
-    skeleton = _NOT_A_BRACKET.sub("", _JSON_STRING.sub("", text))
+    millions of numbers and strings are never visited one by one). A text without escapes
+    (scenes, as a rule) is cut to its quotes and brackets first, by str.translate: a string is
+    then two quotes with brackets or nothing between them (a 17 MB scene: 0.5 -> 0.1 s)."""
+    if "\\" in text:
+        skeleton = _NOT_A_BRACKET.sub("", _JSON_STRING.sub("", text))
+    else:
+        skeleton = _NOT_A_BRACKET.sub("", _UNESCAPED_STRING.sub("", text.translate(_QUOTES_AND_BRACKETS)))
     for _ in range(MAX_NESTING):
         if not skeleton:
             return

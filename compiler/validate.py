@@ -10,6 +10,7 @@ from __future__ import annotations
 import copy
 import re
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Iterable
 
 from tgc import ir
@@ -132,8 +133,13 @@ class _Simulator(Evaluator):
             return next((o for o in f.operands if not self.holds(o, binding, state)), f)
         return f
 
+    @cached_property
+    def initial(self) -> frozenset[GroundAtom]:
+        """The initial state, grounded once for tgc plan's two validations of a problem."""
+        return frozenset(self.ground(a, {}) for a in self.problem.init)
+
     def run(self, plan: list[Step]) -> Validation:
-        state: set[GroundAtom] = {self.ground(a, {}) for a in self.problem.init}
+        state: set[GroundAtom] = set(self.initial)
         values, cost, by_cost = ir.cost_values(self.problem), 0, ir.judged_by_cost(self.domain, self.problem)
         for index, step in enumerate(plan):
             view = self.closure(state)  # what conditions read: the state with its derived atoms

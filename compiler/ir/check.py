@@ -140,17 +140,19 @@ class _Scope:
         return self.objects[term.name]
 
     def atom(self, atom: ir.Atom) -> None:
-        known = [p.name for p in self.domain.predicates] + [d.predicate.name for d in self.domain.derived]
-        self.call("predicate", atom.predicate, atom.args, atom.span, self.domain.predicate(atom.predicate), known)
+        self.call("predicate", atom.predicate, atom.args, atom.span, self.domain.predicate(atom.predicate))
 
     def function_term(self, term: ir.FunctionTerm) -> None:
-        known = [f.name for f in self.domain.functions]
-        self.call("function", term.function, term.args, term.span, self.domain.function(term.function), known)
+        self.call("function", term.function, term.args, term.span, self.domain.function(term.function))
 
-    def call(self, what: str, name: str, args, span, declared: ir.Predicate | None, known: list[str]) -> None:
+    def call(self, what: str, name: str, args, span, declared: ir.Predicate | None) -> None:
         """`name(args)` against its declaration: it exists, and its arity and argument types fit."""
         if declared is None:
-            declare = "(:functions ...)" if what == "function" else "(:predicates ...)"
+            if what == "function":
+                declare, known = "(:functions ...)", [f.name for f in self.domain.functions]
+            else:
+                declare = "(:predicates ...)"
+                known = [p.name for p in self.domain.predicates] + [d.predicate.name for d in self.domain.derived]
             raise TgcError(f"unknown {what} '{name}'", span, did_you_mean(name, known) or f"declare it in {declare}")
         if len(args) != declared.arity:
             signature = ", ".join(f"{p.name}: {p.type}" for p in declared.parameters)
@@ -270,6 +272,16 @@ def _check_action(action: ir.Action, scope: _Scope, seen: set[str]) -> None:
         raise TgcError(f"action '{action.name}' costs {action.cost!r}", action.span, "a cost is an integer, 0 or more")
 
 
+def _signature(fact: ir.Atom, objects: dict[str, str]) -> tuple[str, ...] | None:
+    """The fact's predicate and its arguments' types, where every argument is a known object."""
+    types = [fact.predicate]
+    for term in fact.args:
+        if type(term) is not ir.Constant or term.name not in objects:
+            return None
+        types.append(objects[term.name])
+    return tuple(types)
+
+
 def check_problem(problem: ir.Problem, domain: ir.Domain) -> None:
     """Raise a `TgcError` at the first object, fact or goal of `problem` that `domain` rejects."""
     check_name(problem.name, problem.span, "problem")
@@ -280,12 +292,18 @@ def check_problem(problem: ir.Problem, domain: ir.Domain) -> None:
     _declare(problem.objects, "object", types, objects)
     scope = _Scope(domain, types, objects)
     derived = {d.predicate.name for d in domain.derived}
+    passed: set[tuple[str, ...]] = set()  # predicates with argument types a fact has passed with
     for fact in problem.init:
         if fact.predicate in derived:
             raise TgcError(f"derived predicate '{fact.predicate}' cannot be set in the initial state", fact.span)
+        signature = _signature(fact, objects)
+        if signature is not None and signature in passed:
+            continue  # a fact like one checked already: a bound scene's 60,000 are of a few dozen kinds
         scope.atom(fact)
         if any(isinstance(a, ir.Variable) for a in fact.args):
             raise TgcError("initial facts take objects, not variables", fact.span)
+        if signature is not None:
+            passed.add(signature)
     given: set[tuple] = set()
     for term, value in problem.function_values:
         scope.function_term(term)

@@ -21,11 +21,12 @@ from dataclasses import dataclass
 import networkx as nx
 
 from tgc.errors import TgcError, did_you_mean
-from tgc.limits import MAX_COORDINATE, check_int_size
+from tgc.limits import MAX_COORDINATE, MAX_INT_DIGITS, check_int_size
 from tgc.scenes.knowledge import Knowledge, knowledge
 from tgc.scenes.model import SceneGraph, cell_name, pddl_name
 
 Point = tuple[float, float, float]
+_ID_BOUND = 10**MAX_INT_DIGITS  # an id of fewer digits passes check_int_size
 
 
 def point(value, what: str, where: str) -> Point:
@@ -59,11 +60,15 @@ def _metres(value, what: str, where: str, bounds: tuple[float, float]) -> float:
 
 
 def _is_number(value) -> bool:
+    if type(value) in (int, float):  # JSON's numbers, without the ABC check: a tenth of a scene's read
+        return True
     return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 
 def entity_id(value, what: str, where: str) -> int:
     """An entity's id read from a scene file: an integer (or a float with an integer value)."""
+    if type(value) is int and abs(value) < _ID_BOUND:
+        return value
     if _is_number(value) and (isinstance(value, numbers.Integral) or float(value).is_integer()):
         check_int_size(str(int(value)), where=where)
         return int(value)
