@@ -530,6 +530,12 @@ def _renumbered(op: Operator, new: dict[int, int]) -> Operator:
     return dataclasses.replace(op, pre=pre, effects=effects)
 
 
+def operator_task(problem: GroundProblem) -> _Pruned:
+    """The variables, initial state, goal and operators sas_task writes (before its variables
+    are put in causal-graph order): what tgc.lpbound counts operators of."""
+    return _pruned(problem)
+
+
 def useful_actions(problem: GroundProblem) -> GroundProblem | None:
     """`problem` with only the actions sas_task keeps (h² pruning, one of actions alike), for
     searches of tgc's ground task; None where no plan exists. Where no SAS+ translation is

@@ -11,12 +11,15 @@ problem of a SCRUB mode the domain declares to keep an optimal plan (`scrub: opt
 the full problem. Features LM-cut takes no part of are compiled away first, as for
 fd-opt-lmcut (the one action a goal that is not a conjunction adds is taken off the bound);
 where they cannot be (recursive derived predicates), A* searches blind (h = 0: its f-layers are
-the costs it has explored to).
+the costs it has explored to). Where the search does not finish, the bound is the larger of its
+f-layer and tgc.lpbound's operator-counting LP on the same problem (LM-cut's landmarks and the
+state equation; a quarter of the seconds at most goes to its landmarks).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
 import tempfile
 import time
@@ -28,6 +31,8 @@ from tgc.errors import Source, TgcError
 
 BOUND_PLANNER = "fd-opt-lmcut"
 BLIND_PLANNER = "fd-lama-first"  # only what it is handed (all of ADL): the search is blind A*
+LP_SHARE = 0.25  # of the bound's seconds, at most, for LM-cut's landmarks of the LP bound
+LP_SOURCE = "the operator-counting LP (LM-cut's landmarks and the state equation)"
 F_LAYER = re.compile(r"\bf = (\d+)")
 ROOT = re.compile(r"Initial heuristic value for \w+: (\d+|infinity)")
 
@@ -84,6 +89,7 @@ def lower_bound(domain: ir.Domain, problem: ir.Problem, seconds: float, memory_m
         handed = engine.prepare(*searched)
     offset = _goal_action_cost(handed.domain)
     deadline = start + seconds
+    counted = lp_bound(*searched, start + seconds * LP_SHARE)
 
     def options() -> list[str]:  # called once the task is translated: the search's time is what is left
         left = max(1, int(deadline - time.perf_counter()))
@@ -113,7 +119,29 @@ def lower_bound(domain: ir.Domain, problem: ir.Problem, seconds: float, memory_m
         ended = "its time ended" if result.status == "timeout" else f"it ended in {result.status}"
         return Bound(None, False, f"none: {search} reached no heuristic value on {where} ({ended})", spent)
     how = "f-layer" if len(reached) > 1 else "heuristic value of the initial state"
-    return Bound(max(0, max(reached) - offset), False, f"{search}: the {how} reached on {where}", spent)
+    value = max(0, max(reached) - offset)
+    if counted is not None and counted > value:
+        return Bound(counted, False, f"{LP_SOURCE} of {where} (beyond {search}'s {value})", spent)
+    return Bound(value, False, f"{search}: the {how} reached on {where}", spent)
+
+
+def lp_bound(domain: ir.Domain, problem: ir.Problem, deadline: float = math.inf) -> int | None:
+    """tgc.lpbound's operator-counting bound on tgc's SAS+ task of the problem (its costs where
+    it is judged by cost, else steps); None where tgc cannot ground or translate it, or where
+    the relaxation finds no plan (the search decides that case)."""
+    from tgc.backends.sas import operator_task
+    from tgc.lpbound import operator_counting_bound
+    from tgc.passes.ground import ground
+
+    try:
+        grounded = ground(domain, problem)
+        task = operator_task(grounded)
+    except TgcError:
+        return None
+    if task.verdict is not None:  # decided without a search: the goal holds, or is out of reach
+        return 0 if task.verdict == "solved" else None
+    costs = [op.cost if grounded.metric else 1 for op in task.operators]
+    return operator_counting_bound(task, costs, deadline)
 
 
 def _goal_action_cost(domain: ir.Domain) -> int:

@@ -69,9 +69,97 @@ def test_generated_bounds_never_exceed_the_optimum(seed, tmp_path):
             assert bound.value == optimum, (bound, optimum)
 
 
+def _lp_and_lm_cut(domain, problem):
+    """tgc's LP bound and its own LM-cut value on the problem's SAS+ task (by length where the
+    problem is not judged by cost, as the bound is)."""
+    from tgc.backends.sas import operator_task
+    from tgc.bounds import lp_bound
+    from tgc.ir import judged_by_cost
+    from tgc.lpbound import lm_cut
+    from tgc.passes.costs import drop_costs
+    from tgc.passes.ground import ground
+
+    if not judged_by_cost(domain, problem):
+        domain, problem = drop_costs(domain, problem)
+    grounded = ground(domain, problem)
+    task = operator_task(grounded)
+    if task.verdict is not None:
+        return lp_bound(domain, problem), 0 if task.verdict == "solved" else None
+    facts: dict = {}
+    fact = lambda var, value: facts.setdefault((var, value), len(facts))  # noqa: E731
+    init = {fact(v, x) for v, x in enumerate(task.state)}
+    goal = [fact(v, x) for v, x in sorted(task.goal)]
+    pre = [[fact(v, x) for v, x in sorted(op.pre.items())] for op in task.operators]
+    add = [sorted({fact(v, x) for _, v, x in op.effects}) for op in task.operators]
+    cut = lm_cut(len(facts), init, goal, pre, add, [op.cost if grounded.metric else 1 for op in task.operators])
+    return lp_bound(domain, problem), None if cut is None else cut[1]
+
+
+def test_the_lp_bound_lies_between_lm_cut_and_the_optimum(tmp_path):
+    """The operator-counting LP (tgc.lpbound) on generated domains (those of tests/differential.py
+    that tgc grounds to a SAS+ task: quantifiers, conditional effects, costs, negative
+    conditions): at most Fast Downward's optimum, at least LM-cut's value (whose cost partition
+    solves the LP's dual), none only where Fast Downward finds no plan."""
+    from tgc.errors import TgcError
+
+    checked = 0
+    for seed in range(100):
+        domain_text, problem_text = Generator(seed).case()
+        work = tmp_path / str(seed)
+        work.mkdir()
+        files = work / "domain.pddl", work / "problem.pddl"
+        files[0].write_text(domain_text)
+        files[1].write_text(problem_text)
+        domain = load_domain(str(files[0]))
+        problem = load_problem(files[1], domain)
+        try:
+            lp, lm = _lp_and_lm_cut(domain, problem)
+        except TgcError:  # tgc's grounder does not take it (a disjunction over fluents): no LP bound
+            continue
+        checked += 1
+        optimum = fd_optimum(*files, domain, problem, work / "fd")
+        if lp is None:  # no plan, by the relaxation: Fast Downward finds none either
+            assert not isinstance(optimum, int), (seed, lm, optimum)
+            continue
+        assert lm is not None and lp >= lm - 1e-9, (seed, lp, lm)
+        if isinstance(optimum, int):
+            assert lp <= optimum, (seed, lp, optimum)
+    assert checked >= 25, checked
+
+
+def test_an_effect_that_may_not_happen_consumes_nothing(tmp_path):
+    """`o` makes g and, only where c holds (another action makes it), leaves a: a plan of one `o`
+    keeps a and reaches the goal. Counted as surely consuming a, the state equation would allow
+    no `o` at all."""
+    (tmp_path / "domain.pddl").write_text(
+        "(define (domain maybe) (:requirements :strips :conditional-effects) (:predicates (a) (b) (c) (g))"
+        " (:action o :parameters () :precondition (a) :effect (and (g) (when (c) (and (not (a)) (b)))))"
+        " (:action make-c :parameters () :precondition (and) :effect (c)))"
+    )
+    (tmp_path / "problem.pddl").write_text("(define (problem p) (:domain maybe) (:init (a)) (:goal (and (g) (a))))")
+    domain = load_domain(str(tmp_path / "domain.pddl"))
+    problem = load_problem(tmp_path / "problem.pddl", domain)
+    assert _lp_and_lm_cut(domain, problem) == (1, 1)
+
+
+def test_the_lp_bound_counts_what_lm_cut_misses():
+    """On an official rearrangement(10) problem the LP is above LM-cut's value: the state
+    equation makes the agent leave each place it enters to reach the next, which the delete
+    relaxation lets it skip; and both are below the plan tgc validates."""
+    if not SHARED.is_dir():
+        pytest.skip("the official benchmark (../shared/benchmark/taskography-pddl) is not beside this checkout")
+    from tgc.passes.scrub import scrub
+
+    domain = load_domain(str(SHARED / "taskographyv2medium10.pddl"))
+    problem = scrub(domain, load_problem(SHARED / "taskographyv2medium10" / "problem0.pddl", domain), "paths")
+    lp, lm = _lp_and_lm_cut(domain, problem)
+    assert lm < lp <= plan(domain, problem, scrub=None, timeout=60).length
+
+
 def test_a_short_search_gives_a_bound_below_the_plan_not_a_verdict():
     """One second is too short for A* on an official rearrangement(10) problem: the bound is
-    the f-value it reached, below the validated plan's length, and never called the optimum."""
+    the f-value it reached or the LP's, below the validated plan's length, never called the
+    optimum."""
     if not SHARED.is_dir():
         pytest.skip("the official benchmark (../shared/benchmark/taskography-pddl) is not beside this checkout")
     domain = load_domain(str(SHARED / "taskographyv2tiny10.pddl"))
@@ -79,7 +167,7 @@ def test_a_short_search_gives_a_bound_below_the_plan_not_a_verdict():
     report = plan(domain, problem, scrub="instances", bound_seconds=1)
     assert report.status == "solved"
     assert not report.bound.optimum and 0 < report.bound.value < report.cost
-    assert "f-layer" in report.bound.source or "initial state" in report.bound.source
+    assert any(how in report.bound.source for how in ("f-layer", "initial state", "operator-counting LP"))
     assert report.as_json()["gap"] == pytest.approx((report.cost - report.bound.value) / report.bound.value)
 
 
