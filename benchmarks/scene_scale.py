@@ -4,8 +4,9 @@ tgc scene files, of 1k…100k objects, bound to the rearrangement domain.
 Per scene size, one child process times each stage in turn — read, bind (the goal's problem),
 scrub (`--mode`, default routes), plan (grounding and search of the SCRUBbed problem), validate (the plan on the full
 problem) — and reports its peak memory; then whole processes as a user runs them (`tgc scene
-info`, `tgc plan --scene … --scrub` with a 1-item and a k-item goal), CPU seconds (user + sys)
-and wall. Last, the log-log slope of each stage over the sizes (1.0 is linear).
+info`, `tgc plan --scene … --scrub` with a 1-item and a k-item goal, and `tgc plan DOMAIN
+PROBLEM --scrub` on the problem `tgc compile --scene` wrote, the PDDL columns), CPU seconds
+(user + sys) and wall. Last, the log-log slope of each stage over the sizes (1.0 is linear).
 
     python benchmarks/scene_scale.py [--sizes 1000,5000,20000] [--source spark|tgc] [--goals 1,10]
                                      [--timeout 300] [--mode routes]
@@ -224,6 +225,8 @@ def main(argv: list[str] | None = None) -> int:
                 else (0.0, 0.0, "no goal: the staged run failed")
                 for g in goal_sizes
             ]  # fmt: skip
+            plans += [_compiled_plan(tgc, path, staged["goals"][str(g)], Path(tmp) / f"c{size}-{g}", args.timeout)
+                      if "goals" in staged else (0.0, 0.0, "no goal") for g in goal_sizes]  # fmt: skip
             rows.append((size, staged, info, plans))
             _print_row(size, staged, info, plans, names)
     print()
@@ -237,12 +240,23 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
+def _compiled_plan(tgc: list[str], scene: Path, goal: str, out: Path, timeout: float):
+    """`tgc plan DOMAIN PROBLEM --scrub` on the problem `tgc compile --scene` writes (the
+    issue's `plan --scrub` column: a user who compiled once), CPU and wall of the plan alone."""
+    subprocess.run([*tgc, "compile", "rearrangement", "--scene", str(scene), "--goal", goal, "--out", str(out)],
+                   capture_output=True, check=False, timeout=timeout)  # fmt: skip
+    command = [*tgc, "plan", str(out / "domain.pddl"), str(out / "problem.pddl"), "--scrub", "--timeout", str(timeout)]
+    return _cpu_of(command, timeout * 1.5)
+
+
 def _print_header(names, goal_sizes) -> None:
     print(
         f"{'objects':>8} {'pddl':>7} {'kept':>6} "
         + " ".join(f"{n:>8}" for n in names)
         + f" {'peak MB':>8} | {'info cpu':>8} "
         + " ".join(f"{'plan(' + str(g) + ') cpu/wall':>20}" for g in goal_sizes)
+        + " "
+        + " ".join(f"{'PDDL(' + str(g) + ') cpu/wall':>20}" for g in goal_sizes)
         + "  status"
     )
 
