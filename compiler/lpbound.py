@@ -38,7 +38,7 @@ def operator_counting_bound(task, costs: list[int], deadline: float = INFINITY) 
     cut = lm_cut(len(facts), init, goal, pre, add, costs, deadline)
     if cut is None:
         return None
-    return _solve(task, facts, init, goal, cut[0], costs)
+    return _solve(task, facts, init, goal, cut[0], costs, max(1.0, deadline - time.perf_counter()))
 
 
 def lm_cut(count: int, init: set[int], goal: list[int], pre, add, costs, deadline=INFINITY):
@@ -123,8 +123,9 @@ def _h_max(count: int, starts, pre, add, users, cost):
     return h, chosen
 
 
-def _solve(task, facts, init, goal, landmarks, costs) -> int | None:
-    """The LP's optimum, rounded up (the costs are integers: so is any plan's)."""
+def _solve(task, facts, init, goal, landmarks, costs, seconds: float) -> int | None:
+    """The LP's optimum, rounded up (the costs are integers: so is any plan's); None where the
+    solver finds no solution in `seconds`."""
     import numpy as np
     from scipy.optimize import linprog
     from scipy.sparse import coo_matrix
@@ -157,7 +158,12 @@ def _solve(task, facts, init, goal, landmarks, costs) -> int | None:
         return 0
     matrix = coo_matrix((values, (rows, columns)), shape=(len(lower), len(task.operators))).tocsr()
     result = linprog(
-        np.asarray(costs, dtype=float), A_ub=-matrix, b_ub=-np.asarray(lower), bounds=(0, None), method="highs"
+        np.asarray(costs, dtype=float),
+        A_ub=-matrix,
+        b_ub=-np.asarray(lower),
+        bounds=(0, None),
+        method="highs",
+        options={"time_limit": min(seconds, 1e6)},
     )
     if result.status != 0:  # infeasible (no counts fit: no plan, which the search proves), or stopped
         return None
