@@ -232,7 +232,7 @@ class Session:
             reads: set[tuple[str, ...]] = set()
             steps = parse_plan(Source("plan", "\n".join(earlier.plan)))
             verdict = validate_plan(self.domain, problem, steps, reads)
-            self._verdict = _Verdict(earlier.plan, verdict, problem, set(facts), reads)
+            self._verdict = _Verdict(earlier.plan, verdict, problem, facts, reads)  # facts: a new set each call
         if not verdict:
             return None
         said = "the SCRUBbed problem is the one this session planned last: its plan, validated on the current problem"

@@ -405,3 +405,18 @@ def test_json_strings_full_of_brackets_are_not_nesting(tmp_path):
     path.write_text(json.dumps(scene))
     result = run_tgc("scene", "info", path)
     assert "nested deeper" not in result.stderr and "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize("escaped", [False, True], ids=["no escapes", "escapes"])
+def test_json_nesting_is_measured_outside_strings_with_and_without_escapes(escaped):
+    """read_json's nesting check cuts a text without backslashes to its quotes and brackets
+    first; one with them goes through the escape-aware pattern: the same verdicts either way."""
+    from tgc.errors import Source, TgcError
+    from tgc.limits import MAX_NESTING, read_json
+
+    label = ('a\\"' if escaped else "a") + "]" * 300 + "[" * 300  # brackets in a string, unbalanced
+    shallow = '{"name": "%s", "list": %s}' % (label, "[" * (MAX_NESTING - 2) + "]" * (MAX_NESTING - 2))
+    assert read_json(Source("s.json", shallow))["name"].endswith("[")
+    deep = '{"name": "%s", "list": %s}' % (label, "[" * (MAX_NESTING + 1) + "]" * (MAX_NESTING + 1))
+    with pytest.raises(TgcError, match="nested deeper"):
+        read_json(Source("s.json", deep))
