@@ -415,7 +415,7 @@ UNSOLVABLE, SOLVED = _trivial(False), _trivial(True)
 
 
 @dataclass
-class _Pruned:
+class PrunedTask:
     """A ground problem's SAS+ variables and the operators left after h² (see sas_task), or
     `verdict` where its goal is decided without search ('unsolvable' or 'solved')."""
 
@@ -444,24 +444,25 @@ def _goal(problem: GroundProblem, variables: Variables) -> set[tuple[int, int]]:
     return {variables.fact[f] for f in problem.goal} | {variables.negated(f) for f in problem.goal_false}
 
 
-def _pruned(problem: GroundProblem) -> _Pruned:
+def pruned_task(problem: GroundProblem) -> PrunedTask:
     """Operators h² shows applicable, and variables that merge the binary ones h² shows
-    mutually exclusive (see mutex_cliques)."""
+    mutually exclusive (see mutex_cliques): the task sas_task writes, before its variables are
+    put in causal-graph order, and the one tgc.lpbound counts operators of."""
     if not problem.goal_reachable:
-        return _Pruned(verdict="unsolvable")
+        return PrunedTask(verdict="unsolvable")
     variables = Variables(problem)
     operators = _operators(problem, variables, problem.actions)
     goal = _goal(problem, variables)
     if len({var for var, _ in goal}) < len(goal):
-        return _Pruned(verdict="unsolvable")
+        return PrunedTask(verdict="unsolvable")
     if not variables.values:  # no fluent changes, and the goal holds (else it is not reachable)
-        return _Pruned(verdict="solved")
+        return PrunedTask(verdict="solved")
     state = variables.initial_state(problem)
     pairwise = h2_reachable(state, operators, goal)
     if pairwise is None:
-        return _Pruned(variables, state, goal, operators)
+        return PrunedTask(variables, state, goal, operators)
     if not pairwise(goal):  # operators whose preconditions no reachable state holds are dropped
-        return _Pruned(verdict="unsolvable")
+        return PrunedTask(verdict="unsolvable")
     operators = [op for op in operators if pairwise(op.pre.items())]
     cliques = mutex_cliques(problem, variables, pairwise)
     if cliques:
@@ -469,7 +470,7 @@ def _pruned(problem: GroundProblem) -> _Pruned:
         variables = Variables(problem, cliques)
         operators = _operators(problem, variables, [a for a in problem.actions if " ".join((a.name, *a.args)) in kept])
         goal, state = _goal(problem, variables), variables.initial_state(problem)
-    return _Pruned(variables, state, goal, operators)
+    return PrunedTask(variables, state, goal, operators)
 
 
 def mutex_cliques(problem: GroundProblem, variables: Variables, pairwise) -> list[list[int]]:
@@ -509,7 +510,7 @@ def sas_task(problem: GroundProblem, causal_order: bool = True) -> str:
     goal no operator reaches, which the search reports unsolvable, as it would after its own
     translator. Variables are in Fast Downward's causal-graph order (`causal_order=False`: in
     the order of their fluents, for benchmarks/sas_translation.py to compare)."""
-    pruned = _pruned(problem)
+    pruned = pruned_task(problem)
     if pruned.verdict is not None:
         return SOLVED if pruned.verdict == "solved" else UNSOLVABLE
     variables = pruned.variables
@@ -530,18 +531,12 @@ def _renumbered(op: Operator, new: dict[int, int]) -> Operator:
     return dataclasses.replace(op, pre=pre, effects=effects)
 
 
-def operator_task(problem: GroundProblem) -> _Pruned:
-    """The variables, initial state, goal and operators sas_task writes (before its variables
-    are put in causal-graph order): what tgc.lpbound counts operators of."""
-    return _pruned(problem)
-
-
 def useful_actions(problem: GroundProblem) -> GroundProblem | None:
     """`problem` with only the actions sas_task keeps (h² pruning, one of actions alike), for
     searches of tgc's ground task; None where no plan exists. Where no SAS+ translation is
     made (conflicting effects), the problem as it is."""
     try:
-        pruned = _pruned(problem)
+        pruned = pruned_task(problem)
     except TgcError:
         return problem
     if pruned.verdict == "unsolvable":

@@ -126,22 +126,33 @@ def lower_bound(domain: ir.Domain, problem: ir.Problem, seconds: float, memory_m
 
 
 def lp_bound(domain: ir.Domain, problem: ir.Problem, deadline: float = math.inf) -> int | None:
-    """tgc.lpbound's operator-counting bound on tgc's SAS+ task of the problem (its costs where
-    it is judged by cost, else steps); None where tgc cannot ground or translate it, or where
-    the relaxation finds no plan (the search decides that case)."""
-    from tgc.backends.sas import operator_task
+    """tgc.lpbound's operator-counting bound on tgc's SAS+ task of the problem; None where tgc
+    cannot ground or translate it, or where the relaxation finds no plan (the search decides
+    that case)."""
     from tgc.lpbound import operator_counting_bound
+
+    counted = counted_task(domain, problem)
+    if counted is None:
+        return None
+    task, costs = counted
+    if task.verdict is not None:  # decided without a search: the goal holds, or is out of reach
+        return 0 if task.verdict == "solved" else None
+    return operator_counting_bound(task, costs, deadline)
+
+
+def counted_task(domain: ir.Domain, problem: ir.Problem):
+    """tgc's SAS+ task of the problem (tgc.backends.sas.pruned_task) and its operators' costs
+    (the actions' own where it is judged by cost, else steps); None where tgc cannot ground or
+    translate it."""
+    from tgc.backends.sas import pruned_task
     from tgc.passes.ground import ground
 
     try:
         grounded = ground(domain, problem)
-        task = operator_task(grounded)
+        task = pruned_task(grounded)
     except TgcError:
         return None
-    if task.verdict is not None:  # decided without a search: the goal holds, or is out of reach
-        return 0 if task.verdict == "solved" else None
-    costs = [op.cost if grounded.metric else 1 for op in task.operators]
-    return operator_counting_bound(task, costs, deadline)
+    return task, [op.cost if grounded.metric else 1 for op in task.operators]
 
 
 def _goal_action_cost(domain: ir.Domain) -> int:

@@ -15,15 +15,25 @@ from __future__ import annotations
 import heapq
 import math
 import time
+from dataclasses import dataclass
 
 INFINITY = math.inf
 
 
-def operator_counting_bound(task, costs: list[int], deadline: float = INFINITY) -> int | None:
-    """The LP bound of `task` (the variables, state, goal and operators of
-    tgc.backends.sas.operator_task) with these operator costs, rounded up; None where the
-    delete relaxation reaches no goal (no plan: the caller's search says so). LM-cut stops
-    finding landmarks at `deadline` (time.perf_counter()): those found are landmarks still."""
+@dataclass
+class Relaxation:
+    """A SAS+ task's delete relaxation: its facts numbered, the initial ones, the goal's, and
+    each operator's precondition and effect facts (an effect's condition dropped)."""
+
+    facts: dict[tuple[int, int], int]
+    init: set[int]
+    goal: list[int]
+    pre: list[list[int]]
+    add: list[list[int]]
+
+
+def delete_relaxation(task) -> Relaxation:
+    """The relaxation of `task` (tgc.backends.sas.pruned_task's variables, state, goal and operators)."""
     facts: dict[tuple[int, int], int] = {}
 
     def fact(var: int, value: int) -> int:
@@ -32,24 +42,33 @@ def operator_counting_bound(task, costs: list[int], deadline: float = INFINITY) 
     init = {fact(var, value) for var, value in enumerate(task.state)}
     goal = [fact(var, value) for var, value in sorted(task.goal)]
     pre = [[fact(v, x) for v, x in sorted(op.pre.items())] for op in task.operators]
-    add = [
-        sorted({fact(var, value) for _, var, value in op.effects}) for op in task.operators
-    ]  # conditions dropped: a relaxation
-    cut = lm_cut(len(facts), init, goal, pre, add, costs, deadline)
+    add = [sorted({fact(var, value) for _, var, value in op.effects}) for op in task.operators]
+    return Relaxation(facts, init, goal, pre, add)
+
+
+def operator_counting_bound(task, costs: list[int], deadline: float = INFINITY) -> int | None:
+    """The LP bound of `task` (tgc.backends.sas.pruned_task's) with these operator costs,
+    rounded up; None where the delete relaxation reaches no goal (no plan: the caller's search
+    says so). LM-cut stops finding landmarks at `deadline` (time.perf_counter()): those found
+    are landmarks still."""
+    relaxed = delete_relaxation(task)
+    cut = lm_cut(relaxed, costs, deadline)
     if cut is None:
         return None
-    return _solve(task, facts, init, goal, cut[0], costs, max(1.0, deadline - time.perf_counter()))
+    return _solve(task, relaxed, cut[0], costs, max(1.0, deadline - time.perf_counter()))
 
 
-def lm_cut(count: int, init: set[int], goal: list[int], pre, add, costs, deadline=INFINITY):
-    """LM-cut's landmarks (sets of operators) of the delete relaxation from `init`, and its
-    value (the sum of their costs): each round, h_max with the costs left, the cut between what
-    the initial facts reach and the facts from which the goal is reached at no cost (along each
-    operator's most costly precondition), its cheapest operator's cost taken off them all; until
-    the goal costs nothing or `deadline`. None where h_max finds the goal unreachable."""
+def lm_cut(relaxed: Relaxation, costs: list[int], deadline: float = INFINITY):
+    """LM-cut's landmarks (sets of operators) of the delete relaxation from its initial facts,
+    and its value (the sum of their costs): each round, h_max with the costs left, the cut
+    between what the initial facts reach and the facts from which the goal is reached at no
+    cost (along each operator's most costly precondition), its cheapest operator's cost taken
+    off them all; until the goal costs nothing or `deadline`. None where h_max finds the goal
+    unreachable."""
+    count = len(relaxed.facts)
     top, goal_fact = count, count + 1  # a fact every operator's precondition holds, and the goal's
-    pre = [p or [top] for p in pre] + [goal]
-    add = [list(a) for a in add] + [[goal_fact]]
+    pre = [p or [top] for p in relaxed.pre] + [relaxed.goal]
+    add = [list(a) for a in relaxed.add] + [[goal_fact]]
     left = [float(c) for c in costs] + [0.0]
     achievers: list[list[int]] = [[] for _ in range(count + 2)]
     users: list[list[int]] = [[] for _ in range(count + 2)]
@@ -58,7 +77,7 @@ def lm_cut(count: int, init: set[int], goal: list[int], pre, add, costs, deadlin
             achievers[f].append(o)
         for f in set(p):
             users[f].append(o)
-    starts = [*init, top]
+    starts = [*relaxed.init, top]
     landmarks, value = [], 0.0
     while True:
         h, chosen = _h_max(count + 2, starts, pre, add, users, left)
@@ -123,7 +142,7 @@ def _h_max(count: int, starts, pre, add, users, cost):
     return h, chosen
 
 
-def _solve(task, facts, init, goal, landmarks, costs, seconds: float) -> int | None:
+def _solve(task, relaxed: Relaxation, landmarks, costs, seconds: float) -> int | None:
     """The LP's optimum, rounded up (the costs are integers: so is any plan's); None where the
     solver finds no solution in `seconds`."""
     import numpy as np
@@ -142,16 +161,16 @@ def _solve(task, facts, init, goal, landmarks, costs, seconds: float) -> int | N
     for landmark in landmarks:
         if landmark:
             constraint(dict.fromkeys(landmark, 1.0), 1.0)
-    net: dict[int, dict[int, float]] = {f: {} for f in facts.values()}
+    net: dict[int, dict[int, float]] = {f: {} for f in relaxed.facts.values()}
     for o, op in enumerate(task.operators):
         for condition, var, value in op.effects:
-            net[facts[(var, value)]][o] = 1.0  # it may make the fact true
+            net[relaxed.facts[(var, value)]][o] = 1.0  # it may make the fact true
             before = op.pre.get(var)
             if not condition and before is not None and before != value:
-                net[facts[(var, before)]][o] = -1.0  # it surely makes the fact it requires false
-    wanted = set(goal)
+                net[relaxed.facts[(var, before)]][o] = -1.0  # it surely makes the fact it requires false
+    wanted = set(relaxed.goal)
     for f, terms in net.items():
-        need = (f in wanted) - (f in init)
+        need = (f in wanted) - (f in relaxed.init)
         if terms:  # need > 0 without terms: LM-cut found the goal unreachable already
             constraint(terms, float(need))
     if not lower:

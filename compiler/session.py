@@ -54,16 +54,16 @@ class _Verdict:
 
     plan: list[str]
     verdict: object  # tgc.validate.Validation
-    problem: ir.Problem
+    fixed: tuple  # what else it depends on: _Verdict.fixed_of the problem
     facts: set[tuple]  # the problem's facts, as Session._facts keeps them
     reads: set[tuple[str, ...]]
 
+    @staticmethod
+    def fixed_of(problem: ir.Problem) -> tuple:
+        return problem.objects, problem.goal, problem.function_values
+
     def holds_for(self, problem: ir.Problem, facts: set[tuple]) -> bool:
-        if (problem.objects, problem.goal, problem.function_values) != (
-            self.problem.objects,
-            self.problem.goal,
-            self.problem.function_values,
-        ):
+        if self.fixed_of(problem) != self.fixed:
             return False
         return not any((predicate, *args) in self.reads for predicate, args in facts ^ self.facts)
 
@@ -232,7 +232,8 @@ class Session:
             reads: set[tuple[str, ...]] = set()
             steps = parse_plan(Source("plan", "\n".join(earlier.plan)))
             verdict = validate_plan(self.domain, problem, steps, reads)
-            self._verdict = _Verdict(earlier.plan, verdict, problem, facts, reads)  # facts: a new set each call
+            fixed = _Verdict.fixed_of(problem)
+            self._verdict = _Verdict(earlier.plan, verdict, fixed, facts, reads)  # facts: a new set each call
         if not verdict:
             return None
         said = "the SCRUBbed problem is the one this session planned last: its plan, validated on the current problem"

@@ -71,27 +71,21 @@ def test_generated_bounds_never_exceed_the_optimum(seed, tmp_path):
 
 def _lp_and_lm_cut(domain, problem):
     """tgc's LP bound and its own LM-cut value on the problem's SAS+ task (by length where the
-    problem is not judged by cost, as the bound is)."""
-    from tgc.backends.sas import operator_task
-    from tgc.bounds import lp_bound
+    problem is not judged by cost, as the bound is); None where tgc grounds no SAS+ task of it."""
+    from tgc.bounds import counted_task, lp_bound
     from tgc.ir import judged_by_cost
-    from tgc.lpbound import lm_cut
+    from tgc.lpbound import delete_relaxation, lm_cut
     from tgc.passes.costs import drop_costs
-    from tgc.passes.ground import ground
 
     if not judged_by_cost(domain, problem):
         domain, problem = drop_costs(domain, problem)
-    grounded = ground(domain, problem)
-    task = operator_task(grounded)
+    counted = counted_task(domain, problem)
+    if counted is None:
+        return None
+    task, costs = counted
     if task.verdict is not None:
         return lp_bound(domain, problem), 0 if task.verdict == "solved" else None
-    facts: dict = {}
-    fact = lambda var, value: facts.setdefault((var, value), len(facts))  # noqa: E731
-    init = {fact(v, x) for v, x in enumerate(task.state)}
-    goal = [fact(v, x) for v, x in sorted(task.goal)]
-    pre = [[fact(v, x) for v, x in sorted(op.pre.items())] for op in task.operators]
-    add = [sorted({fact(v, x) for _, v, x in op.effects}) for op in task.operators]
-    cut = lm_cut(len(facts), init, goal, pre, add, [op.cost if grounded.metric else 1 for op in task.operators])
+    cut = lm_cut(delete_relaxation(task), costs)
     return lp_bound(domain, problem), None if cut is None else cut[1]
 
 
@@ -100,8 +94,6 @@ def test_the_lp_bound_lies_between_lm_cut_and_the_optimum(tmp_path):
     that tgc grounds to a SAS+ task: quantifiers, conditional effects, costs, negative
     conditions): at most Fast Downward's optimum, at least LM-cut's value (whose cost partition
     solves the LP's dual), none only where Fast Downward finds no plan."""
-    from tgc.errors import TgcError
-
     checked = 0
     for seed in range(100):
         domain_text, problem_text = Generator(seed).case()
@@ -112,10 +104,10 @@ def test_the_lp_bound_lies_between_lm_cut_and_the_optimum(tmp_path):
         files[1].write_text(problem_text)
         domain = load_domain(str(files[0]))
         problem = load_problem(files[1], domain)
-        try:
-            lp, lm = _lp_and_lm_cut(domain, problem)
-        except TgcError:  # tgc's grounder does not take it (a disjunction over fluents): no LP bound
+        found = _lp_and_lm_cut(domain, problem)
+        if found is None:  # tgc's grounder does not take it (a disjunction over fluents): no LP bound
             continue
+        lp, lm = found
         checked += 1
         optimum = fd_optimum(*files, domain, problem, work / "fd")
         if lp is None:  # no plan, by the relaxation: Fast Downward finds none either
