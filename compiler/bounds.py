@@ -12,8 +12,10 @@ the full problem. Features LM-cut takes no part of are compiled away first, as f
 fd-opt-lmcut (the one action a goal that is not a conjunction adds is taken off the bound);
 where they cannot be (recursive derived predicates), A* searches blind (h = 0: its f-layers are
 the costs it has explored to). Where the search does not finish, the bound is the larger of its
-f-layer and tgc.lpbound's operator-counting LP on the same problem (LM-cut's landmarks and the
-state equation; a quarter of the seconds at most goes to its landmarks).
+f-layer and tgc.lpbound's operator-counting bound on the same problem, found beside the search
+on the other core: LM-cut's landmarks and the state equation (a quarter of the seconds at most
+goes to the landmarks), then the integer program with relaxed plans for the seconds left; its
+solver stops where A* decides the problem first.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ import dataclasses
 import math
 import re
 import tempfile
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,7 +35,8 @@ from tgc.errors import Source, TgcError
 BOUND_PLANNER = "fd-opt-lmcut"
 BLIND_PLANNER = "fd-lama-first"  # only what it is handed (all of ADL): the search is blind A*
 LP_SHARE = 0.25  # of the bound's seconds, at most, for LM-cut's landmarks of the LP bound
-LP_SOURCE = "the operator-counting LP (LM-cut's landmarks and the state equation)"
+LP_SOURCE = "the operator-counting bound (LM-cut's landmarks, the state equation, relaxed plans)"
+LATE = 5.0  # seconds past the deadline the counting bound may take before it is not waited for
 F_LAYER = re.compile(r"\bf = (\d+)")
 ROOT = re.compile(r"Initial heuristic value for \w+: (\d+|infinity)")
 
@@ -89,16 +93,20 @@ def lower_bound(domain: ir.Domain, problem: ir.Problem, seconds: float, memory_m
         handed = engine.prepare(*searched)
     offset = _goal_action_cost(handed.domain)
     deadline = start + seconds
-    counted = lp_bound(*searched, start + seconds * LP_SHARE)
+    counting = _Counting(searched, start + seconds * LP_SHARE, deadline)
 
     def options() -> list[str]:  # called once the task is translated: the search's time is what is left
         left = max(1, int(deadline - time.perf_counter()))
         return ["--search", f"astar({heuristic}, max_time={left})"]
 
-    with tempfile.TemporaryDirectory(prefix="tgc-bound-") as tmp:
-        work = Path(tmp)
-        run = engine.run_ir(handed.domain, handed.problem, work, seconds + 5, memory_mb, options)
-        result = engine.result_of(run, work, memory_mb)
+    try:
+        with tempfile.TemporaryDirectory(prefix="tgc-bound-") as tmp:
+            work = Path(tmp)
+            run = engine.run_ir(handed.domain, handed.problem, work, seconds + 5, memory_mb, options)
+            result = engine.result_of(run, work, memory_mb)
+    except BaseException:  # interrupted, or the search failed: the solver goes too
+        counting.stop()
+        raise
     spent = time.perf_counter() - start
     if result.status == "solved" and result.plan is not None:
         from tgc.validate import parse_plan
@@ -106,29 +114,69 @@ def lower_bound(domain: ir.Domain, problem: ir.Problem, seconds: float, memory_m
         steps = handed.restore(parse_plan(Source("bound plan", result.plan)))
         verdict = validate_plan(domain, problem, steps)
         if verdict:
+            counting.stop()
             return Bound(verdict.cost, True, f"optimum: {search} solved {where}", spent)
     if result.status == "unsolvable":
+        counting.stop()
         return Bound(None, True, f"none: {search} proved {where} unsolvable", spent)
-    reached = [int(f) for f in F_LAYER.findall(run.stdout)]
     root = ROOT.search(run.stdout)
     if root and root.group(1) == "infinity":
+        counting.stop()
         return Bound(None, True, f"none: {search} proved {where} unsolvable at the initial state", spent)
-    if root:
-        reached.append(int(root.group(1)))
-    if not reached:
+    reached = [int(f) for f in F_LAYER.findall(run.stdout)] + ([int(root.group(1))] if root else [])
+    value = max(0, max(reached) - offset) if reached else None
+    counted = counting.value(deadline + LATE)
+    spent = time.perf_counter() - start
+    if counted is not None and (value is None or counted > value):
+        beyond = f"beyond {search}'s {value}" if reached else f"{search} reached no heuristic value"
+        return Bound(counted, False, f"{LP_SOURCE} of {where} ({beyond})", spent)
+    if value is None:
         ended = "its time ended" if result.status == "timeout" else f"it ended in {result.status}"
         return Bound(None, False, f"none: {search} reached no heuristic value on {where} ({ended})", spent)
     how = "f-layer" if len(reached) > 1 else "heuristic value of the initial state"
-    value = max(0, max(reached) - offset)
-    if counted is not None and counted > value:
-        return Bound(counted, False, f"{LP_SOURCE} of {where} (beyond {search}'s {value})", spent)
     return Bound(value, False, f"{search}: the {how} reached on {where}", spent)
 
 
-def lp_bound(domain: ir.Domain, problem: ir.Problem, deadline: float = math.inf) -> int | None:
-    """tgc.lpbound's operator-counting bound on tgc's SAS+ task of the problem; None where tgc
-    cannot ground or translate it, or where the relaxation finds no plan (the search decides
-    that case)."""
+class _Counting(threading.Thread):
+    """lp_bound of the problem, found while A* runs (its process has a core of its own, as has
+    the counting bound's solver). What it runs is imported first, here: a thread that holds a
+    module's import lock when the planner is forked would leave the child waiting on it.
+    `stop()` ends its solver where A* decided the problem first."""
+
+    def __init__(self, searched: tuple, deadline: float, integer_deadline: float):
+        from tgc import lpbound  # noqa: F401 - imported before the fork, as all lp_bound runs
+        from tgc.backends import sas  # noqa: F401
+        from tgc.passes import ground  # noqa: F401
+
+        super().__init__(daemon=True)
+        self.stopped = threading.Event()
+        self.arguments, self.found, self.failed = (*searched, deadline, integer_deadline), None, None
+        self.start()
+
+    def run(self) -> None:
+        try:
+            self.found = lp_bound(*self.arguments, stop=self.stopped)
+        except Exception as exc:  # raised in the caller's thread
+            self.failed = exc
+
+    def value(self, until: float) -> int | None:
+        """The bound, waited for until `until` (time.perf_counter()); None where it is not done."""
+        self.join(max(0.0, until - time.perf_counter()))
+        if self.failed is not None:
+            raise self.failed
+        return None if self.is_alive() else self.found
+
+    def stop(self) -> None:
+        self.stopped.set()
+
+
+def lp_bound(
+    domain: ir.Domain, problem: ir.Problem, deadline: float = math.inf, integer_deadline: float = 0.0, stop=None
+) -> int | None:
+    """tgc.lpbound's operator-counting bound on tgc's SAS+ task of the problem (its integer
+    program's until `integer_deadline`; `stop`, a threading.Event, ends it early); None where
+    tgc cannot ground or translate it, or where the relaxation finds no plan (the search
+    decides that case)."""
     from tgc.lpbound import operator_counting_bound
 
     counted = counted_task(domain, problem)
@@ -137,7 +185,7 @@ def lp_bound(domain: ir.Domain, problem: ir.Problem, deadline: float = math.inf)
     task, costs = counted
     if task.verdict is not None:  # decided without a search: the goal holds, or is out of reach
         return 0 if task.verdict == "solved" else None
-    return operator_counting_bound(task, costs, deadline)
+    return operator_counting_bound(task, costs, deadline, integer_deadline, stop)
 
 
 def counted_task(domain: ir.Domain, problem: ir.Problem):

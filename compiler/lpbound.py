@@ -7,17 +7,28 @@ plan's cost; it is at least LM-cut's value (its cost partition is a solution of 
 the state equation adds what LM-cut's delete relaxation loses: an agent that goes to a place
 must leave it again to reach the next.
 
+Its integer version (Imai and Fukunaga 2015) adds a delete-relaxed plan among the operators
+counted, so that the places the counts visit are reached from the start, not loops apart; any
+plan gives a solution of that too. HiGHS's branch and bound proves a bound on it however soon it
+is stopped.
+
 Read on tgc's SAS+ task (tgc.backends.sas), solved by HiGHS through scipy.
 """
 
 from __future__ import annotations
 
 import heapq
+import logging
 import math
+import sys
+import tempfile
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 INFINITY = math.inf
+CHILD_START = 3.0  # seconds the solver's process may take to start (Python, numpy, scipy) past its limits
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -46,16 +57,29 @@ def delete_relaxation(task) -> Relaxation:
     return Relaxation(facts, init, goal, pre, add)
 
 
-def operator_counting_bound(task, costs: list[int], deadline: float = INFINITY) -> int | None:
-    """The LP bound of `task` (tgc.backends.sas.pruned_task's) with these operator costs,
-    rounded up; None where the delete relaxation reaches no goal (no plan: the caller's search
-    says so). LM-cut stops finding landmarks at `deadline` (time.perf_counter()): those found
-    are landmarks still."""
+def counting_bounds(
+    task, costs: list[int], deadline: float = INFINITY, integer_deadline: float = 0.0, stop=None
+) -> tuple[int | None, int | None]:
+    """The LP bound of `task` (tgc.backends.sas.pruned_task's) with these operator costs, and
+    what its integer program (_add_relaxed_plan) proves by `integer_deadline` (None where not
+    asked or nothing proved), each rounded up; (None, None) where the delete relaxation reaches
+    no goal (no plan: the caller's search says so). LM-cut stops finding landmarks at
+    `deadline` (time.perf_counter()): those found are landmarks still. HiGHS solves them in a
+    process of its own (see _solve), which `stop` (a threading.Event) ends early."""
     relaxed = delete_relaxation(task)
     cut = lm_cut(relaxed, costs, deadline)
     if cut is None:
-        return None
-    return _solve(task, relaxed, cut[0], costs, max(1.0, deadline - time.perf_counter()))
+        return None, None
+    now = time.perf_counter()
+    return _solve(task, relaxed, cut[0], costs, max(1.0, deadline - now), integer_deadline - now, stop)
+
+
+def operator_counting_bound(
+    task, costs: list[int], deadline: float = INFINITY, integer_deadline: float = 0.0, stop=None
+):
+    """The larger of counting_bounds' two (None where the LP has none)."""
+    lp, integer = counting_bounds(task, costs, deadline, integer_deadline, stop)
+    return None if lp is None else max(lp, integer or 0)
 
 
 def lm_cut(relaxed: Relaxation, costs: list[int], deadline: float = INFINITY):
@@ -142,25 +166,77 @@ def _h_max(count: int, starts, pre, add, users, cost):
     return h, chosen
 
 
-def _solve(task, relaxed: Relaxation, landmarks, costs, seconds: float) -> int | None:
-    """The LP's optimum, rounded up (the costs are integers: so is any plan's); None where the
-    solver finds no solution in `seconds`."""
-    import numpy as np
-    from scipy.optimize import linprog
-    from scipy.sparse import coo_matrix
+class _Program:
+    """Linear constraints `lower ≤ Σ terms ≤ upper` over numbered columns, built row by row."""
 
-    rows, columns, values, lower = [], [], [], []
+    def __init__(self, columns: int):
+        self.columns = columns
+        self.rows: list[int] = []
+        self.entries: list[int] = []
+        self.values: list[float] = []
+        self.lower: list[float] = []
+        self.upper: list[float] = []
 
-    def constraint(terms: dict[int, float], at_least: float) -> None:
-        for o, v in terms.items():
-            rows.append(len(lower))
-            columns.append(o)
-            values.append(v)
-        lower.append(at_least)
+    def add(self, terms: dict[int, float], lower: float, upper: float = INFINITY) -> None:
+        for column, value in terms.items():
+            self.rows.append(len(self.lower))
+            self.entries.append(column)
+            self.values.append(value)
+        self.lower.append(lower)
+        self.upper.append(upper)
 
+    def column(self) -> int:
+        self.columns += 1
+        return self.columns - 1
+
+    def save(self, path: Path, objective: list[float], bounds, integral: list[bool], **more) -> None:
+        import numpy as np
+
+        np.savez(
+            path,
+            rows=np.asarray(self.rows, dtype=np.int64),
+            entries=np.asarray(self.entries, dtype=np.int64),
+            values=np.asarray(self.values),
+            lower=np.asarray(self.lower),
+            upper=np.asarray(self.upper),
+            objective=np.asarray(objective, dtype=float),
+            bounds=np.asarray(bounds, dtype=float),
+            integral=np.asarray(integral, dtype=int),
+            **{key: np.asarray(value) for key, value in more.items()},
+        )
+
+
+def _minimise(matrix, lower, upper, objective, bounds, integral, seconds: float) -> float | None:
+    """HiGHS's optimum of `objective`, or where stopped at `seconds` the bound its branch and
+    bound had proved (None where it proved none or found the program infeasible)."""
+    from scipy.optimize import Bounds, LinearConstraint, milp
+
+    result = milp(
+        objective,
+        constraints=LinearConstraint(matrix, lower, upper) if matrix.shape[0] else None,
+        integrality=integral,
+        bounds=Bounds(*bounds),
+        options={"time_limit": min(max(seconds, 0.1), 1e6)},
+    )
+    if result.status not in (0, 1):  # infeasible (no counts fit: no plan, which the search proves)
+        return None
+    proved = getattr(result, "mip_dual_bound", None) if integral.any() else result.fun
+    return proved if proved is not None and math.isfinite(proved) else None
+
+
+def _solve(task, relaxed: Relaxation, landmarks, costs, seconds: float, integer_seconds: float, stop):
+    """counting_bounds' two bounds: the LP's optimum within `seconds` and, where
+    `integer_seconds` > 0, the integer program's proved bound within those, rounded up (the
+    costs are integers: so is any plan's). HiGHS runs in a child process (`python -m
+    tgc.lpbound PROGRAM`), whose output is its own: it prints to the standard output on some
+    limits, which would land in tgc's (`tgc plan --json`)."""
+    from tgc.backends.planners.runner import run_limited
+
+    operators = len(task.operators)
+    program = _Program(operators)
     for landmark in landmarks:
         if landmark:
-            constraint(dict.fromkeys(landmark, 1.0), 1.0)
+            program.add(dict.fromkeys(landmark, 1.0), 1.0)
     net: dict[int, dict[int, float]] = {f: {} for f in relaxed.facts.values()}
     for o, op in enumerate(task.operators):
         for condition, var, value in op.effects:
@@ -172,18 +248,101 @@ def _solve(task, relaxed: Relaxation, landmarks, costs, seconds: float) -> int |
     for f, terms in net.items():
         need = (f in wanted) - (f in relaxed.init)
         if terms:  # need > 0 without terms: LM-cut found the goal unreachable already
-            constraint(terms, float(need))
-    if not lower:
-        return 0
-    matrix = coo_matrix((values, (rows, columns)), shape=(len(lower), len(task.operators))).tocsr()
-    result = linprog(
-        np.asarray(costs, dtype=float),
-        A_ub=-matrix,
-        b_ub=-np.asarray(lower),
-        bounds=(0, None),
-        method="highs",
-        options={"time_limit": min(seconds, 1e6)},
+            program.add(terms, float(need))
+    if not program.lower:  # nothing asks for an operator: the goal holds
+        return 0, 0
+    counted_rows = len(program.lower)
+    counts = ([0.0] * operators, [INFINITY] * operators)
+    bounds, integral = counts, [False] * operators
+    if integer_seconds > 0:
+        bounds, integral = _add_relaxed_plan(program, relaxed, counts)
+    objective = list(costs) + [0.0] * (program.columns - operators)
+    with tempfile.TemporaryDirectory(prefix="tgc-counting-") as tmp:
+        saved = Path(tmp) / "program.npz"
+        program.save(saved, objective, bounds, integral, operators=operators, counted_rows=counted_rows)
+        ends = time.time() + max(0.0, integer_seconds)  # the clock the child shares: its start-up is inside
+        command = [sys.executable, "-m", "tgc.lpbound", str(saved), str(seconds), repr(ends)]
+        limit = seconds + max(0.0, integer_seconds) + CHILD_START
+        run = run_limited(command, Path(tmp), limit if math.isfinite(limit) else None, None, stop=stop)
+    found = dict(line.split() for line in run.stdout.splitlines() if line.startswith(("lp ", "integer ")))
+    lp, integer = (found.get(key, "none") for key in ("lp", "integer"))
+    if lp == "none":
+        if not run.timed_out and run.returncode != 0:
+            log.debug("the counting bound's solver failed (exit %s): %s", run.returncode, run.tail())
+        return None, None
+    return math.ceil(float(lp) - 1e-6), None if integer == "none" else math.ceil(float(integer) - 1e-6)
+
+
+def _solve_saved(path: str, seconds: float, integer_ends: float) -> None:
+    """In the child: the saved program's LP (its counts and their rows), then, until
+    `integer_ends` (time.time()) where that is later, the whole as an integer program; each
+    value printed as it is found."""
+    import numpy as np
+    from scipy.sparse import coo_matrix
+
+    saved = np.load(path)
+    shape = (len(saved["lower"]), len(saved["objective"]))
+    matrix = coo_matrix((saved["values"], (saved["rows"], saved["entries"])), shape=shape).tocsr()
+    operators, rows = int(saved["operators"]), int(saved["counted_rows"])
+    objective, lower, upper = saved["objective"], saved["lower"], saved["upper"]
+    bounds = ([0.0] * operators, [INFINITY] * operators)
+    lp = _minimise(
+        matrix[:rows, :operators],
+        lower[:rows],
+        upper[:rows],
+        objective[:operators],
+        bounds,
+        np.zeros(operators, dtype=int),
+        seconds,
     )
-    if result.status != 0:  # infeasible (no counts fit: no plan, which the search proves), or stopped
-        return None
-    return math.ceil(result.fun - 1e-6)
+    print("lp", "none" if lp is None else repr(lp), flush=True)
+    integer_seconds = integer_ends - time.time()
+    if lp is not None and integer_seconds > 0 and saved["integral"].any():
+        proved = _minimise(matrix, lower, upper, objective, saved["bounds"], saved["integral"], integer_seconds)
+        print("integer", "none" if proved is None else repr(proved), flush=True)
+
+
+def _add_relaxed_plan(program: _Program, relaxed: Relaxation, counts):
+    """Add to the program over operator counts a delete-relaxed plan among the operators
+    counted (Imai and Fukunaga 2015): each operator used (counted at least once) has its
+    preconditions achieved, each fact achieved and not initial has a first achiever used, and
+    times order every first achiever before its fact and every fact before its users (no
+    circular support). Any plan gives one: its counts, the operators it uses, the facts it
+    makes, and the order in which it first uses each. Returns the columns' bounds and which are
+    integers (all but the times)."""
+    operators, count = len(relaxed.pre), len(relaxed.facts)
+    latest = operators + 1  # no first use comes later: the times of a plan's first uses rank them
+    used = [program.column() for _ in range(operators)]
+    made = [program.column() for _ in range(count)]
+    fact_time = [program.column() for _ in range(count)]
+    use_time = [program.column() for _ in range(operators)]
+    first: dict[int, list[int]] = {f: [] for f in range(count)}
+    for o in range(operators):
+        program.add({o: 1.0, used[o]: -1.0}, 0.0)  # counted where used
+        for f in relaxed.pre[o]:
+            program.add({made[f]: 1.0, used[o]: -1.0}, 0.0)
+            program.add({use_time[o]: 1.0, fact_time[f]: -1.0}, 0.0)
+        for f in relaxed.add[o]:
+            if f in relaxed.init:
+                continue
+            achiever = program.column()
+            first[f].append(achiever)
+            program.add({used[o]: 1.0, achiever: -1.0}, 0.0)
+            program.add({fact_time[f]: 1.0, use_time[o]: -1.0, achiever: -latest}, 1.0 - latest)
+    for f, achievers in first.items():
+        if f not in relaxed.init:
+            program.add(dict.fromkeys(achievers, 1.0) | {made[f]: -1.0}, 0.0)
+    lower, upper = list(counts[0]), list(counts[1])
+    lower += [0.0] * (program.columns - operators)
+    upper += [1.0] * (program.columns - operators)
+    integral = [True] * program.columns
+    for f in (*relaxed.goal, *relaxed.init):
+        lower[made[f]] = 1.0
+    for column in (*fact_time, *use_time):
+        upper[column] = latest
+        integral[column] = False
+    return (lower, upper), integral
+
+
+if __name__ == "__main__":
+    _solve_saved(sys.argv[1], float(sys.argv[2]), float(sys.argv[3]))

@@ -69,12 +69,15 @@ def test_generated_bounds_never_exceed_the_optimum(seed, tmp_path):
             assert bound.value == optimum, (bound, optimum)
 
 
-def _lp_and_lm_cut(domain, problem):
-    """tgc's LP bound and its own LM-cut value on the problem's SAS+ task (by length where the
-    problem is not judged by cost, as the bound is); None where tgc grounds no SAS+ task of it."""
-    from tgc.bounds import counted_task, lp_bound
+def _counting_bounds(domain, problem, integer_seconds: float = 30.0):
+    """tgc's LP bound, the bound its integer program proves in `integer_seconds`, and its own
+    LM-cut value on the problem's SAS+ task (by length where the problem is not judged by cost,
+    as the bound is); None where tgc grounds no SAS+ task of it."""
+    import time
+
+    from tgc.bounds import counted_task
     from tgc.ir import judged_by_cost
-    from tgc.lpbound import delete_relaxation, lm_cut
+    from tgc.lpbound import counting_bounds, delete_relaxation, lm_cut
     from tgc.passes.costs import drop_costs
 
     if not judged_by_cost(domain, problem):
@@ -84,16 +87,18 @@ def _lp_and_lm_cut(domain, problem):
         return None
     task, costs = counted
     if task.verdict is not None:
-        return lp_bound(domain, problem), 0 if task.verdict == "solved" else None
+        return (0, 0, 0) if task.verdict == "solved" else (None, None, None)
     cut = lm_cut(delete_relaxation(task), costs)
-    return lp_bound(domain, problem), None if cut is None else cut[1]
+    lp, integer = counting_bounds(task, costs, integer_deadline=time.perf_counter() + integer_seconds)
+    return lp, integer, None if cut is None else cut[1]
 
 
-def test_the_lp_bound_lies_between_lm_cut_and_the_optimum(tmp_path):
-    """The operator-counting LP (tgc.lpbound) on generated domains (those of tests/differential.py
-    that tgc grounds to a SAS+ task: quantifiers, conditional effects, costs, negative
-    conditions): at most Fast Downward's optimum, at least LM-cut's value (whose cost partition
-    solves the LP's dual), none only where Fast Downward finds no plan."""
+def test_the_counting_bounds_lie_between_lm_cut_and_the_optimum(tmp_path):
+    """The operator-counting LP and integer program (tgc.lpbound) on generated domains (those of
+    tests/differential.py that tgc grounds to a SAS+ task: quantifiers, conditional effects,
+    costs, negative conditions): LM-cut's value (whose cost partition solves the LP's dual) ≤
+    the LP ≤ the integer program (the LP's constraints and more) ≤ Fast Downward's optimum;
+    none only where Fast Downward finds no plan."""
     checked = 0
     for seed in range(100):
         domain_text, problem_text = Generator(seed).case()
@@ -104,18 +109,18 @@ def test_the_lp_bound_lies_between_lm_cut_and_the_optimum(tmp_path):
         files[1].write_text(problem_text)
         domain = load_domain(str(files[0]))
         problem = load_problem(files[1], domain)
-        found = _lp_and_lm_cut(domain, problem)
+        found = _counting_bounds(domain, problem)
         if found is None:  # tgc's grounder does not take it (a disjunction over fluents): no LP bound
             continue
-        lp, lm = found
+        lp, integer, lm = found
         checked += 1
         optimum = fd_optimum(*files, domain, problem, work / "fd")
         if lp is None:  # no plan, by the relaxation: Fast Downward finds none either
-            assert not isinstance(optimum, int), (seed, lm, optimum)
+            assert integer is None and not isinstance(optimum, int), (seed, lm, optimum)
             continue
-        assert lm is not None and lp >= lm - 1e-9, (seed, lp, lm)
+        assert lm is not None and lm - 1e-9 <= lp <= integer, (seed, lm, lp, integer)
         if isinstance(optimum, int):
-            assert lp <= optimum, (seed, lp, optimum)
+            assert integer <= optimum, (seed, integer, optimum)
     assert checked >= 25, checked
 
 
@@ -131,21 +136,23 @@ def test_an_effect_that_may_not_happen_consumes_nothing(tmp_path):
     (tmp_path / "problem.pddl").write_text("(define (problem p) (:domain maybe) (:init (a)) (:goal (and (g) (a))))")
     domain = load_domain(str(tmp_path / "domain.pddl"))
     problem = load_problem(tmp_path / "problem.pddl", domain)
-    assert _lp_and_lm_cut(domain, problem) == (1, 1)
+    assert _counting_bounds(domain, problem) == (1, 1, 1)
 
 
-def test_the_lp_bound_counts_what_lm_cut_misses():
+def test_the_counting_bounds_count_what_lm_cut_misses():
     """On an official rearrangement(10) problem the LP is above LM-cut's value: the state
     equation makes the agent leave each place it enters to reach the next, which the delete
-    relaxation lets it skip; and both are below the plan tgc validates."""
+    relaxation lets it skip; the integer program is above the LP: its relaxed plan reaches
+    every place the counts visit from the start, where the LP's walk may fall into loops apart
+    (or halves of a walk); all are below the plan tgc validates."""
     if not SHARED.is_dir():
         pytest.skip("the official benchmark (../shared/benchmark/taskography-pddl) is not beside this checkout")
     from tgc.passes.scrub import scrub
 
     domain = load_domain(str(SHARED / "taskographyv2medium10.pddl"))
     problem = scrub(domain, load_problem(SHARED / "taskographyv2medium10" / "problem0.pddl", domain), "paths")
-    lp, lm = _lp_and_lm_cut(domain, problem)
-    assert lm < lp <= plan(domain, problem, scrub=None, timeout=60).length
+    lp, integer, lm = _counting_bounds(domain, problem, integer_seconds=60)
+    assert lm < lp < integer <= plan(domain, problem, scrub=None, timeout=60).length
 
 
 def test_a_short_search_gives_a_bound_below_the_plan_not_a_verdict():

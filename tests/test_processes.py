@@ -89,6 +89,16 @@ def test_plan_takes_its_planner_along(sig):
 
 @needs_official
 @pytest.mark.parametrize("sig", SIGNALS, ids=lambda s: signal.Signals(s).name)
+def test_a_bound_takes_its_search_and_solver_along(sig):
+    """`tgc plan --bound`: A* and the counting bound's solver, each a process of its own, run
+    at once (an official rearrangement(10) problem A* does not finish in a minute)."""
+    medium = OFFICIAL_PDDL / "taskographyv2medium10"
+    tgc = start_tgc("plan", f"{medium}.pddl", medium / "problem0.pddl", "--scrub", "--bound", "60")
+    assert_ends_with(tgc, sig, planner_sessions(tgc, 2))
+
+
+@needs_official
+@pytest.mark.parametrize("sig", SIGNALS, ids=lambda s: signal.Signals(s).name)
 def test_bench_takes_its_jobs_along(sig, tmp_path):
     tgc = start_tgc(
         "bench", "--suite", SUITE, "--planners", "fd-opt-lmcut", "--limit", "2", "--workers", "2",
@@ -139,6 +149,25 @@ def test_timeouts_and_exit_codes_pass_through(tmp_path):
     assert run.timed_out and run.stdout == "started\n" and time.perf_counter() - start < 3
     run = run_limited(["no-such-planner"], tmp_path, 10, None)
     assert run.returncode == 127 and "cannot run no-such-planner" in run.stderr
+
+
+def test_a_stop_event_ends_its_run_alone(tmp_path):
+    """run_limited's `stop`, set from another thread, ends that run as its limit would, and
+    leaves a run beside it going."""
+    import threading
+
+    stop, runs = threading.Event(), {}
+    for name, event in (("stopped", stop), ("other", None)):
+        command = (["sh", "-c", "echo started; sleep 2"], tmp_path, 30, None)
+        thread = threading.Thread(target=lambda n=name, e=event, c=command: runs.update({n: run_limited(*c, stop=e)}))
+        thread.start()
+        runs[f"{name} thread"] = thread
+    time.sleep(0.5)
+    stop.set()
+    runs["stopped thread"].join(10)
+    assert runs["stopped"].timed_out and runs["stopped"].stdout == "started\n" and runs["stopped"].wall < 1.5
+    runs["other thread"].join(10)
+    assert not runs["other"].timed_out and runs["other"].returncode == 0 and runs["other"].wall >= 2
 
 
 def test_stop_all_ends_a_run_whatever_moment_it_comes():

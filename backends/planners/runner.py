@@ -39,6 +39,7 @@ PREPARE_FAILED = 125  # the child's exit code when `prepare` raised (its message
 NOT_FOUND = 127
 SUPERVISOR_SLACK = 2.0  # seconds past the limit after which the supervisor stops the planner itself
 KILL_GRACE = 1.0  # seconds the supervisor has to stop its planner when asked, before SIGKILL
+STOP_POLL = 0.05  # seconds between looks at a run's stop event
 _PR_SET_PDEATHSIG = 1
 # resolved once here, not after a fork in a threaded runner (tgc bench)
 _prctl = ctypes.CDLL(None, use_errno=True).prctl if sys.platform.startswith("linux") else None
@@ -65,9 +66,11 @@ def run_limited(
     cwd: Path,
     timeout: float | None,
     memory_mb: int | None,
+    stop: threading.Event | None = None,
 ) -> Run:
     """Run `command` (or the (command, stdin file) that `command()` returns in the child) under
-    the limits and a supervisor, collecting its output."""
+    the limits and a supervisor, collecting its output. `stop`, set by another thread, ends the
+    run as its time limit would (Run.timed_out)."""
     start = time.perf_counter()
     log.debug(
         "running %s in %s (limit %s s, %s MB)",
@@ -96,7 +99,7 @@ def run_limited(
     status = None
     try:
         deadline = None if timeout is None else start + timeout
-        output, status = _collect(pid, {out_read: bytearray(), err_read: bytearray()}, deadline)
+        output, status = _collect(pid, {out_read: bytearray(), err_read: bytearray()}, deadline, stop)
         timed_out = status is not None
         if not timed_out:
             status = _wait(pid, deadline)
@@ -215,9 +218,9 @@ def _become(command, cwd: Path, memory_mb: int | None, supervisor: int, out_writ
     os._exit(NOT_FOUND)
 
 
-def _collect(pid: int, buffers: dict[int, bytearray], deadline: float | None) -> tuple[dict, int | None]:
-    """Read the child's pipes until both close (None) or the deadline passes (the wait status
-    of the supervisor, stopped then)."""
+def _collect(pid: int, buffers: dict[int, bytearray], deadline: float | None, stop) -> tuple[dict, int | None]:
+    """Read the child's pipes until both close (None) or the deadline passes or `stop` is set
+    (the wait status of the supervisor, stopped then)."""
     selector = selectors.DefaultSelector()
     for fd in buffers:
         selector.register(fd, selectors.EVENT_READ)
@@ -227,9 +230,11 @@ def _collect(pid: int, buffers: dict[int, bytearray], deadline: float | None) ->
     try:
         while open_fds:
             left = None if deadline is None else deadline - time.perf_counter()
-            if left is not None and left <= 0:
+            if (left is not None and left <= 0) or (stop is not None and stop.is_set()):
                 timed_out = True
                 break
+            if stop is not None:  # looked at again this often
+                left = STOP_POLL if left is None else min(left, STOP_POLL)
             for key, _ in selector.select(left):
                 chunk = os.read(key.fd, 65536)
                 if chunk:
