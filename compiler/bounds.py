@@ -21,7 +21,6 @@ solver stops where A* decides the problem first.
 from __future__ import annotations
 
 import dataclasses
-import math
 import re
 import tempfile
 import threading
@@ -93,7 +92,7 @@ def lower_bound(domain: ir.Domain, problem: ir.Problem, seconds: float, memory_m
         handed = engine.prepare(*searched)
     offset = _goal_action_cost(handed.domain)
     deadline = start + seconds
-    counting = _Counting(searched, start + seconds * LP_SHARE, deadline)
+    counting = _Counting(searched, start + seconds * LP_SHARE, deadline, memory_mb)
 
     def options() -> list[str]:  # called once the task is translated: the search's time is what is left
         left = max(1, int(deadline - time.perf_counter()))
@@ -143,19 +142,22 @@ class _Counting(threading.Thread):
     module's import lock when the planner is forked would leave the child waiting on it.
     `stop()` ends its solver where A* decided the problem first."""
 
-    def __init__(self, searched: tuple, deadline: float, integer_deadline: float):
-        from tgc import lpbound  # noqa: F401 - imported before the fork, as all lp_bound runs
+    def __init__(self, searched: tuple, landmarks_until: float, integer_until: float, memory_mb: int | None):
+        import numpy  # noqa: F401 - imported before the fork, as all lp_bound runs
+
+        from tgc import lpbound
         from tgc.backends import sas  # noqa: F401
+        from tgc.backends.planners import runner  # noqa: F401
         from tgc.passes import ground  # noqa: F401
 
         super().__init__(daemon=True)
-        self.stopped = threading.Event()
-        self.arguments, self.found, self.failed = (*searched, deadline, integer_deadline), None, None
+        self.searched, self.found, self.failed = searched, None, None
+        self.budget = lpbound.Budget(landmarks_until, integer_until, memory_mb, threading.Event())
         self.start()
 
     def run(self) -> None:
         try:
-            self.found = lp_bound(*self.arguments, stop=self.stopped)
+            self.found = lp_bound(*self.searched, self.budget)
         except Exception as exc:  # raised in the caller's thread
             self.failed = exc
 
@@ -167,17 +169,14 @@ class _Counting(threading.Thread):
         return None if self.is_alive() else self.found
 
     def stop(self) -> None:
-        self.stopped.set()
+        self.budget.stop.set()
 
 
-def lp_bound(
-    domain: ir.Domain, problem: ir.Problem, deadline: float = math.inf, integer_deadline: float = 0.0, stop=None
-) -> int | None:
-    """tgc.lpbound's operator-counting bound on tgc's SAS+ task of the problem (its integer
-    program's until `integer_deadline`; `stop`, a threading.Event, ends it early); None where
-    tgc cannot ground or translate it, or where the relaxation finds no plan (the search
-    decides that case)."""
-    from tgc.lpbound import operator_counting_bound
+def lp_bound(domain: ir.Domain, problem: ir.Problem, budget=None) -> int | None:
+    """tgc.lpbound's operator-counting bound on tgc's SAS+ task of the problem within `budget`
+    (a tgc.lpbound.Budget: by default the LP alone); None where tgc cannot ground or translate
+    it, or where the relaxation finds no plan (the search decides that case)."""
+    from tgc.lpbound import Budget, operator_counting_bound
 
     counted = counted_task(domain, problem)
     if counted is None:
@@ -185,7 +184,7 @@ def lp_bound(
     task, costs = counted
     if task.verdict is not None:  # decided without a search: the goal holds, or is out of reach
         return 0 if task.verdict == "solved" else None
-    return operator_counting_bound(task, costs, deadline, integer_deadline, stop)
+    return operator_counting_bound(task, costs, budget or Budget())
 
 
 def counted_task(domain: ir.Domain, problem: ir.Problem):

@@ -22,6 +22,7 @@ import logging
 import math
 import sys
 import tempfile
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -57,28 +58,34 @@ def delete_relaxation(task) -> Relaxation:
     return Relaxation(facts, init, goal, pre, add)
 
 
-def counting_bounds(
-    task, costs: list[int], deadline: float = INFINITY, integer_deadline: float = 0.0, stop=None
-) -> tuple[int | None, int | None]:
+@dataclass(frozen=True)
+class Budget:
+    """What the counting bound may spend: LM-cut's landmarks until `landmarks_until`, the integer
+    program until `integer_until` (time.perf_counter(); none where not later than now), its
+    solver's process `memory_mb` at most, and `stop` (a threading.Event) ends that early."""
+
+    landmarks_until: float = INFINITY
+    integer_until: float = 0.0
+    memory_mb: int | None = None
+    stop: threading.Event | None = None
+
+
+def counting_bounds(task, costs: list[int], budget: Budget = Budget()) -> tuple[int | None, int | None]:
     """The LP bound of `task` (tgc.backends.sas.pruned_task's) with these operator costs, and
-    what its integer program (_add_relaxed_plan) proves by `integer_deadline` (None where not
-    asked or nothing proved), each rounded up; (None, None) where the delete relaxation reaches
-    no goal (no plan: the caller's search says so). LM-cut stops finding landmarks at
-    `deadline` (time.perf_counter()): those found are landmarks still. HiGHS solves them in a
-    process of its own (see _solve), which `stop` (a threading.Event) ends early."""
+    what its integer program (_add_relaxed_plan) proves within the budget (None where not asked
+    or nothing proved), each rounded up; (None, None) where the delete relaxation reaches no
+    goal (no plan: the caller's search says so). Landmarks LM-cut found when its time ended are
+    landmarks still. HiGHS solves them in a process of its own (see _solve)."""
     relaxed = delete_relaxation(task)
-    cut = lm_cut(relaxed, costs, deadline)
+    cut = lm_cut(relaxed, costs, budget.landmarks_until)
     if cut is None:
         return None, None
-    now = time.perf_counter()
-    return _solve(task, relaxed, cut[0], costs, max(1.0, deadline - now), integer_deadline - now, stop)
+    return _solve(task, relaxed, cut[0], costs, budget)
 
 
-def operator_counting_bound(
-    task, costs: list[int], deadline: float = INFINITY, integer_deadline: float = 0.0, stop=None
-):
+def operator_counting_bound(task, costs: list[int], budget: Budget = Budget()) -> int | None:
     """The larger of counting_bounds' two (None where the LP has none)."""
-    lp, integer = counting_bounds(task, costs, deadline, integer_deadline, stop)
+    lp, integer = counting_bounds(task, costs, budget)
     return None if lp is None else max(lp, integer or 0)
 
 
@@ -218,16 +225,18 @@ def _minimise(matrix, lower, upper, objective, bounds, integral, seconds: float)
         bounds=Bounds(*bounds),
         options={"time_limit": min(max(seconds, 0.1), 1e6)},
     )
-    if result.status not in (0, 1):  # infeasible (no counts fit: no plan, which the search proves)
+    if not integral.any():  # an LP stopped early has no bound; infeasible: no counts fit, no plan
+        return result.fun if result.status == 0 else None
+    if result.status not in (0, 1):  # infeasible, as the LP
         return None
-    proved = getattr(result, "mip_dual_bound", None) if integral.any() else result.fun
+    proved = getattr(result, "mip_dual_bound", None)  # the branch and bound's, stopped or not
     return proved if proved is not None and math.isfinite(proved) else None
 
 
-def _solve(task, relaxed: Relaxation, landmarks, costs, seconds: float, integer_seconds: float, stop):
-    """counting_bounds' two bounds: the LP's optimum within `seconds` and, where
-    `integer_seconds` > 0, the integer program's proved bound within those, rounded up (the
-    costs are integers: so is any plan's). HiGHS runs in a child process (`python -m
+def _solve(task, relaxed: Relaxation, landmarks, costs, budget: Budget):
+    """counting_bounds' two bounds: the LP's optimum (a second at least) and, where the budget
+    leaves time, the integer program's proved bound, rounded up (the costs are integers: so is
+    any plan's). HiGHS runs in a child process (`python -m
     tgc.lpbound PROGRAM`), whose output is its own: it prints to the standard output on some
     limits, which would land in tgc's (`tgc plan --json`)."""
     from tgc.backends.planners.runner import run_limited
@@ -251,6 +260,8 @@ def _solve(task, relaxed: Relaxation, landmarks, costs, seconds: float, integer_
             program.add(terms, float(need))
     if not program.lower:  # nothing asks for an operator: the goal holds
         return 0, 0
+    now = time.perf_counter()
+    seconds, integer_seconds = max(1.0, budget.landmarks_until - now), budget.integer_until - now
     counted_rows = len(program.lower)
     counts = ([0.0] * operators, [INFINITY] * operators)
     bounds, integral = counts, [False] * operators
@@ -263,7 +274,8 @@ def _solve(task, relaxed: Relaxation, landmarks, costs, seconds: float, integer_
         ends = time.time() + max(0.0, integer_seconds)  # the clock the child shares: its start-up is inside
         command = [sys.executable, "-m", "tgc.lpbound", str(saved), str(seconds), repr(ends)]
         limit = seconds + max(0.0, integer_seconds) + CHILD_START
-        run = run_limited(command, Path(tmp), limit if math.isfinite(limit) else None, None, stop=stop)
+        limit = limit if math.isfinite(limit) else None
+        run = run_limited(command, Path(tmp), limit, budget.memory_mb, stop=budget.stop)
     found = dict(line.split() for line in run.stdout.splitlines() if line.startswith(("lp ", "integer ")))
     lp, integer = (found.get(key, "none") for key in ("lp", "integer"))
     if lp == "none":

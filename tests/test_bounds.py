@@ -77,7 +77,7 @@ def _counting_bounds(domain, problem, integer_seconds: float = 30.0):
 
     from tgc.bounds import counted_task
     from tgc.ir import judged_by_cost
-    from tgc.lpbound import counting_bounds, delete_relaxation, lm_cut
+    from tgc.lpbound import Budget, counting_bounds, delete_relaxation, lm_cut
     from tgc.passes.costs import drop_costs
 
     if not judged_by_cost(domain, problem):
@@ -89,7 +89,7 @@ def _counting_bounds(domain, problem, integer_seconds: float = 30.0):
     if task.verdict is not None:
         return (0, 0, 0) if task.verdict == "solved" else (None, None, None)
     cut = lm_cut(delete_relaxation(task), costs)
-    lp, integer = counting_bounds(task, costs, integer_deadline=time.perf_counter() + integer_seconds)
+    lp, integer = counting_bounds(task, costs, Budget(integer_until=time.perf_counter() + integer_seconds))
     return lp, integer, None if cut is None else cut[1]
 
 
@@ -137,6 +137,24 @@ def test_an_effect_that_may_not_happen_consumes_nothing(tmp_path):
     domain = load_domain(str(tmp_path / "domain.pddl"))
     problem = load_problem(tmp_path / "problem.pddl", domain)
     assert _counting_bounds(domain, problem) == (1, 1, 1)
+
+
+def test_a_solver_that_cannot_run_gives_no_counting_bound(tmp_path):
+    """The counting bound's solver under a memory cap it cannot start in (numpy and scipy take
+    more): no bound, and no error; with room, the bound of the same task."""
+    from tgc.bounds import counted_task
+    from tgc.lpbound import Budget, counting_bounds
+
+    (tmp_path / "domain.pddl").write_text(
+        "(define (domain two) (:requirements :strips) (:predicates (a) (b))"
+        " (:action make-a :parameters () :precondition (and) :effect (a))"
+        " (:action make-b :parameters () :precondition (a) :effect (b)))"
+    )
+    (tmp_path / "problem.pddl").write_text("(define (problem p) (:domain two) (:init) (:goal (b)))")
+    domain = load_domain(str(tmp_path / "domain.pddl"))
+    task, costs = counted_task(domain, load_problem(tmp_path / "problem.pddl", domain))
+    assert counting_bounds(task, costs, Budget(memory_mb=20)) == (None, None)
+    assert counting_bounds(task, costs) == (2, None)
 
 
 def test_the_counting_bounds_count_what_lm_cut_misses():
