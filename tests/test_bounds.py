@@ -124,18 +124,25 @@ def test_the_counting_bounds_lie_between_lm_cut_and_the_optimum(tmp_path):
     assert checked >= 25, checked
 
 
+def _written(folder, domain_text: str, problem_text: str):
+    """The domain and problem of these PDDL texts, read from files written in `folder`."""
+    (folder / "domain.pddl").write_text(domain_text)
+    (folder / "problem.pddl").write_text(problem_text)
+    domain = load_domain(str(folder / "domain.pddl"))
+    return domain, load_problem(folder / "problem.pddl", domain)
+
+
 def test_an_effect_that_may_not_happen_consumes_nothing(tmp_path):
     """`o` makes g and, only where c holds (another action makes it), leaves a: a plan of one `o`
     keeps a and reaches the goal. Counted as surely consuming a, the state equation would allow
     no `o` at all."""
-    (tmp_path / "domain.pddl").write_text(
+    domain, problem = _written(
+        tmp_path,
         "(define (domain maybe) (:requirements :strips :conditional-effects) (:predicates (a) (b) (c) (g))"
         " (:action o :parameters () :precondition (a) :effect (and (g) (when (c) (and (not (a)) (b)))))"
-        " (:action make-c :parameters () :precondition (and) :effect (c)))"
+        " (:action make-c :parameters () :precondition (and) :effect (c)))",
+        "(define (problem p) (:domain maybe) (:init (a)) (:goal (and (g) (a))))",
     )
-    (tmp_path / "problem.pddl").write_text("(define (problem p) (:domain maybe) (:init (a)) (:goal (and (g) (a))))")
-    domain = load_domain(str(tmp_path / "domain.pddl"))
-    problem = load_problem(tmp_path / "problem.pddl", domain)
     assert _counting_bounds(domain, problem) == (1, 1, 1)
 
 
@@ -145,14 +152,15 @@ def test_a_solver_that_cannot_run_gives_no_counting_bound(tmp_path):
     from tgc.bounds import counted_task
     from tgc.lpbound import Budget, counting_bounds
 
-    (tmp_path / "domain.pddl").write_text(
-        "(define (domain two) (:requirements :strips) (:predicates (a) (b))"
-        " (:action make-a :parameters () :precondition (and) :effect (a))"
-        " (:action make-b :parameters () :precondition (a) :effect (b)))"
+    task, costs = counted_task(
+        *_written(
+            tmp_path,
+            "(define (domain two) (:requirements :strips) (:predicates (a) (b))"
+            " (:action make-a :parameters () :precondition (and) :effect (a))"
+            " (:action make-b :parameters () :precondition (a) :effect (b)))",
+            "(define (problem p) (:domain two) (:init) (:goal (b)))",
+        )
     )
-    (tmp_path / "problem.pddl").write_text("(define (problem p) (:domain two) (:init) (:goal (b)))")
-    domain = load_domain(str(tmp_path / "domain.pddl"))
-    task, costs = counted_task(domain, load_problem(tmp_path / "problem.pddl", domain))
     assert counting_bounds(task, costs, Budget(memory_mb=20)) == (None, None)
     assert counting_bounds(task, costs) == (2, None)
 
