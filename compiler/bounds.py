@@ -33,8 +33,8 @@ from tgc.errors import Source, TgcError
 
 BOUND_PLANNER = "fd-opt-lmcut"
 BLIND_PLANNER = "fd-lama-first"  # only what it is handed (all of ADL): the search is blind A*
-LP_SHARE = 0.25  # of the bound's seconds, at most, for LM-cut's landmarks of the LP bound
-LP_SOURCE = "the operator-counting bound (LM-cut's landmarks, the state equation, relaxed plans)"
+LP_SHARE = 0.25  # of the bound's seconds, at most, for LM-cut's landmarks of the counting bound
+COUNTING_SOURCE = "the operator-counting bound (LM-cut's landmarks, the state equation, relaxed plans)"
 LATE = 5.0  # seconds past the deadline the counting bound may take before it is not waited for
 F_LAYER = re.compile(r"\bf = (\d+)")
 ROOT = re.compile(r"Initial heuristic value for \w+: (\d+|infinity)")
@@ -92,7 +92,7 @@ def lower_bound(domain: ir.Domain, problem: ir.Problem, seconds: float, memory_m
         handed = engine.prepare(*searched)
     offset = _goal_action_cost(handed.domain)
     deadline = start + seconds
-    counting = _Counting(searched, start + seconds * LP_SHARE, deadline, memory_mb)
+    counting = _Counting(searched, seconds * LP_SHARE, deadline, memory_mb)
 
     def options() -> list[str]:  # called once the task is translated: the search's time is what is left
         left = max(1, int(deadline - time.perf_counter()))
@@ -128,7 +128,7 @@ def lower_bound(domain: ir.Domain, problem: ir.Problem, seconds: float, memory_m
     spent = time.perf_counter() - start
     if counted is not None and (value is None or counted > value):
         beyond = f"beyond {search}'s {value}" if reached else f"{search} reached no heuristic value"
-        return Bound(counted, False, f"{LP_SOURCE} of {where} ({beyond})", spent)
+        return Bound(counted, False, f"{COUNTING_SOURCE} of {where} ({beyond})", spent)
     if value is None:
         ended = "its time ended" if result.status == "timeout" else f"it ended in {result.status}"
         return Bound(None, False, f"none: {search} reached no heuristic value on {where} ({ended})", spent)
@@ -142,7 +142,7 @@ class _Counting(threading.Thread):
     module's import lock when the planner is forked would leave the child waiting on it.
     `stop()` ends its solver where A* decided the problem first."""
 
-    def __init__(self, searched: tuple, landmarks_until: float, integer_until: float, memory_mb: int | None):
+    def __init__(self, searched: tuple, landmark_seconds: float, until: float, memory_mb: int | None):
         import numpy  # noqa: F401 - imported before the fork, as all lp_bound runs
 
         from tgc import lpbound
@@ -152,7 +152,7 @@ class _Counting(threading.Thread):
 
         super().__init__(daemon=True)
         self.searched, self.found, self.failed = searched, None, None
-        self.budget = lpbound.Budget(landmarks_until, integer_until, memory_mb, threading.Event())
+        self.budget = lpbound.Budget(landmark_seconds, until, True, memory_mb, threading.Event())
         self.start()
 
     def run(self) -> None:

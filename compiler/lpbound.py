@@ -60,12 +60,14 @@ def delete_relaxation(task) -> Relaxation:
 
 @dataclass(frozen=True)
 class Budget:
-    """What the counting bound may spend: LM-cut's landmarks until `landmarks_until`, the integer
-    program until `integer_until` (time.perf_counter(); none where not later than now), its
-    solver's process `memory_mb` at most, and `stop` (a threading.Event) ends that early."""
+    """What the counting bound may spend: LM-cut `landmark_seconds` from its start (the
+    landmarks found then are landmarks still), all of it until `until` (time.perf_counter();
+    the LP has a second at least), the integer program too where `integer`, its solver's
+    process `memory_mb` at most; `stop` (a threading.Event) ends that process early."""
 
-    landmarks_until: float = INFINITY
-    integer_until: float = 0.0
+    landmark_seconds: float = INFINITY
+    until: float = INFINITY
+    integer: bool = False
     memory_mb: int | None = None
     stop: threading.Event | None = None
 
@@ -74,10 +76,10 @@ def counting_bounds(task, costs: list[int], budget: Budget = Budget()) -> tuple[
     """The LP bound of `task` (tgc.backends.sas.pruned_task's) with these operator costs, and
     what its integer program (_add_relaxed_plan) proves within the budget (None where not asked
     or nothing proved), each rounded up; (None, None) where the delete relaxation reaches no
-    goal (no plan: the caller's search says so). Landmarks LM-cut found when its time ended are
-    landmarks still. HiGHS solves them in a process of its own (see _solve)."""
+    goal (no plan: the caller's search says so). HiGHS solves them in a process of its own
+    (see _solve)."""
     relaxed = delete_relaxation(task)
-    cut = lm_cut(relaxed, costs, budget.landmarks_until)
+    cut = lm_cut(relaxed, costs, time.perf_counter() + budget.landmark_seconds)
     if cut is None:
         return None, None
     return _solve(task, relaxed, cut[0], costs, budget)
@@ -236,9 +238,9 @@ def _minimise(matrix, lower, upper, objective, bounds, integral, seconds: float)
 def _solve(task, relaxed: Relaxation, landmarks, costs, budget: Budget):
     """counting_bounds' two bounds: the LP's optimum (a second at least) and, where the budget
     leaves time, the integer program's proved bound, rounded up (the costs are integers: so is
-    any plan's). HiGHS runs in a child process (`python -m
-    tgc.lpbound PROGRAM`), whose output is its own: it prints to the standard output on some
-    limits, which would land in tgc's (`tgc plan --json`)."""
+    any plan's). HiGHS runs in a child process (`python -m tgc.lpbound PROGRAM`), whose output
+    is its own: it prints to the standard output on some limits, which would land in tgc's
+    (`tgc plan --json`)."""
     from tgc.backends.planners.runner import run_limited
 
     operators = len(task.operators)
@@ -261,7 +263,8 @@ def _solve(task, relaxed: Relaxation, landmarks, costs, budget: Budget):
     if not program.lower:  # nothing asks for an operator: the goal holds
         return 0, 0
     now = time.perf_counter()
-    seconds, integer_seconds = max(1.0, budget.landmarks_until - now), budget.integer_until - now
+    seconds = max(1.0, budget.until - now)
+    integer_seconds = budget.until - now if budget.integer else 0.0
     counted_rows = len(program.lower)
     counts = ([0.0] * operators, [INFINITY] * operators)
     bounds, integral = counts, [False] * operators
@@ -271,9 +274,9 @@ def _solve(task, relaxed: Relaxation, landmarks, costs, budget: Budget):
     with tempfile.TemporaryDirectory(prefix="tgc-counting-") as tmp:
         saved = Path(tmp) / "program.npz"
         program.save(saved, objective, bounds, integral, operators=operators, counted_rows=counted_rows)
-        ends = time.time() + max(0.0, integer_seconds)  # the clock the child shares: its start-up is inside
+        ends = time.time() + integer_seconds  # the clock the child shares: its start-up is inside
         command = [sys.executable, "-m", "tgc.lpbound", str(saved), str(seconds), repr(ends)]
-        limit = seconds + max(0.0, integer_seconds) + CHILD_START
+        limit = seconds + CHILD_START
         limit = limit if math.isfinite(limit) else None
         run = run_limited(command, Path(tmp), limit, budget.memory_mb, stop=budget.stop)
     found = dict(line.split() for line in run.stdout.splitlines() if line.startswith(("lp ", "integer ")))

@@ -89,7 +89,7 @@ def _counting_bounds(domain, problem, integer_seconds: float = 30.0):
     if task.verdict is not None:
         return (0, 0, 0) if task.verdict == "solved" else (None, None, None)
     cut = lm_cut(delete_relaxation(task), costs)
-    lp, integer = counting_bounds(task, costs, Budget(integer_until=time.perf_counter() + integer_seconds))
+    lp, integer = counting_bounds(task, costs, Budget(until=time.perf_counter() + integer_seconds, integer=True))
     return lp, integer, None if cut is None else cut[1]
 
 
@@ -192,7 +192,7 @@ def test_a_short_search_gives_a_bound_below_the_plan_not_a_verdict():
     report = plan(domain, problem, scrub="instances", bound_seconds=1)
     assert report.status == "solved"
     assert not report.bound.optimum and 0 < report.bound.value < report.cost
-    assert any(how in report.bound.source for how in ("f-layer", "initial state", "operator-counting LP"))
+    assert any(how in report.bound.source for how in ("f-layer", "initial state", "operator-counting bound"))
     assert report.as_json()["gap"] == pytest.approx((report.cost - report.bound.value) / report.bound.value)
 
 
