@@ -241,7 +241,8 @@ def _eliminate(task: _Task, plan: list[_Op], clock: Clock) -> list[_Op]:
 def _moving_part(task: _Task, plan: list[_Op]) -> tuple[int, list[_Op]]:
     """The fluents and actions of the effect component (fluents joined wherever one action
     changes both) that holds most of the plan's steps: the agent's position, in a Taskography
-    plan. (0, []) where every step of the plan is in it, as there is then no work to reorder."""
+    plan. (0, []) where every step of the plan is in it, as there is then no work to reorder,
+    and where the component is no position (see _positional)."""
     parent: dict[int, int] = {}
 
     def root(fluent: int) -> int:
@@ -271,10 +272,20 @@ def _moving_part(task: _Task, plan: list[_Op]) -> tuple[int, list[_Op]]:
     if counts[chosen] == len(plan):
         return 0, []
     moves = [op for op in task.ops.values() if component(op) == chosen]
+    if not all(map(_positional, moves)):
+        return 0, []
     moving = 0
     for op in moves:
         moving |= _changes(op)
     return moving, moves
+
+
+def _positional(op: _Op) -> bool:
+    """Whether `op` moves a position: it makes false what it requires (unconditionally) and
+    true no more fluents than that, so the fluents a route can make true never grow in number
+    and its searches stay within the positions. An action that accumulates (assembly's
+    `assemble`) would have them search every combination of its fluents, for no route."""
+    return not op.conditional and op.delete & ~op.pre == 0 and op.add.bit_count() <= op.delete.bit_count()
 
 
 class _OutOfTime(Exception):
