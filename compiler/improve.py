@@ -281,10 +281,11 @@ def _moving_part(task: _Task, plan: list[_Op]) -> tuple[int, list[_Op]]:
 
 
 def _positional(op: _Op) -> bool:
-    """Whether `op` moves a position: it makes false what it requires (unconditionally) and
+    """Whether `op` moves a position: unconditionally, it makes false what it requires and
     true no more fluents than that, so the fluents a route can make true never grow in number
-    and its searches stay within the positions. An action that accumulates (assembly's
-    `assemble`) would have them search every combination of its fluents, for no route."""
+    and its searches stay within the positions. An action that may make more true (IPC
+    assembly's `assemble`, whose conditional effect completes the whole and makes it available)
+    would have them search combinations of its fluents, for no route."""
     return not op.conditional and op.delete & ~op.pre == 0 and op.add.bit_count() <= op.delete.bit_count()
 
 

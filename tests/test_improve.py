@@ -164,28 +164,32 @@ drop a c2
 def test_only_a_position_is_routed(tmp_path):
     """The reorder routes the plan's biggest effect component only where it is a position
     (each action makes false what it requires and true no more than that): the delivery's
-    moves are; an action that makes true more than it makes false (assembly's `assemble`,
-    here `put`) would have its route searches walk every combination of its fluents, so that
-    component is not routed, and the plan is still improved by the other means."""
+    moves are; an action that makes true more than it makes false (`put` here; IPC assembly's
+    `assemble` by a conditional effect) would have its route searches walk combinations of its
+    fluents, so that component is not routed, and the plan is left to the other means."""
     from tgc.improve import _moving_part, _Task
 
     domain, problem = delivery()
     task = _Task(ground(domain, problem))
     assert _moving_part(task, [task.ops[step] for step in SHORTEST])[0]
-    (tmp_path / "domain.pddl").write_text(
-        "(define (domain stack) (:predicates (free ?p) (in ?p ?w) (has ?w ?p))"
-        " (:action put :parameters (?p ?w) :precondition (free ?p)"
-        " :effect (and (not (free ?p)) (in ?p ?w) (has ?w ?p))))"
-    )
-    (tmp_path / "problem.pddl").write_text(
-        "(define (problem p) (:domain stack) (:objects a b w) (:init (free a) (free b))"
-        " (:goal (and (in a w) (in b w))))"
-    )
-    domain = load_domain(str(tmp_path / "domain.pddl"))
-    grounded = ground(domain, load_problem(tmp_path / "problem.pddl", domain))
-    task, plan = _Task(grounded), [("put", ("a", "w")), ("put", ("b", "w"))]
-    assert _moving_part(task, [task.ops[step] for step in plan]) == (0, [])
-    assert improve(grounded, plan, time.perf_counter() + 10) == plan
+    accumulating = {  # unconditionally, and by a conditional effect
+        "(and (not (free ?p)) (in ?p ?w) (has ?w ?p))",
+        "(and (not (free ?p)) (in ?p ?w) (when (free ?w) (has ?w ?p)))",
+    }
+    for effect in accumulating:
+        (tmp_path / "domain.pddl").write_text(
+            "(define (domain stack) (:requirements :conditional-effects) (:predicates (free ?p) (in ?p ?w)"
+            f" (has ?w ?p)) (:action put :parameters (?p ?w) :precondition (free ?p) :effect {effect}))"
+        )
+        (tmp_path / "problem.pddl").write_text(
+            "(define (problem p) (:domain stack) (:objects a b w) (:init (free a) (free b) (free w))"
+            " (:goal (and (in a w) (in b w))))"
+        )
+        domain = load_domain(str(tmp_path / "domain.pddl"))
+        grounded = ground(domain, load_problem(tmp_path / "problem.pddl", domain))
+        task, plan = _Task(grounded), [("put", ("a", "w")), ("put", ("b", "w"))]
+        assert _moving_part(task, [task.ops[step] for step in plan]) == (0, []), effect
+        assert improve(grounded, plan, time.perf_counter() + 10) == plan
 
 
 def test_restarts_keep_the_plan_valid_and_never_worse():
