@@ -57,6 +57,17 @@ def planner_sessions(tgc: subprocess.Popen, planners: int, wait: float = 60) -> 
     raise AssertionError(f"{planners} planner sessions did not start in {wait} s")
 
 
+def _runs_below(tgc: subprocess.Popen, text: str) -> bool:
+    """Whether a process below `tgc` has `text` in its command line."""
+    for child in psutil.Process(tgc.pid).children(recursive=True):
+        try:
+            if text in " ".join(child.cmdline()):
+                return True
+        except psutil.Error:  # it ended meanwhile
+            pass
+    return False
+
+
 def alive_in(sessions: set[int]) -> list[psutil.Process]:
     alive = []
     for process in psutil.process_iter(["status"]):
@@ -94,6 +105,10 @@ def test_a_bound_takes_its_search_and_solver_along(sig):
     at once (an official rearrangement(10) problem A* does not finish in a minute)."""
     medium = OFFICIAL_PDDL / "taskographyv2medium10"
     tgc = start_tgc("plan", f"{medium}.pddl", medium / "problem0.pddl", "--scrub", "--bound", "60")
+    until = time.monotonic() + 60
+    while not _runs_below(tgc, "tgc.lpbound"):
+        assert tgc.poll() is None and time.monotonic() < until, "the counting bound's solver did not start"
+        time.sleep(0.1)
     assert_ends_with(tgc, sig, planner_sessions(tgc, 2))
 
 
