@@ -172,16 +172,17 @@ def test_a_stop_event_ends_its_run_alone(tmp_path):
     import threading
 
     stop, runs = threading.Event(), {}
-    for name, event in (("stopped", stop), ("other", None)):
-        command = (["sh", "-c", "echo started; sleep 2"], tmp_path, 30, None)
+    for name, event, seconds in (("stopped", stop, 60), ("other", None, 2)):
+        command = (["sh", "-c", f"echo started; sleep {seconds}"], tmp_path, 120, None)
         thread = threading.Thread(target=lambda n=name, e=event, c=command: runs.update({n: run_limited(*c, stop=e)}))
         thread.start()
         runs[f"{name} thread"] = thread
     time.sleep(0.5)
     stop.set()
-    runs["stopped thread"].join(10)
-    assert runs["stopped"].timed_out and runs["stopped"].stdout == "started\n" and runs["stopped"].wall < 1.5
-    runs["other thread"].join(10)
+    runs["stopped thread"].join(30)
+    stopped = runs["stopped"]  # long before its own minute or its limit, however loaded the machine
+    assert stopped.timed_out and stopped.stdout == "started\n" and stopped.wall < 30, stopped
+    runs["other thread"].join(30)
     assert not runs["other"].timed_out and runs["other"].returncode == 0 and runs["other"].wall >= 2
 
 
