@@ -98,49 +98,45 @@ def lower_bound(domain: ir.Domain, problem: ir.Problem, seconds: float, memory_m
         left = max(1, int(deadline - time.perf_counter()))
         return ["--search", f"astar({heuristic}, max_time={left})"]
 
-    try:
+    try:  # however the bound ends (an answer, a solver past its time, an interrupt), the solver goes
         with tempfile.TemporaryDirectory(prefix="tgc-bound-") as tmp:
             work = Path(tmp)
             run = engine.run_ir(handed.domain, handed.problem, work, seconds + 5, memory_mb, options)
             result = engine.result_of(run, work, memory_mb)
-    except BaseException:  # interrupted, or the search failed: the solver goes too
-        counting.stop()
-        raise
-    spent = time.perf_counter() - start
-    if result.status == "solved" and result.plan is not None:
-        from tgc.validate import parse_plan
+        spent = time.perf_counter() - start
+        if result.status == "solved" and result.plan is not None:
+            from tgc.validate import parse_plan
 
-        steps = handed.restore(parse_plan(Source("bound plan", result.plan)))
-        verdict = validate_plan(domain, problem, steps)
-        if verdict:
-            counting.stop()
-            return Bound(verdict.cost, True, f"optimum: {search} solved {where}", spent)
-    if result.status == "unsolvable":
+            steps = handed.restore(parse_plan(Source("bound plan", result.plan)))
+            verdict = validate_plan(domain, problem, steps)
+            if verdict:
+                return Bound(verdict.cost, True, f"optimum: {search} solved {where}", spent)
+        if result.status == "unsolvable":
+            return Bound(None, True, f"none: {search} proved {where} unsolvable", spent)
+        root = ROOT.search(run.stdout)
+        if root and root.group(1) == "infinity":
+            return Bound(None, True, f"none: {search} proved {where} unsolvable at the initial state", spent)
+        reached = [int(f) for f in F_LAYER.findall(run.stdout)] + ([int(root.group(1))] if root else [])
+        value = max(0, max(reached) - offset) if reached else None
+        counted = counting.value(deadline + LATE)
+        spent = time.perf_counter() - start
+        if counted is not None and (value is None or counted > value):
+            beyond = f"beyond {search}'s {value}" if reached else f"{search} reached no heuristic value"
+            return Bound(counted, False, f"{COUNTING_SOURCE} of {where} ({beyond})", spent)
+        if value is None:
+            ended = "its time ended" if result.status == "timeout" else f"it ended in {result.status}"
+            return Bound(None, False, f"none: {search} reached no heuristic value on {where} ({ended})", spent)
+        how = "f-layer" if len(reached) > 1 else "heuristic value of the initial state"
+        return Bound(value, False, f"{search}: the {how} reached on {where}", spent)
+    finally:
         counting.stop()
-        return Bound(None, True, f"none: {search} proved {where} unsolvable", spent)
-    root = ROOT.search(run.stdout)
-    if root and root.group(1) == "infinity":
-        counting.stop()
-        return Bound(None, True, f"none: {search} proved {where} unsolvable at the initial state", spent)
-    reached = [int(f) for f in F_LAYER.findall(run.stdout)] + ([int(root.group(1))] if root else [])
-    value = max(0, max(reached) - offset) if reached else None
-    counted = counting.value(deadline + LATE)
-    spent = time.perf_counter() - start
-    if counted is not None and (value is None or counted > value):
-        beyond = f"beyond {search}'s {value}" if reached else f"{search} reached no heuristic value"
-        return Bound(counted, False, f"{COUNTING_SOURCE} of {where} ({beyond})", spent)
-    if value is None:
-        ended = "its time ended" if result.status == "timeout" else f"it ended in {result.status}"
-        return Bound(None, False, f"none: {search} reached no heuristic value on {where} ({ended})", spent)
-    how = "f-layer" if len(reached) > 1 else "heuristic value of the initial state"
-    return Bound(value, False, f"{search}: the {how} reached on {where}", spent)
 
 
 class _Counting(threading.Thread):
     """lp_bound of the problem, found while A* runs (its process has a core of its own, as has
     the counting bound's solver). What it runs is imported first, here: a thread that holds a
     module's import lock when the planner is forked would leave the child waiting on it.
-    `stop()` ends its solver where A* decided the problem first."""
+    `stop()` ends its solver: lower_bound calls it however it ends."""
 
     def __init__(self, searched: tuple, landmark_seconds: float, until: float, memory_mb: int | None):
         import numpy  # noqa: F401 - imported before the fork, as all lp_bound runs

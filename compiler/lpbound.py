@@ -243,33 +243,16 @@ def _solve(task, relaxed: Relaxation, landmarks, costs, budget: Budget):
     (`tgc plan --json`)."""
     from tgc.backends.planners.runner import run_limited
 
-    operators = len(task.operators)
-    program = _Program(operators)
-    for landmark in landmarks:
-        if landmark:
-            program.add(dict.fromkeys(landmark, 1.0), 1.0)
-    net: dict[int, dict[int, float]] = {f: {} for f in relaxed.facts.values()}
-    for o, op in enumerate(task.operators):
-        for condition, var, value in op.effects:
-            net[relaxed.facts[(var, value)]][o] = 1.0  # it may make the fact true
-            before = op.pre.get(var)
-            if not condition and before is not None and before != value:
-                net[relaxed.facts[(var, before)]][o] = -1.0  # it surely makes the fact it requires false
-    wanted = set(relaxed.goal)
-    for f, terms in net.items():
-        need = (f in wanted) - (f in relaxed.init)
-        if terms:  # need > 0 without terms: LM-cut found the goal unreachable already
-            program.add(terms, float(need))
+    program = _counting_program(task, relaxed, landmarks)
     if not program.lower:  # nothing asks for an operator: the goal holds
         return 0, 0
+    operators, counted_rows = program.columns, len(program.lower)
     now = time.perf_counter()
     seconds = max(1.0, budget.until - now)
     integer_seconds = budget.until - now if budget.integer else 0.0
-    counted_rows = len(program.lower)
-    counts = ([0.0] * operators, [INFINITY] * operators)
-    bounds, integral = counts, [False] * operators
+    bounds, integral = ([0.0] * operators, [INFINITY] * operators), [False] * operators
     if integer_seconds > 0:
-        bounds, integral = _add_relaxed_plan(program, relaxed, counts)
+        bounds, integral = _add_relaxed_plan(program, relaxed)
     objective = list(costs) + [0.0] * (program.columns - operators)
     with tempfile.TemporaryDirectory(prefix="tgc-counting-") as tmp:
         saved = Path(tmp) / "program.npz"
@@ -288,6 +271,29 @@ def _solve(task, relaxed: Relaxation, landmarks, costs, budget: Budget):
     return math.ceil(float(lp) - 1e-6), None if integer == "none" else math.ceil(float(integer) - 1e-6)
 
 
+def _counting_program(task, relaxed: Relaxation, landmarks) -> _Program:
+    """The LP's constraints over one count per operator: a landmark's operators sum to one at
+    least; for every fact, what may make it true less what surely makes it false covers what
+    the goal asks beyond the initial state."""
+    program = _Program(len(task.operators))
+    for landmark in landmarks:
+        if landmark:
+            program.add(dict.fromkeys(landmark, 1.0), 1.0)
+    net: dict[int, dict[int, float]] = {f: {} for f in relaxed.facts.values()}
+    for o, op in enumerate(task.operators):
+        for condition, var, value in op.effects:
+            net[relaxed.facts[(var, value)]][o] = 1.0  # it may make the fact true
+            before = op.pre.get(var)
+            if not condition and before is not None and before != value:
+                net[relaxed.facts[(var, before)]][o] = -1.0  # it surely makes the fact it requires false
+    wanted = set(relaxed.goal)
+    for f, terms in net.items():
+        need = (f in wanted) - (f in relaxed.init)
+        if terms:  # need > 0 without terms: LM-cut found the goal unreachable already
+            program.add(terms, float(need))
+    return program
+
+
 def _solve_saved(path: str, seconds: float, integer_ends: float) -> None:
     """In the child: the saved program's LP (its counts and their rows), then, until
     `integer_ends` (time.time()) where that is later, the whole as an integer program; each
@@ -299,32 +305,31 @@ def _solve_saved(path: str, seconds: float, integer_ends: float) -> None:
     shape = (len(saved["lower"]), len(saved["objective"]))
     matrix = coo_matrix((saved["values"], (saved["rows"], saved["entries"])), shape=shape).tocsr()
     operators, rows = int(saved["operators"]), int(saved["counted_rows"])
-    objective, lower, upper = saved["objective"], saved["lower"], saved["upper"]
-    bounds = ([0.0] * operators, [INFINITY] * operators)
+    objective, lower, upper, bounds = saved["objective"], saved["lower"], saved["upper"], saved["bounds"]
     lp = _minimise(
         matrix[:rows, :operators],
         lower[:rows],
         upper[:rows],
         objective[:operators],
-        bounds,
+        bounds[:, :operators],
         np.zeros(operators, dtype=int),
         seconds,
     )
     print("lp", "none" if lp is None else repr(lp), flush=True)
     integer_seconds = integer_ends - time.time()
     if lp is not None and integer_seconds > 0 and saved["integral"].any():
-        proved = _minimise(matrix, lower, upper, objective, saved["bounds"], saved["integral"], integer_seconds)
+        proved = _minimise(matrix, lower, upper, objective, bounds, saved["integral"], integer_seconds)
         print("integer", "none" if proved is None else repr(proved), flush=True)
 
 
-def _add_relaxed_plan(program: _Program, relaxed: Relaxation, counts):
+def _add_relaxed_plan(program: _Program, relaxed: Relaxation):
     """Add to the program over operator counts a delete-relaxed plan among the operators
     counted (Imai and Fukunaga 2015): each operator used (counted at least once) has its
     preconditions achieved, each fact achieved and not initial has a first achiever used, and
     times order every first achiever before its fact and every fact before its users (no
     circular support). Any plan gives one: its counts, the operators it uses, the facts it
     makes, and the order in which it first uses each. Returns the columns' bounds and which are
-    integers (all but the times)."""
+    integers (all but the times); the counts (the program's first columns) stay ≥ 0."""
     operators, count = len(relaxed.pre), len(relaxed.facts)
     latest = operators + 1  # no first use comes later: the times of a plan's first uses rank them
     used = [program.column() for _ in range(operators)]
@@ -347,9 +352,8 @@ def _add_relaxed_plan(program: _Program, relaxed: Relaxation, counts):
     for f, achievers in first.items():
         if f not in relaxed.init:
             program.add(dict.fromkeys(achievers, 1.0) | {made[f]: -1.0}, 0.0)
-    lower, upper = list(counts[0]), list(counts[1])
-    lower += [0.0] * (program.columns - operators)
-    upper += [1.0] * (program.columns - operators)
+    lower = [0.0] * program.columns
+    upper = [INFINITY] * operators + [1.0] * (program.columns - operators)
     integral = [True] * program.columns
     for f in (*relaxed.goal, *relaxed.init):
         lower[made[f]] = 1.0
