@@ -330,6 +330,9 @@ class Session:
         if clear_feedback:
             self.feedback.clear()
         self.feedback.update(feedback)
+        if remove:  # the robot's state about an object taken out goes with it
+            names = {o.name for o in (*self.objects, *self.domain.constants)}
+            self.feedback = {a: v for a, v in self.feedback.items() if all(t.name in names for t in a.args)}
         return {"relations": len(delta), "tuples": sum(len(a) + len(r) for a, r in delta.values()), "rules": rules}
 
     def _check_entries(self, add, remove, move) -> None:

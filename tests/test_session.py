@@ -117,6 +117,16 @@ def test_feedback_sets_the_robots_own_state():
     assert ir.Atom("holds", (ir.Constant("robot"), ir.Constant("item20_apple_smallitem"))) in problem.init
     session.update(clear_feedback=True)
     assert ir.Atom("holds", (ir.Constant("robot"), ir.Constant("item20_apple_smallitem"))) not in session.problem().init
+    # the robot's state about an object taken out goes with it, in the same update or a later
+    # one: the problem stays one of the objects there are (found by the fuzzer below)
+    for updates in (
+        [{"true": ["holds(robot, item20_apple_smallitem)"], "remove": ["item20_apple_smallitem"]}],
+        [{"true": ["holds(robot, item21_cup_smallitem)", "holdsany(robot)"]}, {"remove": ["item21_cup_smallitem"]}],
+    ):
+        for update in updates:
+            session.update(**update)
+        assert set(session.problem().init) == set(_fresh(session).init) | {a for a, v in session.feedback.items() if v}
+    assert session.feedback == {ir.Atom("holdsany", (ir.Constant("robot"),)): True}
 
 
 @pytest.mark.parametrize(
