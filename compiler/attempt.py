@@ -19,10 +19,15 @@ from tgc.validate import parse_plan, validate_plan
 
 log = logging.getLogger(__name__)
 
-# how much a plan is improved without a budget (with one: to the budget's end, with restarts),
-# and how deep the neighbourhood searches go (deeper ones rarely help after reordering)
+# how much a plan is improved without a budget (with one: to the budget's end), and how deep
+# the neighbourhood searches go (deeper ones rarely help after reordering)
 IMPROVE_WORK, IMPROVE_DEPTH = 1_000_000, 2  # the default improvement's work at most (tgc.improve.Clock), its depth
 IMPROVE_WORK_PER_STEP = 4_000  # and per step of the plan: a short plan of a small task is not held up
+# the default's iterated local search ends where this many kicks in a row found nothing shorter
+# (on the official and generated rearrangement(10) and lifted rearrangement(5) problems of
+# benchmarks/plan_quality.py every shorter order came within the first 3): a small problem's
+# plan, often optimal already, is not held up by kicks to the end of its work
+IMPROVE_PATIENCE = 8
 IMPROVE_CAP = 10.0  # seconds: where the default improvement's work takes longer, it stops, and says so
 VALIDATE_RESERVE = 0.03  # with a budget: the time left to validate the improved plan
 
@@ -88,8 +93,10 @@ class _Grounding(threading.Thread):
         except TgcError:
             pass  # the grounder declines the problem: the plan stays as it is
 
-    def improved(self, steps: list, clock, restarts: bool) -> tuple[list, str]:
-        """`steps` (a plan of the target) improved until `clock` ends (tgc.improve), and a note
+    def improved(self, steps: list, clock, patience: int | None) -> tuple[list, str]:
+        """`steps` (a plan of the target) improved until `clock` ends (tgc.improve, with
+        iterated local search's restarts for what the descent leaves of the clock, or until
+        `patience` kicks in a row found nothing shorter), and a note
         where the wall ended it (the plan may then differ between runs); as they are where the
         grounding is not done by the clock's deadline or declined the problem."""
         from tgc.improve import improve
@@ -102,9 +109,8 @@ class _Grounding(threading.Thread):
                 steps,
                 "the ground task for improving the plan was not ready within the cap: not improved" if late else "",
             )
-        better = improve(
-            self.grounded, [(s.action, s.args) for s in steps], depth=IMPROVE_DEPTH, restarts=restarts, clock=clock
-        )
+        plan = [(s.action, s.args) for s in steps]
+        better = improve(self.grounded, plan, depth=IMPROVE_DEPTH, restarts=True, clock=clock, patience=patience)
         note = ""
         if clock.capped:
             note = f"plan improvement stopped at its {IMPROVE_CAP:g} s cap: this plan may differ from run to run"
@@ -166,7 +172,7 @@ def attempt(
             else:  # to the budget's end, and never less than the default's work: never a worse plan
                 clock = Clock(deadline - VALIDATE_RESERVE, floor=work, cap=max(deadline, before + IMPROVE_CAP))
             report.first_length = len(steps)
-            steps, late = grounding.improved(steps, clock, restarts=deadline is not None)
+            steps, late = grounding.improved(steps, clock, IMPROVE_PATIENCE if deadline is None else None)
             report.message = "\n".join(filter(None, (report.message, late)))
             seconds = time.perf_counter() - before
             report.improve_seconds += seconds

@@ -500,10 +500,11 @@ def _reorderer(task: _Task, plan: list[_Op], clock: Clock) -> _Reorderer | None:
     return _Reorderer(task, moving, moves, clock) if moving else None
 
 
-def _reorder(reorderer: _Reorderer, plan: list[_Op], restarts: bool) -> list[_Op]:
+def _reorder(reorderer: _Reorderer, plan: list[_Op], restarts: bool, patience: int | None = None) -> list[_Op]:
     """The plan with blocks of its work moved where the routes between them cost least: a
     descent, and with `restarts` iterated local search (kick the best order, descend again,
-    keep what is cheaper) until the deadline."""
+    keep what is cheaper) until the clock ends or, with `patience`, that many kicks in a row
+    have found nothing cheaper."""
     moving = reorderer.routes.moving
     work = [op for op in plan if _changes(op) and not _changes(op) & moving]
     try:
@@ -514,8 +515,10 @@ def _reorder(reorderer: _Reorderer, plan: list[_Op], restarts: bool) -> list[_Op
         return plan
     best = reorderer.descend(first)
     rng = random.Random(0)
-    while restarts and not reorderer.routes.clock.over():
+    stale = 0
+    while restarts and stale != patience and not reorderer.routes.clock.over():
         found = reorderer.descend(reorderer.kick(best, rng))
+        stale = 0 if found.cost() < best.cost() else stale + 1
         if found.cost() <= best.cost():
             best = found
     return best.plan()
@@ -528,12 +531,14 @@ def improve(
     depth: int = MAX_DEPTH,
     restarts: bool = False,
     clock: Clock | None = None,
+    patience: int | None = None,
 ) -> list[tuple] | None:
     """A plan of `grounded` no costlier than `steps` ((action, args) pairs, a plan of it): its
     work reordered, then neighbourhood searches to `depth` and action elimination, until
     `deadline` (perf_counter seconds; or `clock`'s end) or until nothing more helps; with
-    `restarts`, the rest goes to iterated local search over the order. None where the steps
-    are not a plan of this ground task."""
+    `restarts`, the rest goes to iterated local search over the order (with `patience`: until
+    that many kicks in a row find nothing cheaper). None where the steps are not a plan of this
+    ground task."""
     clock = clock or Clock(deadline)
     task = _Task(grounded)
     plan = [task.ops[step] for step in steps if step in task.ops]  # the rest change nothing
@@ -555,7 +560,7 @@ def improve(
         else:
             level += 1
     if restarts and reorderer is not None:
-        plan = _eliminate(task, _shorter(plan, _reorder(reorderer, plan, restarts=True)), clock)
+        plan = _eliminate(task, _shorter(plan, _reorder(reorderer, plan, restarts=True, patience=patience)), clock)
     return [(op.action.name, op.action.args) for op in plan]
 
 

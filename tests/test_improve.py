@@ -221,6 +221,18 @@ def test_the_default_improvement_gives_one_plan_whatever_the_wall_clock_says(mon
     assert small[0] == small[1] and validate_plan(domain, problem, [Step(*s) for s in small[0]])
 
 
+def test_patience_ends_the_kicks_before_the_work_and_keeps_the_plan():
+    """Kicks of an order already at its best find nothing: with patience they stop after that
+    many, long before a large amount of work is spent, and the plan is the one the whole work
+    gives."""
+    domain, problem = delivery()
+    grounded = ground(domain, problem)
+    clocks = [Clock(work=200_000), Clock(work=200_000)]
+    plans = [improve(grounded, steps(FAR_FIRST), restarts=True, clock=c, patience=p) for c, p in zip(clocks, (None, 3))]
+    assert plans[0] == plans[1] == SHORTEST
+    assert clocks[0].spent > 200_000 > 20 * clocks[1].spent
+
+
 @needs_bfws
 def test_plan_improves_by_default_and_a_chosen_planner_plans_alone():
     """Without --planner: fd-lama-first, its plan improved (`first_length` is the planner's);

@@ -117,8 +117,8 @@ def register(commands) -> None:
         "--improve",
         action=argparse.BooleanOptionalAction,
         help="improve a satisficing planner's plan by a fixed amount of work (the same plan on any machine): "
-        "its work reordered where the routes between cost least, then plan-neighbourhood search and action "
-        "elimination (default: without --planner)",
+        "its work reordered where the routes between cost least, plan-neighbourhood search and action "
+        "elimination, then iterated local search over the order (default: without --planner)",
     )
     plan_.add_argument(
         "--budget",
