@@ -29,15 +29,13 @@ import argparse
 import heapq
 import itertools
 import statistics
-import tempfile
 import time
 from collections import defaultdict
-from pathlib import Path
 
-from plan_quality import tgc_arm, tuned, untuned
+from plan_quality import problem_sets, split_arguments, tgc_arm
 
 from tgc.bounds import counted_task
-from tgc.loading import load_domain, load_problem
+from tgc.loading import load_problem
 from tgc.passes.scrub import optimal_mode, scrub
 
 SUITES = ("taskographyv2medium10",)
@@ -185,36 +183,27 @@ def direct_optimum(task, costs: list[int], states: int) -> tuple[int | None, int
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("suites", nargs="*", default=SUITES)
-    parser.add_argument("--split", choices=["tuned", "untuned", "both"], default="both")
-    parser.add_argument("--count", type=int, default=8)
-    parser.add_argument("--seed", type=int, default=9001, help="untuned: the generator's seed (default 9001)")
+    split_arguments(parser, SUITES, 8)
     parser.add_argument("--states", type=int, default=3_000_000, help="states each search may expand")
     parser.add_argument("--limit", type=float, default=30.0, help="seconds for tgc's plan")
     args = parser.parse_args()
     default = tgc_arm(["--timeout", str(args.limit)])
-    splits = {"tuned": tuned, "untuned": untuned}
-    for split in splits if args.split == "both" else (args.split,):
-        for suite in args.suites:
-            with tempfile.TemporaryDirectory() as tmp:
-                work = Path(tmp)
-                domain_file, problems = splits[split](suite, args.count, work, args.seed)
-                domain = load_domain(str(domain_file))
-                mode = optimal_mode(domain)
-                rows = []
-                for problem, _ in problems:
-                    _, status, length = default(domain_file, problem, work, args.limit, 0)
-                    full = load_problem(problem, domain)
-                    counted = counted_task(domain, scrub(domain, full, mode) if mode else full)
-                    began = time.perf_counter()
-                    best, expanded = direct_optimum(*counted, args.states) if counted else (None, 0)
-                    rows.append((problem.stem, length if status == "solved" else None, best))
-                    print(
-                        f"  {split} {suite} {problem.stem}: default {length}, best direct plan {best} "
-                        f"({expanded} states, {time.perf_counter() - began:.1f} s)",
-                        flush=True,
-                    )
-            report(f"{suite}, {split}", rows)
+    for title, domain_file, domain, problems, work in problem_sets(args):
+        mode = optimal_mode(domain)
+        rows = []
+        for problem, _ in problems:
+            _, status, length = default(domain_file, problem, work, args.limit, 0)
+            full = load_problem(problem, domain)
+            counted = counted_task(domain, scrub(domain, full, mode) if mode else full)
+            began = time.perf_counter()
+            best, expanded = direct_optimum(*counted, args.states) if counted else (None, 0)
+            rows.append((problem.stem, length if status == "solved" else None, best))
+            print(
+                f"  {title}, {problem.stem}: default {length}, best direct plan {best} "
+                f"({expanded} states, {time.perf_counter() - began:.1f} s)",
+                flush=True,
+            )
+        report(title, rows)
 
 
 def report(title: str, rows: list) -> None:

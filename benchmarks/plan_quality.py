@@ -104,12 +104,29 @@ def authors_scrub(domain: Path, problem: Path, work: Path) -> tuple[Path, Path]:
     return domain, scrubbed
 
 
+def split_arguments(parser: argparse.ArgumentParser, suites: tuple[str, ...], count: int) -> None:
+    """The arguments that choose the problems: the suites, the split, how many, the untuned seed."""
+    parser.add_argument("suites", nargs="*", default=suites)
+    parser.add_argument("--split", choices=["tuned", "untuned", "both"], default="both")
+    parser.add_argument("--count", type=int, default=count)
+    parser.add_argument("--seed", type=int, default=9001, help="untuned: the generator's seed (default 9001)")
+
+
+def problem_sets(args: argparse.Namespace):
+    """Per split and suite `args` choose: its title, the domain file and the domain, the problems
+    (each with its authors' SCRUB files) and a work folder, removed after."""
+    splits = {"tuned": tuned, "untuned": untuned}
+    for split in splits if args.split == "both" else (args.split,):
+        for suite in args.suites:
+            with tempfile.TemporaryDirectory() as tmp:
+                work = Path(tmp)
+                domain_file, problems = splits[split](suite, args.count, work, args.seed)
+                yield f"{suite}, {split}", domain_file, load_domain(str(domain_file)), problems, work
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("suites", nargs="*", default=SUITES)
-    parser.add_argument("--split", choices=["tuned", "untuned", "both"], default="both")
-    parser.add_argument("--count", type=int, default=10)
-    parser.add_argument("--seed", type=int, default=9001, help="untuned: the generator's seed (default 9001)")
+    split_arguments(parser, SUITES, 10)
     parser.add_argument("--budget", default="fd", help="seconds, or fd: Fast Downward alone's wall on the problem")
     parser.add_argument("--bound", type=float, default=30.0, help="seconds for each problem's lower bound")
     parser.add_argument("--limit", type=float, default=30.0)
@@ -120,23 +137,17 @@ def main() -> None:
         "tgc plan --scrub": tgc_arm(limit),
         f"tgc plan --scrub --budget {args.budget}": tgc_arm([], budgeted=True),
     }
-    splits = {"tuned": tuned, "untuned": untuned}
-    for split in splits if args.split == "both" else (args.split,):
-        for suite in args.suites:
-            with tempfile.TemporaryDirectory() as tmp:
-                work = Path(tmp)
-                domain_file, problems = splits[split](suite, args.count, work, args.seed)
-                domain = load_domain(str(domain_file))
-                rows: dict[str, list] = {arm: [] for arm in (FD_ALONE, *arms)}
-                bounds = []
-                for problem, scrubbed in problems:
-                    fd = fd_alone(domain_file, scrubbed, work, args.limit)
-                    rows[FD_ALONE].append(fd)
-                    budget = fd[0] if args.budget == "fd" else float(args.budget)
-                    for arm, run in arms.items():
-                        rows[arm].append(run(domain_file, problem, work, args.limit, budget))
-                    bounds.append(lower_bound(domain, load_problem(problem, domain), args.bound))
-            report(f"{suite}, {split}", rows, bounds)
+    for title, domain_file, domain, problems, work in problem_sets(args):
+        rows: dict[str, list] = {arm: [] for arm in (FD_ALONE, *arms)}
+        bounds = []
+        for problem, scrubbed in problems:
+            fd = fd_alone(domain_file, scrubbed, work, args.limit)
+            rows[FD_ALONE].append(fd)
+            budget = fd[0] if args.budget == "fd" else float(args.budget)
+            for arm, run in arms.items():
+                rows[arm].append(run(domain_file, problem, work, args.limit, budget))
+            bounds.append(lower_bound(domain, load_problem(problem, domain), args.bound))
+        report(title, rows, bounds)
 
 
 def report(title: str, rows: dict[str, list], bounds: list) -> None:
