@@ -25,9 +25,9 @@ IMPROVE_WORK, IMPROVE_DEPTH = 1_000_000, 2  # the default improvement's work at 
 IMPROVE_WORK_PER_STEP = 4_000  # and per step of the plan: a short plan of a small task is not held up
 # the default's iterated local search ends where this many kicks in a row found nothing shorter
 # (on the official and generated rearrangement(10) and lifted rearrangement(5) problems of
-# benchmarks/plan_quality.py every shorter order came within the first 3): a small problem's
+# benchmarks/plan_quality.py every shorter order came within 2 kicks of the last): a small problem's
 # plan, often optimal already, is not held up by kicks to the end of its work
-IMPROVE_PATIENCE = 8
+IMPROVE_PATIENCE = 4
 IMPROVE_CAP = 10.0  # seconds: where the default improvement's work takes longer, it stops, and says so
 VALIDATE_RESERVE = 0.03  # with a budget: the time left to validate the improved plan
 
