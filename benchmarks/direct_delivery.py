@@ -9,13 +9,14 @@ itself wherever putting an item down on the way never pays: a default plan as lo
 close to optimal, and what is left of the gap is the bound's.
 
 How: on the SCRUBbed problem (the domain's `scrub: optimal:` mode, which keeps the optimum), tgc's
-SAS+ task is cut into its moving part (the variables only the moves change, where the moves read
-and change nothing else: the agent's position) and its work (every other operator). A work step
-from any position costs the cheapest route (Dijkstra over the moves) to a position where it
-applies, plus its own cost, so the search runs over positions where work happens and the other
-variables only. It is restricted to direct plans: a goal variable leaves its start value once
-and then takes only its goal value, which it keeps. A* with an admissible count of the goal
-variables' changes left finds the cheapest direct plan, or reports that its states ran out.
+SAS+ task is cut into its moving part (tgc.transport's: the variables only the moves change,
+where the moves read and change nothing else: the agent's position) and its work (every other
+operator). A work step from any position costs the cheapest route (tgc.transport.Roads: Dijkstra
+over the moves) to a position where it applies, plus its own cost, so the search runs over
+positions where work happens and the other variables only. It is restricted to direct plans: a
+goal variable leaves its start value once and then takes only its goal value, which it keeps.
+A* with an admissible count of the goal variables' changes left finds the cheapest direct plan,
+or reports that its states ran out.
 
 Usage: python benchmarks/direct_delivery.py [--split tuned|untuned|both] [--count N] [--seed S]
 [--states N] [SUITE ...] (by default rearrangement(10) medium). Out of its reach: lifted
@@ -30,45 +31,15 @@ import heapq
 import itertools
 import statistics
 import time
-from collections import defaultdict
 
 from plan_quality import problem_sets, split_arguments, tgc_arm
 
 from tgc.bounds import counted_task
 from tgc.loading import load_problem
 from tgc.passes.scrub import optimal_mode, scrub
+from tgc.transport import Roads, moving_part
 
 SUITES = ("taskographyv2medium10",)
-
-
-def moving_part(operators) -> set[int] | None:
-    """The variables of the effect component (variables that operators change together) that
-    has the most operators, of those whose operators read only it and have no conditional
-    effects; None where no component of two or more operators is such."""
-    parent: dict[int, int] = {}
-
-    def root(var: int) -> int:
-        while parent.setdefault(var, var) != var:
-            var = parent[var]
-        return var
-
-    for op in operators:
-        changed = [var for _, var, _ in op.effects]
-        for var in changed[1:]:
-            parent[root(var)] = root(changed[0])
-    members = defaultdict(list)  # an operator's effects all lie in one component
-    for op in operators:
-        members[root(op.effects[0][1])].append(op)
-
-    def moves_alone(component: int, ops: list) -> bool:
-        return len(ops) > 1 and all(
-            all(root(var) == component for var in op.pre) and not any(c for c, _, _ in op.effects) for op in ops
-        )
-
-    moving = [ops for component, ops in members.items() if moves_alone(component, ops)]
-    if not moving:
-        return None
-    return {var for op in max(moving, key=len) for _, var, _ in op.effects}
 
 
 def direct_optimum(task, costs: list[int], states: int) -> tuple[int | None, int]:
@@ -78,42 +49,11 @@ def direct_optimum(task, costs: list[int], states: int) -> tuple[int | None, int
     position = moving_part(operators)
     if position is None or any(condition for op in operators for condition, _, _ in op.effects):
         return None, 0
-    order = sorted(position)
-    moves = [i for i, op in enumerate(operators) if {var for _, var, _ in op.effects} <= position]
-    work = [i for i in range(len(operators)) if i not in set(moves)]
-
-    def after(i: int, at: tuple) -> tuple | None:
-        values = dict(zip(order, at))
-        if any(values[var] != value for var, value in operators[i].pre.items() if var in position):
-            return None
-        values.update((var, value) for _, var, value in operators[i].effects if var in position)
-        return tuple(values[var] for var in order)
-
-    start_at = tuple(task.state[var] for var in order)
-    graph: dict[tuple, list] = {}
-    frontier = [start_at]
-    while frontier:
-        at = frontier.pop()
-        if at in graph:
-            continue
-        graph[at] = [(to, costs[i]) for i in moves if (to := after(i, at)) is not None]
-        frontier += [to for to, _ in graph[at] if to not in graph]
-    sites = {i: [at for at in graph if after(i, at) == at] for i in work}
-
-    routes: dict[tuple, dict] = {}
-
-    def route(source: tuple) -> dict:
-        if source not in routes:
-            dist, heap = {source: 0}, [(0, source)]
-            while heap:
-                d, at = heapq.heappop(heap)
-                if d == dist[at]:
-                    for to, c in graph[at]:
-                        if d + c < dist.get(to, d + c + 1):
-                            dist[to] = d + c
-                            heapq.heappush(heap, (d + c, to))
-            routes[source] = dist
-        return routes[source]
+    roads = Roads(task, costs, position)
+    order, start_at, route = roads.order, roads.start, roads.route
+    moving = set(roads.moves)
+    work = [i for i in range(len(operators)) if i not in moving]
+    sites = {i: roads.sites(i) for i in work}
 
     rest = [var for var in range(len(task.state)) if var not in position]
     slot = {var: k for k, var in enumerate(rest)}

@@ -11,11 +11,13 @@ problem of a SCRUB mode the domain declares to keep an optimal plan (`scrub: opt
 the full problem. Features LM-cut takes no part of are compiled away first, as for
 fd-opt-lmcut (the one action a goal that is not a conjunction adds is taken off the bound);
 where they cannot be (recursive derived predicates), A* searches blind (h = 0: its f-layers are
-the costs it has explored to). Where the search does not finish, the bound is the larger of its
-f-layer and tgc.lpbound's operator-counting bound on the same problem, found beside the search
-on the other core: LM-cut's landmarks and the state equation (a quarter of the seconds at most
-goes to the landmarks), then the integer program with relaxed plans for the seconds left; its
-solver stops where A* decides the problem first.
+the costs it has explored to). Where the search does not finish, the bound is the largest of its
+f-layer and two bounds on the same problem's SAS+ task, found beside the search on the other
+core: tgc.transport's transport bound (where one hand carries the goal's objects one at a time:
+their cheapest carries and the walk between them), then tgc.lpbound's operator-counting bound
+(LM-cut's landmarks and the state equation, a quarter of the seconds at most going to the
+landmarks, then the integer program with relaxed plans for the seconds left; its solver stops
+where A* decides the problem first).
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ BOUND_PLANNER = "fd-opt-lmcut"
 BLIND_PLANNER = "fd-lama-first"  # only what it is handed (all of ADL): the search is blind A*
 LP_SHARE = 0.25  # of the bound's seconds, at most, for LM-cut's landmarks of the counting bound
 COUNTING_SOURCE = "the operator-counting bound (LM-cut's landmarks, the state equation, relaxed plans)"
+TRANSPORT_SOURCE = "the transport bound (each object's cheapest carry to its goal, and the walk between the carries)"
 LATE = 5.0  # seconds past the deadline the counting bound may take before it is not waited for
 F_LAYER = re.compile(r"\bf = (\d+)")
 ROOT = re.compile(r"Initial heuristic value for \w+: (\d+|infinity)")
@@ -118,11 +121,11 @@ def lower_bound(domain: ir.Domain, problem: ir.Problem, seconds: float, memory_m
             return Bound(None, True, f"none: {search} proved {where} unsolvable at the initial state", spent)
         reached = [int(f) for f in F_LAYER.findall(run.stdout)] + ([int(root.group(1))] if root else [])
         value = max(0, max(reached) - offset) if reached else None
-        counted = counting.value(deadline + LATE)
+        counted, counted_source = counting.value(deadline + LATE)
         spent = time.perf_counter() - start
         if counted is not None and (value is None or counted > value):
             beyond = f"beyond {search}'s {value}" if reached else f"{search} reached no heuristic value"
-            return Bound(counted, False, f"{COUNTING_SOURCE} of {where} ({beyond})", spent)
+            return Bound(counted, False, f"{counted_source} of {where} ({beyond})", spent)
         if value is None:
             ended = "its time ended" if result.status == "timeout" else f"it ended in {result.status}"
             return Bound(None, False, f"none: {search} reached no heuristic value on {where} ({ended})", spent)
@@ -133,54 +136,65 @@ def lower_bound(domain: ir.Domain, problem: ir.Problem, seconds: float, memory_m
 
 
 class _Counting(threading.Thread):
-    """lp_bound of the problem, found while A* runs (its process has a core of its own, as has
-    the counting bound's solver). What it runs is imported first, here: a thread that holds a
-    module's import lock when the planner is forked would leave the child waiting on it.
+    """task_bounds of the problem, found while A* runs (its process has a core of its own, as
+    has the counting bound's solver). What it runs is imported first, here: a thread that holds
+    a module's import lock when the planner is forked would leave the child waiting on it.
     `stop()` ends its solver: lower_bound calls it however it ends."""
 
     def __init__(self, searched: tuple, landmark_seconds: float, until: float, memory_mb: int | None):
-        import numpy  # noqa: F401 - imported before the fork, as all lp_bound runs
+        import numpy  # noqa: F401 - imported before the fork, as all task_bounds runs
+        import scipy.optimize  # noqa: F401
 
-        from tgc import lpbound
+        from tgc import lpbound, transport  # noqa: F401
         from tgc.backends import sas  # noqa: F401
         from tgc.backends.planners import runner  # noqa: F401
         from tgc.passes import ground  # noqa: F401
 
         super().__init__(daemon=True)
-        self.searched, self.found, self.failed = searched, None, None
+        self.searched, self.found, self.failed = searched, (None, None), None
         self.budget = lpbound.Budget(landmark_seconds, until, True, memory_mb, threading.Event())
         self.start()
 
     def run(self) -> None:
         try:
-            self.found = lp_bound(*self.searched, self.budget)
+            for value, source in task_bounds(*self.searched, self.budget):
+                if self.found[0] is None or value > self.found[0]:
+                    self.found = value, source
         except Exception as exc:  # raised in the caller's thread
             self.failed = exc
 
-    def value(self, until: float) -> int | None:
-        """The bound, waited for until `until` (time.perf_counter()); None where it is not done."""
+    def value(self, until: float) -> tuple[int | None, str | None]:
+        """The largest bound found by `until` (time.perf_counter(), waited for) and what found it;
+        (None, None) where none is."""
         self.join(max(0.0, until - time.perf_counter()))
         if self.failed is not None:
             raise self.failed
-        return None if self.is_alive() else self.found
+        return self.found
 
     def stop(self) -> None:
         self.budget.stop.set()
 
 
-def lp_bound(domain: ir.Domain, problem: ir.Problem, budget=None) -> int | None:
-    """tgc.lpbound's operator-counting bound on tgc's SAS+ task of the problem within `budget`
-    (a tgc.lpbound.Budget: by default the LP alone); None where tgc cannot ground or translate
-    it, or where the relaxation finds no plan (the search decides that case)."""
+def task_bounds(domain: ir.Domain, problem: ir.Problem, budget=None):
+    """Yields bounds on tgc's SAS+ task of the problem, each as it is found with what found it:
+    tgc.transport's transport bound (at once), then tgc.lpbound's operator-counting bound within
+    `budget` (a tgc.lpbound.Budget: by default the LP alone); nothing where tgc cannot ground or
+    translate it, or where neither finds one (the relaxation reaches no goal: the search decides
+    that case)."""
     from tgc.lpbound import Budget, operator_counting_bound
+    from tgc.transport import transport_bound
 
     counted = counted_task(domain, problem)
     if counted is None:
-        return None
+        return
     task, costs = counted
     if task.verdict is not None:  # decided without a search: the goal holds, or is out of reach
-        return 0 if task.verdict == "solved" else None
-    return operator_counting_bound(task, costs, budget or Budget())
+        yield from [(0, COUNTING_SOURCE)] if task.verdict == "solved" else []
+        return
+    if (carried := transport_bound(task, costs)) is not None:
+        yield carried, TRANSPORT_SOURCE
+    if (counting := operator_counting_bound(task, costs, budget or Budget())) is not None:
+        yield counting, COUNTING_SOURCE
 
 
 def counted_task(domain: ir.Domain, problem: ir.Problem):

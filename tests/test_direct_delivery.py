@@ -1,7 +1,6 @@
 """benchmarks/direct_delivery.py's exact search for the best direct plan (each item carried once
 from its start to its goal) agrees with Fast Downward's A* with LM-cut where that proves the
-optimum, on official rearrangement problems (a direct plan is optimal there), and finds no moving
-part where there is none."""
+optimum, on official rearrangement problems (a direct plan is optimal there)."""
 
 from __future__ import annotations
 
@@ -16,9 +15,10 @@ from tgc.backends.sas import Operator
 from tgc.bounds import counted_task, lower_bound
 from tgc.loading import load_domain, load_problem
 from tgc.passes.scrub import scrub
+from tgc.transport import moving_part
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-from direct_delivery import direct_optimum, moving_part  # noqa: E402
+from direct_delivery import direct_optimum  # noqa: E402
 
 
 @needs_official
@@ -36,16 +36,6 @@ def test_the_best_direct_plan_is_the_optimum_a_star_proves(suite, number):
     best, expanded = direct_optimum(task, costs, 100_000)
     assert (best, expanded > 0) == (bound.value, True)
     assert direct_optimum(task, costs, 1) == (None, 2)  # its states ran out: no answer, not a wrong one
-
-
-def test_no_moving_part_where_every_step_reads_what_another_changes():
-    # a light that a switch turns on: the switch reads the position a walk changes, and the walk
-    # reads the light: neither component reads only itself
-    walk = Operator("walk", {0: 0, 1: 1}, [([], 0, 1)])
-    back = Operator("back", {0: 1, 1: 1}, [([], 0, 0)])
-    switch = Operator("switch", {0: 1, 1: 0}, [([], 1, 1)])
-    assert moving_part([walk, back, switch]) is None
-    assert moving_part([Operator("walk", {0: 0}, [([], 0, 1)]), Operator("back", {0: 1}, [([], 0, 0)]), switch]) == {0}
 
 
 def test_a_goal_on_the_position_adds_the_last_route():

@@ -1,0 +1,128 @@
+"""tgc.transport's transport bound: never above the optimum Fast Downward's own translator and
+blind A* prove, on generated carrying problems of every shape it takes (one-way roads, costs,
+an object in the hand at the start, a goal on the agent's position, putting down on the way),
+and none where its argument does not hold (two hands, a bag, a chute); and the moving part it
+stands on."""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+from test_bounds import fd_optimum
+
+from conftest import OFFICIAL_PDDL, needs_official
+from tgc.backends.sas import Operator
+from tgc.bounds import counted_task, lower_bound
+from tgc.loading import load_domain, load_problem
+from tgc.passes.scrub import scrub
+from tgc.transport import moving_part, transport_bound
+
+
+def carrying(seed: int, hands: int = 1, bag: bool = False, chute: bool = False) -> tuple[str, str]:
+    """A random carrying problem: a road graph (a ring, some roads one way, some shortcuts), an
+    agent with `hands` hands (or, with `bag`, a bag that holds any number), objects to carry to
+    their goals; with `chute`, one more way to put an object down: into a chute at the first
+    node, which takes it to the last."""
+    rng = random.Random(seed)
+    costs = rng.random() < 0.5
+    nodes = [f"n{k}" for k in range(rng.randint(4, 7))]
+    roads = {(a, b) for a, b in zip(nodes, nodes[1:] + nodes[:1])}
+    roads |= {(b, a) for a, b in sorted(roads) if rng.random() < 0.7}
+    roads |= {tuple(rng.sample(nodes, 2)) for _ in range(rng.randint(0, 3))}
+    items = [f"i{k}" for k in range(rng.randint(1, 3))]
+    held = items[0] if rng.random() < 0.25 else None
+    hand_names = [f"h{k}" for k in range(hands)]
+    init = [f"(at {rng.choice(nodes)})", *(f"(road {a} {b})" for a, b in sorted(roads))]
+    init += [f"(chute {nodes[0]} {nodes[-1]})"] if chute else []
+    init += [] if bag else [f"(free {h})" for h in hand_names[1 if held else 0 :]]
+    init += [f"(holding {hand_names[0]} {held})"] if held else []
+    init += [f"(item-at {i} {rng.choice(nodes)})" for i in items if i != held]
+    init += [f"(= (road-cost {a} {b}) {rng.randint(1, 3)})" for a, b in sorted(roads)] if costs else []
+    init += ["(= (total-cost) 0)"] if costs else []
+    goal = [f"(item-at {i} {rng.choice(nodes)})" for i in items]
+    goal += [f"(at {rng.choice(nodes)})"] if rng.random() < 0.3 else []
+    pay = (lambda amount: f"(increase (total-cost) {amount})") if costs else (lambda amount: "")
+    free, taken, given = ("", "", "") if bag else ("(free ?h)", "(not (free ?h))", "(free ?h)")
+    chute_action = f"""(:action chute :parameters (?h - hand ?i - item ?a ?b - node)
+    :precondition (and (at ?a) (holding ?h ?i) (chute ?a ?b))
+    :effect (and (item-at ?i ?b) (not (holding ?h ?i)) {given} {pay(1)}))"""
+    domain = f"""(define (domain carrying)
+  (:requirements :strips :typing{" :action-costs" if costs else ""})
+  (:types node item hand)
+  (:predicates (at ?n - node) (road ?a ?b - node) (item-at ?i - item ?n - node)
+               (holding ?h - hand ?i - item) (free ?h - hand) (chute ?a ?b - node))
+  {"(:functions (road-cost ?a ?b - node) (total-cost))" if costs else ""}
+  (:action move :parameters (?a ?b - node) :precondition (and (at ?a) (road ?a ?b))
+    :effect (and (not (at ?a)) (at ?b) {pay("(road-cost ?a ?b)")}))
+  (:action pick :parameters (?h - hand ?i - item ?n - node)
+    :precondition (and (at ?n) (item-at ?i ?n) {free})
+    :effect (and (holding ?h ?i) (not (item-at ?i ?n)) {taken} {pay(1)}))
+  (:action drop :parameters (?h - hand ?i - item ?n - node) :precondition (and (at ?n) (holding ?h ?i))
+    :effect (and (item-at ?i ?n) (not (holding ?h ?i)) {given} {pay(1)}))
+  {chute_action if chute else ""})
+"""
+    problem = f"""(define (problem carry-{seed}) (:domain carrying)
+  (:objects {" ".join(nodes)} - node {" ".join(items)} - item {" ".join(hand_names)} - hand)
+  (:init {" ".join(init)})
+  (:goal (and {" ".join(goal)}))
+  {"(:metric minimize (total-cost))" if costs else ""})
+"""
+    return domain, problem
+
+
+def bounds(seed: int, tmp_path, **shape) -> tuple[int | None, int | str]:
+    """The transport bound of a generated problem (of `carrying`'s `shape`) and Fast Downward's
+    optimum of it."""
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    files = tmp_path / "domain.pddl", tmp_path / "problem.pddl"
+    for path, text in zip(files, carrying(seed, **shape)):
+        path.write_text(text)
+    domain = load_domain(str(files[0]))
+    problem = load_problem(files[1], domain)
+    task, costs = counted_task(domain, problem)
+    found = transport_bound(task, costs) if task.verdict is None else None
+    return found, fd_optimum(*files, domain, problem, tmp_path / "fd")
+
+
+def test_the_bound_never_exceeds_the_optimum_and_is_mostly_it(tmp_path):
+    pairs = [bounds(seed, tmp_path / str(seed)) for seed in range(30)]
+    solved = [(found, optimum) for found, optimum in pairs if isinstance(optimum, int) and optimum > 0]
+    assert len(solved) >= 25 and all(found is not None for found, _ in solved)
+    assert all(0 < found <= optimum for found, optimum in solved), solved
+    assert sum(found == optimum for found, optimum in solved) >= len(solved) // 2, solved
+
+
+SHAPES = {"two hands": {"hands": 2}, "a bag": {"bag": True}, "a chute": {"chute": True}}
+
+
+@pytest.mark.parametrize("shape", SHAPES)
+def test_no_bound_where_its_argument_does_not_hold(shape, tmp_path):
+    # with two hands, or a bag, the walks with each object held are not apart, and with a
+    # chute they do not join: a one-hand bound exceeds the optimum (seed 9: 22 with one hand,
+    # 16 with two, 15 with a bag)
+    pairs = [bounds(seed, tmp_path / str(seed), **SHAPES[shape]) for seed in range(20)]
+    assert all(found is None or found <= optimum for found, optimum in pairs), pairs
+    assert sum(found is None for found, _ in pairs) >= 10
+
+
+@needs_official
+@pytest.mark.parametrize("suite", ["taskographyv2tiny2", "taskographyv2medium2"])
+def test_official_rearrangement_bounds_are_below_the_proved_optima(suite):
+    domain = load_domain(str(OFFICIAL_PDDL / f"{suite}.pddl"))
+    for number in range(3):
+        problem = load_problem(OFFICIAL_PDDL / suite / f"problem{number}.pddl", domain)
+        optimum = lower_bound(domain, problem, 30)
+        assert optimum.optimum
+        found = transport_bound(*counted_task(domain, scrub(domain, problem, "paths")))
+        assert found is not None and optimum.value - 3 <= found <= optimum.value
+
+
+def test_no_moving_part_where_every_step_reads_what_another_changes():
+    # a light that a switch turns on: the switch reads the position a walk changes, and the walk
+    # reads the light: neither component reads only itself
+    walk = Operator("walk", {0: 0, 1: 1}, [([], 0, 1)])
+    back = Operator("back", {0: 1, 1: 1}, [([], 0, 0)])
+    switch = Operator("switch", {0: 1, 1: 0}, [([], 1, 1)])
+    assert moving_part([walk, back, switch]) is None
+    assert moving_part([Operator("walk", {0: 0}, [([], 0, 1)]), Operator("back", {0: 1}, [([], 0, 0)]), switch]) == {0}
