@@ -2,22 +2,24 @@
 `tgc plan --bound` and `tgc bench --bound` report beside a plan, so that its distance from the
 optimum is a measured number.
 
-Every bound here is sound for the full problem. Fast Downward's A* with LM-cut, an admissible
-heuristic, searches with re-opening, so every state it expands has f = g + h no greater than the
-optimal cost: where it finishes, its plan's cost is the optimum; where its time ends, the
-largest f it reached (at least h of the initial state) is a lower bound. It searches the
-problem of a SCRUB mode the domain declares to keep an optimal plan (`scrub: optimal:`, which
-`tgc scrub --check` tests): the same optimum on fewer objects, so deeper in the same time; else
-the full problem. Features LM-cut takes no part of are compiled away first, as for
-fd-opt-lmcut (the one action a goal that is not a conjunction adds is taken off the bound);
-where they cannot be (recursive derived predicates), A* searches blind (h = 0: its f-layers are
-the costs it has explored to). Where the search does not finish, the bound is the largest of its
-f-layer and two bounds on the same problem's SAS+ task, found beside the search on the other
-core: tgc.transport's transport bound (where one hand carries the goal's objects one at a time:
-their cheapest carries and the walk between them), then tgc.lpbound's operator-counting bound
-(LM-cut's landmarks and the state equation, a quarter of the seconds at most going to the
-landmarks, then the integer program with relaxed plans for the seconds left; its solver stops
-where A* decides the problem first).
+Every bound here is sound for the full problem. Each searches the problem of a SCRUB mode the
+domain declares to keep an optimal plan (`scrub: optimal:`, which `tgc scrub --check` tests):
+the same optimum on fewer objects, so deeper in the same time; else the full problem. Where one
+hand carries the goal's objects one at a time (rearrangement; tgc.transport says when), A* over
+the task with its moves contracted into routes and the transport bound as heuristic goes first,
+for half the seconds at most: where it finishes, and the full problem accepts its plan at the
+same cost, that is the optimum (official rearrangement(10): seconds). Else Fast Downward's A*
+with LM-cut, an admissible heuristic, searches with re-opening, so every state it expands has
+f = g + h no greater than the optimal cost: where it finishes, its plan's cost is the optimum;
+where its time ends, the largest f it reached (at least h of the initial state) is a lower
+bound. Features LM-cut takes no part of are compiled away first, as for fd-opt-lmcut (the one
+action a goal that is not a conjunction adds is taken off the bound); where they cannot be
+(recursive derived predicates), A* searches blind (h = 0: its f-layers are the costs it has
+explored to). Where neither finishes, the bound is the largest of their f-layers and two bounds
+on the same problem's SAS+ task, found beside the search on the other core: tgc.transport's
+transport bound, then tgc.lpbound's operator-counting bound (LM-cut's landmarks and the state
+equation, a quarter of the seconds at most going to the landmarks, then the integer program with
+relaxed plans for the seconds left; its solver stops where A* decides the problem first).
 """
 
 from __future__ import annotations
@@ -38,6 +40,9 @@ BLIND_PLANNER = "fd-lama-first"  # only what it is handed (all of ADL): the sear
 LP_SHARE = 0.25  # of the bound's seconds, at most, for LM-cut's landmarks of the counting bound
 COUNTING_SOURCE = "the operator-counting bound (LM-cut's landmarks, the state equation, relaxed plans)"
 TRANSPORT_SOURCE = "the transport bound (each object's cheapest carry to its goal, and the walk between the carries)"
+TRANSPORT_SHARE = 0.5  # of the bound's seconds, at most, for the transport search (before A* with LM-cut)
+TRANSPORT_SEARCH = "A* over the moves contracted, with the transport bound"
+STATES_PER_MB = 1000  # states the transport search keeps per MB it may use (about a kilobyte each)
 LATE = 5.0  # seconds past the deadline the counting bound may take before it is not waited for
 F_LAYER = re.compile(r"\bf = (\d+)")
 ROOT = re.compile(r"Initial heuristic value for \w+: (\d+|infinity)")
@@ -95,7 +100,12 @@ def lower_bound(domain: ir.Domain, problem: ir.Problem, seconds: float, memory_m
         handed = engine.prepare(*searched)
     offset = _goal_action_cost(handed.domain)
     deadline = start + seconds
-    counting = _Counting(searched, seconds * LP_SHARE, deadline, memory_mb)
+    counted = counted_task(*searched)
+    optimum, reached = _transport_search(domain, problem, counted, start + seconds * TRANSPORT_SHARE, memory_mb)
+    if optimum is not None:
+        return Bound(optimum, True, f"optimum: {TRANSPORT_SEARCH} solved {where}", time.perf_counter() - start)
+    found = (reached, f"{TRANSPORT_SEARCH}: the f-layer reached") if reached else (None, None)
+    counting = _Counting(counted, found, seconds * LP_SHARE, deadline, memory_mb)
 
     def options() -> list[str]:  # called once the task is translated: the search's time is what is left
         left = max(1, int(deadline - time.perf_counter()))
@@ -141,7 +151,7 @@ class _Counting(threading.Thread):
     a module's import lock when the planner is forked would leave the child waiting on it.
     `stop()` ends its solver: lower_bound calls it however it ends."""
 
-    def __init__(self, searched: tuple, landmark_seconds: float, until: float, memory_mb: int | None):
+    def __init__(self, counted, found: tuple, landmark_seconds: float, until: float, memory_mb: int | None):
         import numpy  # noqa: F401 - imported before the fork, as all task_bounds runs
         import scipy.optimize  # noqa: F401
 
@@ -151,13 +161,13 @@ class _Counting(threading.Thread):
         from tgc.passes import ground  # noqa: F401
 
         super().__init__(daemon=True)
-        self.searched, self.found, self.failed = searched, (None, None), None
+        self.counted, self.found, self.failed = counted, found, None
         self.budget = lpbound.Budget(landmark_seconds, until, True, memory_mb, threading.Event())
         self.start()
 
     def run(self) -> None:
         try:
-            for value, source in task_bounds(*self.searched, self.budget):
+            for value, source in task_bounds(self.counted, self.budget):
                 if self.found[0] is None or value > self.found[0]:
                     self.found = value, source
         except Exception as exc:  # raised in the caller's thread
@@ -175,16 +185,15 @@ class _Counting(threading.Thread):
         self.budget.stop.set()
 
 
-def task_bounds(domain: ir.Domain, problem: ir.Problem, budget=None):
-    """Yields bounds on tgc's SAS+ task of the problem, each as it is found with what found it:
+def task_bounds(counted, budget=None):
+    """Yields bounds on `counted` (counted_task's: a SAS+ task and its costs, or None where tgc
+    cannot ground or translate the problem), each as it is found with what found it:
     tgc.transport's transport bound (at once), then tgc.lpbound's operator-counting bound within
-    `budget` (a tgc.lpbound.Budget: by default the LP alone); nothing where tgc cannot ground or
-    translate it, or where neither finds one (the relaxation reaches no goal: the search decides
-    that case)."""
+    `budget` (a tgc.lpbound.Budget: by default the LP alone); nothing where neither finds one
+    (the relaxation reaches no goal: the search decides that case)."""
     from tgc.lpbound import Budget, operator_counting_bound
     from tgc.transport import transport_bound
 
-    counted = counted_task(domain, problem)
     if counted is None:
         return
     task, costs = counted
@@ -195,6 +204,26 @@ def task_bounds(domain: ir.Domain, problem: ir.Problem, budget=None):
         yield carried, TRANSPORT_SOURCE
     if (counting := operator_counting_bound(task, costs, budget or Budget())) is not None:
         yield counting, COUNTING_SOURCE
+
+
+def _transport_search(domain: ir.Domain, problem: ir.Problem, counted, until: float, memory_mb: int | None):
+    """tgc.transport's cheapest_plan on `counted` where it is so shaped, until `until`: (the
+    optimum, None) where it finishes with a plan the full problem accepts at the same cost, else
+    (None, the largest f it reached, or None where it is not so shaped)."""
+    from tgc.transport import MAX_STATES, cheapest_plan, transport
+    from tgc.validate import parse_plan, validate_plan
+
+    if counted is None or counted[0].verdict is not None or (shaped := transport(*counted)) is None:
+        return None, None
+    task = counted[0]
+    states = MAX_STATES if memory_mb is None else min(MAX_STATES, memory_mb * STATES_PER_MB)
+    found = cheapest_plan(task, shaped, until, states)
+    if found.plan is not None:
+        text = "\n".join(f"({task.operators[i].name})" for i in found.plan)
+        verdict = validate_plan(domain, problem, parse_plan(Source("the transport search's plan", text)))
+        if verdict and verdict.cost == found.cost:
+            return found.cost, None
+    return None, found.reached
 
 
 def counted_task(domain: ir.Domain, problem: ir.Problem):

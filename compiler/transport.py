@@ -23,9 +23,12 @@ from __future__ import annotations
 
 import heapq
 import itertools
+import time
 from collections import defaultdict
+from dataclasses import dataclass
 
 UNREACHABLE = 10**9  # an assignment's cost where no route exists
+MAX_STATES = 500_000  # that cheapest_plan keeps, at most (a state is a tuple of every variable's value)
 HELD_CHOICES = 64  # of the ways to choose, per goal, which fact its puts read says its object is held
 
 
@@ -68,14 +71,14 @@ class Roads:
         self.moves = [i for i, op in enumerate(task.operators) if {var for _, var, _ in op.effects} <= position]
         self.start = tuple(task.state[var] for var in self.order)
         self._operators = task.operators
-        self.graph: dict[tuple, list[tuple[tuple, int]]] = {}
+        self.graph: dict[tuple, list[tuple[tuple, int, int]]] = {}  # position -> (to, cost, move)
         frontier = [self.start]
         while frontier:
             at = frontier.pop()
             if at not in self.graph:
-                self.graph[at] = [(to, costs[i]) for i in self.moves if (to := self.after(i, at)) is not None]
-                frontier += [to for to, _ in self.graph[at] if to not in self.graph]
-        self._routes: dict[tuple, dict[tuple, int]] = {}
+                self.graph[at] = [(to, costs[i], i) for i in self.moves if (to := self.after(i, at)) is not None]
+                frontier += [to for to, _, _ in self.graph[at] if to not in self.graph]
+        self._routes: dict[tuple, tuple[dict, dict]] = {}  # source -> (cost to, last move to)
         self._sites: dict[int, list[tuple]] = {}
 
     def after(self, i: int, at: tuple) -> tuple | None:
@@ -95,66 +98,198 @@ class Roads:
     def route(self, source: tuple) -> dict[tuple, int]:
         """The cheapest routes' costs from `source` to every position it reaches (Dijkstra)."""
         if source not in self._routes:
-            dist, heap = {source: 0}, [(0, source)]
+            dist, last, heap = {source: 0}, {}, [(0, source)]
             while heap:
                 d, at = heapq.heappop(heap)
                 if d == dist[at]:
-                    for to, c in self.graph[at]:
+                    for to, c, move in self.graph[at]:
                         if d + c < dist.get(to, d + c + 1):
-                            dist[to] = d + c
+                            dist[to], last[to] = d + c, (at, move)
                             heapq.heappush(heap, (d + c, to))
-            self._routes[source] = dist
-        return self._routes[source]
+            self._routes[source] = dist, last
+        return self._routes[source][0]
+
+    def path(self, source: tuple, target: tuple) -> list[int]:
+        """The moves of the cheapest route from `source` to `target` (which it reaches)."""
+        self.route(source)
+        last, moves = self._routes[source][1], []
+        while target != source:
+            target, move = last[target]
+            moves.append(move)
+        return moves[::-1]
 
     def cheapest(self, sources, targets) -> int:
         """The cheapest route from any of `sources` to any of `targets` (UNREACHABLE where none)."""
         return min((self.route(a).get(b, UNREACHABLE) for a in sources for b in targets), default=UNREACHABLE)
 
 
-def transport_bound(task, costs: list[int]) -> int | None:
-    """The transport bound on the optimal cost of `task` (a tgc.backends.sas.PrunedTask) with
-    these operator costs (see the module's docstring); None where the task is not so shaped: no
-    moving part, conditional effects, no hand that every misplaced goal's put reads, an object
-    picked up again where it was not put, or no route between what must be joined."""
-    from scipy.optimize import linear_sum_assignment
+@dataclass(frozen=True)
+class Carried:
+    """One object the goal asks to move: the goal fact, the fact that says it is held, the
+    operators that make that true (picks), the puts that make its goal true, the variables only
+    its picks and drops change (its own), and the cheapest put."""
 
+    goal: tuple[int, int]
+    held: tuple[int, int]
+    picks: tuple[int, ...]
+    puts: tuple[int, ...]
+    own: frozenset[int]
+    put_cost: int
+
+
+class Transport:
+    """A task carried as the transport bound needs (see the module's docstring): its roads, the
+    objects and the positions where it may end; `bound(state)` is the bound from any state."""
+
+    def __init__(self, task, costs: list[int], roads: Roads, objects: list[Carried]):
+        self.operators, self.costs, self.roads, self.objects = task.operators, costs, roads, objects
+        at_goal = {var: value for var, value in task.goal if var in roads.order}
+        self.ends = [at for at in roads.graph if all(at[roads.order.index(v)] == x for v, x in at_goal.items())]
+        # an operator that is a put of one object and a pick of another is one step, not two
+        picks = {i for o in objects for i in o.picks}
+        self.count_picks = not picks & {i for o in objects for i in o.puts}
+
+    def bound(self, state) -> int | None:
+        """The transport bound on the cheapest way from `state` to the goal; None where no route
+        joins what must be joined."""
+        from scipy.optimize import linear_sum_assignment
+
+        roads, operators = self.roads, self.operators
+        here = tuple(state[var] for var in roads.order)
+        sources, sinks, carried = [], [], 0
+        for o in self.objects:
+            if state[o.goal[0]] == o.goal[1]:
+                continue
+            held = state[o.held[0]] == o.held[1]
+            first = [i for i in o.picks if all(state[v] == x for v, x in operators[i].pre.items() if v in o.own)]
+            pick_sites = [here] if held else [at for i in first for at in roads.sites(i)]
+            put_sites = [at for i in o.puts for at in roads.sites(i)]
+            carry = roads.cheapest(pick_sites, put_sites)
+            if carry >= UNREACHABLE:
+                return None
+            picked = min(self.costs[i] for i in first) if self.count_picks and not held else 0
+            carried += carry + o.put_cost + picked
+            sources.append(put_sites)
+            if not held:
+                sinks.append(pick_sites)
+        if len(sinks) == len(sources):  # the hand holds none of them: the walk starts here
+            sources.append([here])
+        matrix = [[roads.cheapest(s, t) for t in sinks] + [roads.cheapest(s, self.ends)] for s in sources]
+        rows, columns = linear_sum_assignment(matrix)
+        walked = sum(matrix[r][c] for r, c in zip(rows, columns))
+        return None if walked >= UNREACHABLE else carried + int(walked)
+
+
+def transport(task, costs: list[int]) -> Transport | None:
+    """`task` (a tgc.backends.sas.PrunedTask) with these operator costs as the transport bound
+    needs it; None where it is not so shaped: no moving part, conditional effects, a misplaced
+    goal whose puts read no fact that says an object is held, objects that may be held two at a
+    time, or one picked up again where it was not put down."""
     operators = task.operators
     position = moving_part(operators)
     if position is None or any(condition for op in operators for condition, _, _ in op.effects):
         return None
-    goal = dict(task.goal)
-    misplaced = {var: value for var, value in goal.items() if var not in position and task.state[var] != value}
+    misplaced = [(var, value) for var, value in sorted(task.goal) if var not in position and task.state[var] != value]
     if not misplaced:
         return None
-    puts_of = {
-        var: [i for i, op in enumerate(operators) if (var, value) in _effects(op)] for var, value in misplaced.items()
-    }
+    puts_of = [[i for i, op in enumerate(operators) if fact in _effects(op)] for fact in misplaced]
     roads = Roads(task, costs, position)
-    held_facts = [sorted(f for f in _read_by_all(operators, puts) if f[0] not in position) for puts in puts_of.values()]
-    choices = itertools.islice(itertools.product(*held_facts), HELD_CHOICES)
-    objects = next((found for held in choices if (found := _objects(task, roads, puts_of, held)) is not None), None)
-    if objects is None:
-        return None
-    sources, sinks, carried = [], [], 0
-    swaps = {i for _, picks, _ in objects for i in picks} & {i for _, _, puts in objects for i in puts}
-    for held_at_start, picks, puts in objects:
-        pick_sites = [roads.start] if held_at_start else [at for i in picks for at in roads.sites(i)]
-        put_sites = [at for i in puts for at in roads.sites(i)]
-        carry = roads.cheapest(pick_sites, put_sites)
-        if carry >= UNREACHABLE:
-            return None
-        picked = 0 if held_at_start or swaps else min(costs[i] for i in picks)  # a swap is one step, not two
-        carried += carry + min(costs[i] for i in puts) + picked
-        sources.append(put_sites)
-        if not held_at_start:
-            sinks.append(pick_sites)
-    if len(sinks) == len(objects):  # the hand holds none of them at the start: the walk starts there
-        sources.append([roads.start])
-    ends = [at for at in roads.graph if all(at[roads.order.index(v)] == x for v, x in goal.items() if v in position)]
-    matrix = [[roads.cheapest(s, t) for t in sinks] + [roads.cheapest(s, ends)] for s in sources]
-    rows, columns = linear_sum_assignment(matrix)
-    walked = sum(matrix[r][c] for r, c in zip(rows, columns))
-    return None if walked >= UNREACHABLE else carried + int(walked)
+    held_facts = [sorted(f for f in _read_by_all(operators, puts) if f[0] not in position) for puts in puts_of]
+    for held in itertools.islice(itertools.product(*held_facts), HELD_CHOICES):
+        objects = _objects(task, roads, costs, list(zip(misplaced, held, puts_of)))
+        if objects is not None:
+            return Transport(task, costs, roads, objects)
+    return None
+
+
+def transport_bound(task, costs: list[int]) -> int | None:
+    """The transport bound on the optimal cost of `task` with these operator costs (see the
+    module's docstring); None where `transport` finds it not so shaped."""
+    shaped = transport(task, costs)
+    return None if shaped is None else shaped.bound(task.state)
+
+
+@dataclass(frozen=True)
+class Search:
+    """What `cheapest_plan` found: where it finished, the cheapest plan's operators (moves
+    included) and cost, or no plan where the goal is out of reach; where its time or states ran
+    out first, no plan, and `reached` the largest f it expanded: a lower bound on the optimum."""
+
+    finished: bool
+    plan: list[int] | None
+    cost: int | None
+    reached: int
+    expanded: int
+
+
+def cheapest_plan(task, shaped: Transport, deadline: float, states: int = MAX_STATES) -> Search:
+    """A* over `task` with its moves contracted (a step goes by the cheapest route to a position
+    where an operator that is not a move applies, and applies it) and the transport bound from
+    each state as its heuristic: admissible, so with re-opening the first goal it expands is a
+    cheapest plan, and every f it expands is at most the optimum. Stops at `deadline`
+    (time.perf_counter()) or past `states` states kept."""
+    roads, operators, costs = shaped.roads, task.operators, shaped.costs
+    position, moving = set(roads.order), set(roads.moves)
+    work = [i for i in range(len(operators)) if i not in moving]
+    goal = [(var, value) for var, value in task.goal if var not in roads.order]
+    start = tuple(task.state)
+    first = shaped.bound(start)
+    if first is None:
+        return Search(True, None, None, 0, 0)
+    best, came = {start: 0}, {}  # state -> cost so far, and (the state before, operator, site)
+    tie = itertools.count()
+    heap = [(first, next(tie), 0, start, False)]
+    reached = expanded = 0
+    while heap:
+        f, _, g, state, ended = heapq.heappop(heap)
+        reached = max(reached, f)
+        if ended:  # the goal holds and the last route, where the goal names a position, is walked
+            return Search(True, _steps(roads, came, state, shaped.ends), g, reached, expanded)
+        if g > best[state]:
+            continue
+        expanded += 1
+        if len(best) > states or (expanded % 256 == 0 and time.perf_counter() > deadline):
+            return Search(False, None, None, reached, expanded)
+        at = tuple(state[var] for var in roads.order)
+        if all(state[var] == value for var, value in goal):
+            total = g + roads.cheapest([at], shaped.ends)
+            heapq.heappush(heap, (total, next(tie), total, state, True))
+            continue
+        distance = roads.route(at)
+        for i in work:
+            op = operators[i]
+            if any(state[var] != value for var, value in op.pre.items() if var not in position):
+                continue
+            for site in roads.sites(i):
+                if site not in distance:
+                    continue
+                after = list(state)
+                for var, value in zip(roads.order, site):
+                    after[var] = value
+                for _, var, value in op.effects:
+                    after[var] = value
+                after = tuple(after)
+                cost = g + distance[site] + costs[i]
+                if cost < best.get(after, cost + 1) and (estimate := shaped.bound(after)) is not None:
+                    best[after], came[after] = cost, (state, i, site)
+                    heapq.heappush(heap, (cost + estimate, next(tie), cost, after, False))
+    return Search(True, None, None, reached, expanded)
+
+
+def _steps(roads: Roads, came: dict, state: tuple, ends: list[tuple]) -> list[int]:
+    """The operators, moves included, of the cheapest way `came` records to `state`, and on by
+    the cheapest route to the nearest of `ends`."""
+    chain = []
+    while state in came:
+        before, i, site = came[state]
+        chain.append((tuple(before[var] for var in roads.order), i, site))
+        state = before
+    steps = []
+    for at, i, site in reversed(chain):
+        steps += [*roads.path(at, site), i]
+    at = chain[0][2] if chain else roads.start
+    distance = roads.route(at)
+    return steps + roads.path(at, min(ends, key=lambda end: distance.get(end, UNREACHABLE)))
 
 
 def _effects(op) -> set[tuple[int, int]]:
@@ -166,35 +301,32 @@ def _read_by_all(operators, chosen: list[int]) -> set[tuple[int, int]]:
     return set.intersection(*(set(operators[i].pre.items()) for i in chosen)) if chosen else set()
 
 
-def _objects(task, roads: Roads, puts_of: dict[int, list[int]], held: tuple[tuple[int, int], ...]):
-    """Per object (a fact that says it is held, `held`'s for each misplaced goal in turn, read by
-    every put of it): whether it is held at the start, the picks that may come first (which
-    make it held and read its own variables as they start) and the puts that make its goal
-    true. None where the objects are not carried one at a time, or one picked up again may be
-    picked where it was not put down."""
+def _objects(task, roads: Roads, costs: list[int], goals: list) -> list[Carried] | None:
+    """The objects of `goals` (each misplaced goal fact, the fact its puts read that says its
+    object is held, its puts; goals with the same held fact are one object's, the first one
+    standing for it); None where they may be held two at a time, or one picked up again may
+    be picked where it was not put down."""
     operators = task.operators
-    if not _one_at_a_time(task, set(held)):
+    if not _one_at_a_time(task, {held for _, held, _ in goals}):
         return None
-    goals_of = defaultdict(list)
-    for var, fact in zip(puts_of, held):
-        goals_of[fact].append(var)
     changers = defaultdict(set)  # variable -> the operators that change it
     for i, op in enumerate(operators):
         for _, var, _ in op.effects:
             changers[var].add(i)
-    found = []
-    for (var, value), goal_vars in sorted(goals_of.items()):
+    found: dict[tuple[int, int], Carried] = {}
+    for goal, (var, value), puts in goals:
+        if (var, value) in found:
+            continue
         picks = [
             i for i in changers[var] if (var, value) in _effects(operators[i]) and operators[i].pre.get(var) != value
         ]
         drops = [i for i in changers[var] if operators[i].pre.get(var) == value]
         handled = set(picks) | set(drops)
-        own = {v for i in handled for _, v, _ in operators[i].effects if changers[v] <= handled}
+        own = frozenset(v for i in handled for _, v, _ in operators[i].effects if changers[v] <= handled)
         if not _picked_where_put(task, roads, picks, drops, own):
             return None
-        first = [i for i in picks if all(task.state[v] == x for v, x in operators[i].pre.items() if v in own)]
-        found.append((task.state[var] == value, first, puts_of[goal_vars[0]]))
-    return found
+        found[(var, value)] = Carried(goal, (var, value), tuple(picks), tuple(puts), own, min(costs[i] for i in puts))
+    return list(found.values())
 
 
 def _one_at_a_time(task, held: set[tuple[int, int]]) -> bool:

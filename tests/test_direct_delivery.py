@@ -12,9 +12,10 @@ import pytest
 
 from conftest import OFFICIAL_PDDL, needs_official
 from tgc.backends.sas import Operator
-from tgc.bounds import counted_task, lower_bound
+from tgc.bounds import counted_task
 from tgc.loading import load_domain, load_problem
 from tgc.passes.scrub import scrub
+from tgc.planning import plan
 from tgc.transport import moving_part
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
@@ -27,14 +28,15 @@ from direct_delivery import direct_optimum  # noqa: E402
 def test_the_best_direct_plan_is_the_optimum_a_star_proves(suite, number):
     domain = load_domain(str(OFFICIAL_PDDL / f"{suite}.pddl"))
     problem = load_problem(OFFICIAL_PDDL / suite / f"problem{number}.pddl", domain)
-    bound = lower_bound(domain, problem, 30)
-    assert bound.optimum
-    task, costs = counted_task(domain, scrub(domain, problem, "paths"))
+    scrubbed = scrub(domain, problem, "paths")
+    optimal = plan(domain, scrubbed, "fd-opt-lmcut", timeout=30)
+    assert optimal.status == "solved"
+    task, costs = counted_task(domain, scrubbed)
     assert sorted(moving_part(task.operators)) == sorted(
         {var for op in task.operators if op.name.startswith("goto") for _, var, _ in op.effects}
     )
     best, expanded = direct_optimum(task, costs, 100_000)
-    assert (best, expanded > 0) == (bound.value, True)
+    assert (best, expanded > 0) == (optimal.cost, True)
     assert direct_optimum(task, costs, 1) == (None, 2)  # its states ran out: no answer, not a wrong one
 
 

@@ -102,8 +102,9 @@ def test_plan_takes_its_planner_along(sig):
 @pytest.mark.parametrize("sig", SIGNALS, ids=lambda s: signal.Signals(s).name)
 def test_a_bound_takes_its_search_and_solver_along(sig):
     """`tgc plan --bound`: A* and the counting bound's solver, each a process of its own, run
-    at once (an official rearrangement(10) problem A* does not finish in a minute)."""
-    medium = OFFICIAL_PDDL / "taskographyv2medium10"
+    at once (an official courier(10, 7) problem A* does not finish in a minute, and whose bag
+    the transport search does not take)."""
+    medium = OFFICIAL_PDDL / "taskographyv3medium10bagslots7"
     tgc = start_tgc("plan", f"{medium}.pddl", medium / "problem0.pddl", "--scrub", "--bound", "60")
     until = time.monotonic() + 60
     while not _runs_below(tgc, "tgc.lpbound"):

@@ -7,6 +7,7 @@ stands on."""
 from __future__ import annotations
 
 import random
+import time
 
 import pytest
 from test_bounds import fd_optimum
@@ -14,9 +15,12 @@ from test_bounds import fd_optimum
 from conftest import OFFICIAL_PDDL, needs_official
 from tgc.backends.sas import Operator
 from tgc.bounds import counted_task, lower_bound
+from tgc.errors import Source
 from tgc.loading import load_domain, load_problem
 from tgc.passes.scrub import scrub
-from tgc.transport import moving_part, transport_bound
+from tgc.planning import plan
+from tgc.transport import cheapest_plan, moving_part, transport, transport_bound
+from tgc.validate import parse_plan, validate_plan
 
 
 def carrying(seed: int, hands: int = 1, bag: bool = False, chute: bool = False) -> tuple[str, str]:
@@ -71,16 +75,21 @@ def carrying(seed: int, hands: int = 1, bag: bool = False, chute: bool = False) 
     return domain, problem
 
 
-def bounds(seed: int, tmp_path, **shape) -> tuple[int | None, int | str]:
-    """The transport bound of a generated problem (of `carrying`'s `shape`) and Fast Downward's
-    optimum of it."""
+def generated(seed: int, tmp_path, **shape):
+    """A generated problem (of `carrying`'s `shape`): its files, domain, problem, SAS+ task
+    and costs."""
     tmp_path.mkdir(parents=True, exist_ok=True)
     files = tmp_path / "domain.pddl", tmp_path / "problem.pddl"
     for path, text in zip(files, carrying(seed, **shape)):
         path.write_text(text)
     domain = load_domain(str(files[0]))
     problem = load_problem(files[1], domain)
-    task, costs = counted_task(domain, problem)
+    return files, domain, problem, *counted_task(domain, problem)
+
+
+def bounds(seed: int, tmp_path, **shape) -> tuple[int | None, int | str]:
+    """The transport bound of a generated problem and Fast Downward's optimum of it."""
+    files, domain, problem, task, costs = generated(seed, tmp_path, **shape)
     found = transport_bound(task, costs) if task.verdict is None else None
     return found, fd_optimum(*files, domain, problem, tmp_path / "fd")
 
@@ -91,6 +100,27 @@ def test_the_bound_never_exceeds_the_optimum_and_is_mostly_it(tmp_path):
     assert len(solved) >= 25 and all(found is not None for found, _ in solved)
     assert all(0 < found <= optimum for found, optimum in solved), solved
     assert sum(found == optimum for found, optimum in solved) >= len(solved) // 2, solved
+
+
+def test_the_transport_search_finds_the_optimum_fast_downward_proves(tmp_path):
+    """cheapest_plan with the transport bound: the same optimum as Fast Downward's blind A* on
+    each generated problem, by a plan the problem accepts at that cost; where it is stopped, an
+    f-layer no greater."""
+    checked = 0
+    for seed in range(30):
+        files, domain, problem, task, costs = generated(seed, tmp_path / str(seed))
+        shaped = transport(task, costs) if task.verdict is None else None
+        if shaped is None:
+            continue
+        optimum = fd_optimum(*files, domain, problem, tmp_path / str(seed) / "fd")
+        found = cheapest_plan(task, shaped, time.perf_counter() + 30)
+        assert found.finished and found.cost == optimum, seed
+        steps = parse_plan(Source("search", "\n".join(f"({task.operators[i].name})" for i in found.plan)))
+        assert validate_plan(domain, problem, steps).cost == optimum
+        stopped = cheapest_plan(task, shaped, time.perf_counter() + 30, states=1)
+        assert not stopped.finished and stopped.plan is None and 0 < stopped.reached <= optimum
+        checked += 1
+    assert checked >= 25
 
 
 SHAPES = {"two hands": {"hands": 2}, "a bag": {"bag": True}, "a chute": {"chute": True}}
@@ -108,14 +138,20 @@ def test_no_bound_where_its_argument_does_not_hold(shape, tmp_path):
 
 @needs_official
 @pytest.mark.parametrize("suite", ["taskographyv2tiny2", "taskographyv2medium2"])
-def test_official_rearrangement_bounds_are_below_the_proved_optima(suite):
+def test_official_rearrangement_bounds_and_optima_are_fast_downwards(suite):
+    """On the SCRUBbed problems (the domain's optimum-keeping mode), the transport bound is at
+    most Fast Downward's A* with LM-cut's optimum and at most 3 below it, and the transport
+    search finds that optimum; `tgc plan --bound` reports it as found by that search."""
     domain = load_domain(str(OFFICIAL_PDDL / f"{suite}.pddl"))
     for number in range(3):
         problem = load_problem(OFFICIAL_PDDL / suite / f"problem{number}.pddl", domain)
-        optimum = lower_bound(domain, problem, 30)
-        assert optimum.optimum
-        found = transport_bound(*counted_task(domain, scrub(domain, problem, "paths")))
-        assert found is not None and optimum.value - 3 <= found <= optimum.value
+        scrubbed = scrub(domain, problem, "paths")
+        optimal = plan(domain, scrubbed, "fd-opt-lmcut", timeout=30)
+        task, costs = counted_task(domain, scrubbed)
+        assert optimal.cost - 3 <= transport_bound(task, costs) <= optimal.cost
+        assert cheapest_plan(task, transport(task, costs), time.perf_counter() + 30).cost == optimal.cost
+        bound = lower_bound(domain, problem, 30)
+        assert bound.optimum and bound.value == optimal.cost and "transport bound solved" in bound.source
 
 
 def test_no_moving_part_where_every_step_reads_what_another_changes():
