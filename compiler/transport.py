@@ -27,7 +27,10 @@ import time
 from collections import defaultdict
 from dataclasses import dataclass
 
+import numpy
+
 UNREACHABLE = 10**9  # an assignment's cost where no route exists
+TOUR_EVENTS = 20  # of the tour bound's dynamic program (an array of 2^n by n: 84 MB at 20)
 MAX_STATES = 500_000  # that cheapest_plan keeps, at most (a state is a tuple of every variable's value)
 HELD_CHOICES = 64  # of the ways to choose, per goal, which fact its puts read says its object is held
 
@@ -78,6 +81,7 @@ class Roads:
             if at not in self.graph:
                 self.graph[at] = [(to, costs[i], i) for i in self.moves if (to := self.after(i, at)) is not None]
                 frontier += [to for to, _, _ in self.graph[at] if to not in self.graph]
+        self.positions = list(self.graph)
         self._routes: dict[tuple, tuple[dict, dict]] = {}  # source -> (cost to, last move to)
         self._sites: dict[int, list[tuple]] = {}
 
@@ -118,6 +122,20 @@ class Roads:
             moves.append(move)
         return moves[::-1]
 
+    def away(self, sources) -> numpy.ndarray:
+        """The cheapest route's cost from any of `sources` to each position, by index in
+        `positions` (UNREACHABLE where none)."""
+        costs = numpy.full(len(self.graph), UNREACHABLE, dtype=numpy.int64)
+        for source in sources:
+            route = self.route(source)
+            costs = numpy.minimum(costs, [route.get(at, UNREACHABLE) for at in self.positions])
+        return costs
+
+    def towards(self, targets) -> numpy.ndarray:
+        """The cheapest route's cost from each position, by index in `positions`, to any of
+        `targets`."""
+        return numpy.array([self.cheapest([at], targets) for at in self.positions], dtype=numpy.int64)
+
     def cheapest(self, sources, targets) -> int:
         """The cheapest route from any of `sources` to any of `targets` (UNREACHABLE where none)."""
         return min((self.route(a).get(b, UNREACHABLE) for a in sources for b in targets), default=UNREACHABLE)
@@ -125,81 +143,162 @@ class Roads:
 
 @dataclass(frozen=True)
 class Carried:
-    """One object the goal asks to move: the goal fact, the fact that says it is held, the
-    operators that make that true (picks), the puts that make its goal true, the variables only
-    its picks and drops change (its own), and the cheapest put."""
+    """An object the hand carries: the fact that says it is held, the operators that make that
+    true (picks) and those that read it and end it (drops), the variables only they change (its
+    own), the facts only they make true (so false until its first pick where false at the
+    start), and its cheapest pick."""
 
-    goal: tuple[int, int]
     held: tuple[int, int]
     picks: tuple[int, ...]
-    puts: tuple[int, ...]
+    drops: tuple[int, ...]
     own: frozenset[int]
-    put_cost: int
+    unmade: frozenset[tuple[int, int]]
+    pick_cost: int
+
+    def first_picks(self, operators, state) -> list[int]:
+        """The picks that may come first from `state`: those that read no fact only its picks
+        and drops make true that is false there."""
+        return [
+            i
+            for i in self.picks
+            if all(state[v] == x or (v, x) not in self.unmade for v, x in operators[i].pre.items())
+        ]
+
+
+@dataclass(frozen=True)
+class Served:
+    """A misplaced goal fact and the puts that make it true, by the object (an index into the
+    task's objects) each holds: per object, its puts, the cheapest, and whether they all let it
+    go (so that it is picked up again before it serves another goal)."""
+
+    goal: tuple[int, int]
+    puts: tuple[tuple[int, tuple[int, ...], int, bool], ...]
 
 
 class Transport:
     """A task carried as the transport bound needs (see the module's docstring): its roads, the
-    objects and the positions where it may end; `bound(state)` is the bound from any state."""
+    objects, the goals they serve and the positions where it may end; `bound(state)` is the
+    bound from any state."""
 
-    def __init__(self, task, costs: list[int], roads: Roads, objects: list[Carried]):
-        self.operators, self.costs, self.roads, self.objects = task.operators, costs, roads, objects
-        at_goal = {var: value for var, value in task.goal if var in roads.order}
-        self.ends = [at for at in roads.graph if all(at[roads.order.index(v)] == x for v, x in at_goal.items())]
-        # an operator that is a put of one object and a pick of another is one step, not two
-        picks = {i for o in objects for i in o.picks}
-        self.count_picks = not picks & {i for o in objects for i in o.puts}
+    def __init__(self, task, costs: list[int], roads: Roads, objects: list[Carried], goals: list[Served]):
+        self.operators, self.costs, self.roads, self.objects, self.goals = task.operators, costs, roads, objects, goals
+        self.ends = _ends(task, roads)
+        # an operator that is a put and a pick is one step, not two: picks are then not counted
+        puts = {i for g in goals for _, ops, _, _ in g.puts for i in ops}
+        self.count_picks = not puts & {i for o in objects for i in o.picks}
+        self.place = {at: n for n, at in enumerate(roads.positions)}  # position -> its index in the arrays below
+        put_sites = {
+            (g.goal, k): [self.place[at] for i in ops for at in roads.sites(i)]
+            for g in goals
+            for k, ops, _, _ in g.puts
+        }
+        # per (goal, object): the cheapest route from every position to one of its puts; per goal:
+        # from one of its puts to every position; to an end from every position
+        self.to_put = {key: roads.towards([roads.positions[n] for n in sites]) for key, sites in put_sites.items()}
+        self.from_puts = [
+            roads.away([roads.positions[n] for k, _, _, _ in g.puts for n in put_sites[(g.goal, k)]]) for g in goals
+        ]
+        self.to_end = roads.towards(self.ends)
+        # per goal, the ways its object may come from another goal's put: (that goal, its put
+        # positions, the pick again and the put they cost)
+        self.after = [
+            [(h, numpy.array(put_sites[(before.goal, k)]), self._picked_again(k, lets_go) + put_cost, (g.goal, k))
+             for k, _, put_cost, _ in g.puts
+             for h, before in enumerate(goals) if before is not g
+             for other, _, _, lets_go in before.puts if other == k]
+            for g in goals
+        ]  # fmt: skip
+
+    def _picked_again(self, k: int, lets_go: bool) -> int:
+        return self.objects[k].pick_cost if lets_go and self.count_picks else 0
 
     def bound(self, state) -> int | None:
-        """The transport bound on the cheapest way from `state` to the goal; None where no route
-        joins what must be joined."""
-        from scipy.optimize import linear_sum_assignment
-
-        roads, operators = self.roads, self.operators
+        """The transport bound on the cheapest way from `state` to the goal: the cheapest
+        assignment of each goal to where the walk before it comes from (here, or another goal's
+        put), each costing the cheapest route from there to where the goal's object is picked
+        up (where it lies, or where it served another goal) and on to the goal's put; None
+        where no route joins what must be joined."""
+        roads = self.roads
         here = tuple(state[var] for var in roads.order)
-        sources, sinks, carried = [], [], 0
-        for o in self.objects:
-            if state[o.goal[0]] == o.goal[1]:
-                continue
-            held = state[o.held[0]] == o.held[1]
-            first = [i for i in o.picks if all(state[v] == x for v, x in operators[i].pre.items() if v in o.own)]
-            pick_sites = [here] if held else [at for i in first for at in roads.sites(i)]
-            put_sites = [at for i in o.puts for at in roads.sites(i)]
-            carry = roads.cheapest(pick_sites, put_sites)
-            if carry >= UNREACHABLE:
-                return None
-            picked = min(self.costs[i] for i in first) if self.count_picks and not held else 0
-            carried += carry + o.put_cost + picked
-            sources.append(put_sites)
-            if not held:
-                sinks.append(pick_sites)
-        if len(sinks) == len(sources):  # the hand holds none of them: the walk starts here
-            sources.append([here])
-        matrix = [[roads.cheapest(s, t) for t in sinks] + [roads.cheapest(s, self.ends)] for s in sources]
-        rows, columns = linear_sum_assignment(matrix)
-        walked = sum(matrix[r][c] for r, c in zip(rows, columns))
-        return None if walked >= UNREACHABLE else carried + int(walked)
+        left = [n for n, g in enumerate(self.goals) if state[g.goal[0]] != g.goal[1]]
+        starts = {}  # object -> the positions where it is picked up first from here, and what that costs
+        for k, o in enumerate(self.objects):
+            if state[o.held[0]] == o.held[1]:
+                starts[k] = numpy.array([self.place[here]]), 0
+            elif first := o.first_picks(self.operators, state):
+                picked = min(self.costs[i] for i in first) if self.count_picks else 0
+                starts[k] = numpy.array([self.place[at] for i in first for at in roads.sites(i)]), picked
+        sources = numpy.array([roads.away([here])] + [self.from_puts[n] for n in left])
+        columns = []
+        for n in left:
+            g, best = self.goals[n], numpy.full(len(sources), UNREACHABLE, dtype=numpy.int64)
+            ways = [(starts[k][0], starts[k][1] + put_cost, (g.goal, k)) for k, _, put_cost, _ in g.puts if k in starts]
+            ways += [(sites, cost, key) for h, sites, cost, key in self.after[n] if h in left]
+            for sites, cost, key in ways:
+                best = numpy.minimum(best, (sources[:, sites] + self.to_put[key][sites]).min(axis=1) + cost)
+            columns.append(best)
+        columns.append((sources + self.to_end).min(axis=1))
+        matrix = numpy.minimum(numpy.stack(columns, axis=1), UNREACHABLE)
+        return _assigned(matrix.tolist())
+
+
+def _assigned(matrix: list[list[int]]) -> int | None:
+    """The cheapest assignment of the rows to distinct columns (the Hungarian method); None
+    where every one takes an UNREACHABLE entry."""
+    from scipy.optimize import linear_sum_assignment
+
+    if not matrix:
+        return 0
+    rows, columns = linear_sum_assignment(matrix)
+    total = sum(matrix[r][c] for r, c in zip(rows, columns))
+    return None if any(matrix[r][c] >= UNREACHABLE for r, c in zip(rows, columns)) else int(total)
 
 
 def transport(task, costs: list[int]) -> Transport | None:
     """`task` (a tgc.backends.sas.PrunedTask) with these operator costs as the transport bound
     needs it; None where it is not so shaped: no moving part, conditional effects, a misplaced
-    goal whose puts read no fact that says an object is held, objects that may be held two at a
-    time, or one picked up again where it was not put down."""
-    operators = task.operators
-    position = moving_part(operators)
-    if position is None or any(condition for op in operators for condition, _, _ in op.effects):
+    goal some put of which reads no fact that says an object is held, objects that may be held
+    two at a time, or one picked up again where it was not put down."""
+    shaped = _misplaced(task)
+    if shaped is None:
         return None
-    misplaced = [(var, value) for var, value in sorted(task.goal) if var not in position and task.state[var] != value]
-    if not misplaced:
-        return None
-    puts_of = [[i for i, op in enumerate(operators) if fact in _effects(op)] for fact in misplaced]
+    position, goals = shaped
     roads = Roads(task, costs, position)
-    held_facts = [sorted(f for f in _read_by_all(operators, puts) if f[0] not in position) for puts in puts_of]
-    for held in itertools.islice(itertools.product(*held_facts), HELD_CHOICES):
-        objects = _objects(task, roads, costs, list(zip(misplaced, held, puts_of)))
-        if objects is not None:
-            return Transport(task, costs, roads, objects)
+    for holding in _holdings(task.operators, goals, position):
+        held = set(holding.values())
+        if not _one_at_a_time(task, held):
+            continue
+        objects = _carried(task, costs, held)
+        if not all(_picked_where_put(task, roads, o) for o in objects):
+            continue
+        index = {o.held: k for k, o in enumerate(objects)}
+        served = []
+        for fact, _, puts in goals:
+            by_object = defaultdict(list)
+            for i in puts:
+                by_object[index[holding[i]]].append(i)
+            served.append(Served(fact, tuple(
+                (k, tuple(ops), min(costs[i] for i in ops), all(_lets_go(task.operators[i], objects[k]) for i in ops))
+                for k, ops in sorted(by_object.items())
+            )))  # fmt: skip
+        return Transport(task, costs, roads, objects, served)
     return None
+
+
+def _holdings(operators, goals: list, position: set[int]):
+    """Ways to say which fact says the object each put holds: per goal, a fact all its puts
+    read (HELD_CHOICES of the combinations at most), or per put its value of a variable every
+    put reads (a hand that holds one of many objects, any of which may serve a goal)."""
+    puts = [i for _, _, goal_puts in goals for i in goal_puts]
+    for held in itertools.islice(itertools.product(*(facts for _, facts, _ in goals)), HELD_CHOICES):
+        yield {i: fact for (_, _, goal_puts), fact in zip(goals, held) for i in goal_puts}
+    shared = set.intersection(*(set(operators[i].pre) for i in puts)) - position if puts else set()
+    for var in sorted(shared):
+        yield {i: (var, operators[i].pre[var]) for i in puts}
+
+
+def _lets_go(op, carried: Carried) -> bool:
+    return any(var == carried.held[0] and value != carried.held[1] for _, var, value in op.effects)
 
 
 def transport_bound(task, costs: list[int]) -> int | None:
@@ -207,6 +306,101 @@ def transport_bound(task, costs: list[int]) -> int | None:
     module's docstring); None where `transport` finds it not so shaped."""
     shaped = transport(task, costs)
     return None if shaped is None else shaped.bound(task.state)
+
+
+def tour_bound(task, costs: list[int]) -> int | None:
+    """The tour bound on the optimal cost of `task` with these operator costs, which holds
+    where objects travel in more than a hand (a bag): each misplaced object's first pick and
+    goal put happen at positions of their own, the pick first, so the agent's walk passes them
+    in some such order: at least the cheapest such order's routes (a dynamic program over the
+    events, at most TOUR_EVENTS of them, of the objects with the longest carries), plus every
+    object's cheapest pick and put. Where the hand holds one object at a time, an object whose
+    pick and put are not next to each other in that order is let go of and picked up again in
+    between (the hand holds another at the event between): its cheapest drop and pick more.
+    None where there is no moving part or no misplaced object with positions of its own."""
+    shaped = _misplaced(task)
+    if shaped is None:
+        return None
+    position, goals = shaped
+    puts_of = {}  # the fact that says an object is held -> the puts of the (first) goal all of whose puts read it
+    for _, facts, puts in goals:
+        if facts:
+            puts_of.setdefault(facts[0], puts)
+    if not puts_of:
+        return None
+    operators, roads = task.operators, Roads(task, costs, position)
+    objects = _carried(task, costs, set(puts_of))
+    hand = _one_at_a_time(task, set(puts_of))
+    count_picks = not {i for o in objects for i in o.picks} & {i for puts in puts_of.values() for i in puts}
+    steps, kept = 0, []
+    for o in objects:
+        held = task.state[o.held[0]] == o.held[1]
+        first = o.first_picks(operators, task.state)
+        if not held and not first:
+            return None  # it cannot be picked up: the search decides
+        puts = puts_of[o.held]
+        steps += min(costs[i] for i in puts) + (min(costs[i] for i in first) if count_picks and not held else 0)
+        picked = {roads.start} if held else {at for i in first for at in roads.sites(i)}
+        put = {at for i in puts for at in roads.sites(i)}
+        if len(picked) == 1 and len(put) == 1:
+            let_go = min(costs[i] for i in o.drops) + o.pick_cost if hand else 0
+            kept.append((roads.cheapest(picked, put), held, picked.pop(), put.pop(), let_go))
+    kept.sort(key=lambda object_: -object_[0])
+    events = []  # (position, its pick's event: None for a pick or the put of one held at the start, let go)
+    for _, held, picked, put, let_go in kept:
+        if len(events) + (1 if held else 2) > TOUR_EVENTS:
+            break
+        if not held:
+            events.append((picked, None, 0))
+        events.append((put, None if held else len(events) - 1, let_go))
+    walked = _cheapest_order(roads, events, _ends(task, roads))
+    return None if walked is None else walked + steps
+
+
+def _cheapest_order(roads: Roads, events: list, ends: list[tuple]) -> int | None:
+    """The cheapest walk from the agent's start through every event's position in an order
+    where each put comes after its pick, plus the cost of letting go of an object whose put
+    does not come right after its pick (or, held at the start, is not the first event), and on
+    to the nearest of `ends`; None where no such walk exists. Held-Karp's dynamic program over
+    subsets of the events, a numpy array of 2^n by n."""
+    count = len(events)
+    if count == 0:
+        return 0
+    where = [at for at, _, _ in events]
+    start = numpy.array([roads.cheapest([roads.start], [at]) for at in where], dtype=numpy.int64)
+    step = numpy.array([[roads.cheapest([a], [b]) for b in where] for a in where], dtype=numpy.int64)
+    for j, (_, pick, let_go) in enumerate(events):
+        if pick is not None or let_go:  # a put: letting go is paid unless its pick comes just before
+            step[:, j] += let_go
+            if pick is not None:
+                step[pick, j] -= let_go
+    last = numpy.array([roads.cheapest([at], ends) for at in where], dtype=numpy.int64)
+    # 32-bit where no sum of finite costs can reach the sentinel (half the memory), else 64-bit
+    finite = [a[a < UNREACHABLE] for a in (start, step, last)]
+    longest = sum(int(a.max(initial=0)) for a in finite) + int(finite[1].max(initial=0)) * count
+    kind, infinite = (numpy.int32, 2**29) if longest < 2**28 else (numpy.int64, 2**61)
+    start, step, last = (numpy.minimum(a, infinite).astype(kind) for a in (start, step, last))
+    full = 1 << count
+    best = numpy.full((full, count), infinite, dtype=kind)
+    for j, (_, pick, _) in enumerate(events):
+        if pick is None:  # a pick, or the put of an object held at the start
+            best[1 << j, j] = start[j]
+    masks = numpy.arange(full)
+    size = numpy.zeros(full, dtype=numpy.int64)
+    for bit in range(count):
+        size += (masks >> bit) & 1
+    for layer in range(1, count):
+        subsets = masks[size == layer]
+        for j, (_, pick, _) in enumerate(events):
+            chosen = subsets[(subsets >> j) & 1 == 0]
+            if pick is not None:
+                chosen = chosen[(chosen >> pick) & 1 == 1]
+            if len(chosen):
+                reached = (best[chosen] + step[:, j]).min(axis=1)
+                grown = chosen | (1 << j)
+                best[grown, j] = numpy.minimum(best[grown, j], reached)
+    walked = int((best[full - 1] + last).min())
+    return None if walked >= infinite else walked
 
 
 @dataclass(frozen=True)
@@ -301,32 +495,48 @@ def _read_by_all(operators, chosen: list[int]) -> set[tuple[int, int]]:
     return set.intersection(*(set(operators[i].pre.items()) for i in chosen)) if chosen else set()
 
 
-def _objects(task, roads: Roads, costs: list[int], goals: list) -> list[Carried] | None:
-    """The objects of `goals` (each misplaced goal fact, the fact its puts read that says its
-    object is held, its puts; goals with the same held fact are one object's, the first one
-    standing for it); None where they may be held two at a time, or one picked up again may
-    be picked where it was not put down."""
+def _misplaced(task):
+    """The moving part of `task` and its misplaced goals, each with the facts every put of it
+    (operator that makes it true) reads off the moving part (one may say its object is held)
+    and the puts; None where there is no moving part, the task has conditional effects, or no
+    goal is misplaced."""
     operators = task.operators
-    if not _one_at_a_time(task, {held for _, held, _ in goals}):
+    position = moving_part(operators)
+    if position is None or any(condition for op in operators for condition, _, _ in op.effects):
         return None
-    changers = defaultdict(set)  # variable -> the operators that change it
+    misplaced = [(var, value) for var, value in sorted(task.goal) if var not in position and task.state[var] != value]
+    goals = []
+    for fact in misplaced:
+        puts = [i for i, op in enumerate(operators) if fact in _effects(op)]
+        goals.append((fact, sorted(f for f in _read_by_all(operators, puts) if f[0] not in position), puts))
+    return (position, goals) if goals else None
+
+
+def _ends(task, roads: Roads) -> list[tuple]:
+    """The positions where the agent may end: those the goal asks of the moving part."""
+    asked = {roads.order.index(var): value for var, value in task.goal if var in roads.order}
+    return [at for at in roads.graph if all(at[k] == value for k, value in asked.items())]
+
+
+def _carried(task, costs: list[int], held: set[tuple[int, int]]) -> list[Carried]:
+    """The object each of the `held` facts says the hand holds."""
+    operators = task.operators
+    changers, adders = defaultdict(set), defaultdict(set)  # variable, fact -> the operators that change, make it
     for i, op in enumerate(operators):
-        for _, var, _ in op.effects:
+        for _, var, value in op.effects:
             changers[var].add(i)
-    found: dict[tuple[int, int], Carried] = {}
-    for goal, (var, value), puts in goals:
-        if (var, value) in found:
-            continue
-        picks = [
-            i for i in changers[var] if (var, value) in _effects(operators[i]) and operators[i].pre.get(var) != value
-        ]
-        drops = [i for i in changers[var] if operators[i].pre.get(var) == value]
+            if op.pre.get(var) != value:
+                adders[(var, value)].add(i)
+    found = []
+    for var, value in sorted(held):
+        picks = tuple(sorted(adders[(var, value)]))
+        drops = tuple(i for i in sorted(changers[var]) if operators[i].pre.get(var) == value)
         handled = set(picks) | set(drops)
         own = frozenset(v for i in handled for _, v, _ in operators[i].effects if changers[v] <= handled)
-        if not _picked_where_put(task, roads, picks, drops, own):
-            return None
-        found[(var, value)] = Carried(goal, (var, value), tuple(picks), tuple(puts), own, min(costs[i] for i in puts))
-    return list(found.values())
+        unmade = frozenset(f for i in handled for f in _effects(operators[i]) if adders[f] <= handled)
+        cheapest = min((costs[i] for i in picks), default=UNREACHABLE)
+        found.append(Carried((var, value), picks, drops, own, unmade, cheapest))
+    return found
 
 
 def _one_at_a_time(task, held: set[tuple[int, int]]) -> bool:
@@ -369,21 +579,21 @@ def _closed(operators, members: set[tuple[int, int]]) -> bool:
     return True
 
 
-def _picked_where_put(task, roads: Roads, picks: list[int], drops: list[int], own: set[int]) -> bool:
-    """Whether every pick that may follow a drop (its precondition on the object's own
-    variables agrees with what the drop leaves there; nothing else changes them in between)
-    applies at one position only, the one where the drop does: the walks the object is held
-    on then join."""
-    operators = task.operators
+def _picked_where_put(task, roads: Roads, carried: Carried) -> bool:
+    """Whether every pick of the object that may follow a drop of it (its precondition on the
+    object's own variables agrees with what the drop leaves there; nothing else changes them in
+    between) applies at one position only, the one where the drop does: the walks the object
+    is held on then join."""
+    operators, own = task.operators, carried.own
 
     def left(i: int) -> dict[int, int]:
         known = {var: value for var, value in operators[i].pre.items() if var in own}
         known.update((var, value) for _, var, value in operators[i].effects if var in own)
         return known
 
-    for drop in drops:
+    for drop in carried.drops:
         after = left(drop)
-        for pick in picks:
+        for pick in carried.picks:
             if all(after.get(var, value) == value for var, value in operators[pick].pre.items() if var in own):
                 where = roads.sites(pick)
                 if len(where) > 1 or roads.sites(drop) != where:

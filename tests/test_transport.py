@@ -19,15 +19,19 @@ from tgc.errors import Source
 from tgc.loading import load_domain, load_problem
 from tgc.passes.scrub import scrub
 from tgc.planning import plan
-from tgc.transport import cheapest_plan, moving_part, transport, transport_bound
+from tgc.transport import cheapest_plan, moving_part, tour_bound, transport, transport_bound
 from tgc.validate import parse_plan, validate_plan
 
 
-def carrying(seed: int, hands: int = 1, bag: bool = False, chute: bool = False) -> tuple[str, str]:
+def carrying(
+    seed: int, hands: int = 1, bag: bool = False, chute: bool = False, stow: bool = False, kinds: bool = False
+) -> tuple[str, str]:
     """A random carrying problem: a road graph (a ring, some roads one way, some shortcuts), an
     agent with `hands` hands (or, with `bag`, a bag that holds any number), objects to carry to
     their goals; with `chute`, one more way to put an object down: into a chute at the first
-    node, which takes it to the last."""
+    node, which takes it to the last; with `stow`, a sack besides the hand, where the hand
+    stows what it holds and takes it back anywhere; with `kinds`, goals that ask for an object
+    of a kind put down at a node, any object of it (lifted rearrangement's goals)."""
     rng = random.Random(seed)
     costs = rng.random() < 0.5
     nodes = [f"n{k}" for k in range(rng.randint(4, 7))]
@@ -44,30 +48,42 @@ def carrying(seed: int, hands: int = 1, bag: bool = False, chute: bool = False) 
     init += [f"(item-at {i} {rng.choice(nodes)})" for i in items if i != held]
     init += [f"(= (road-cost {a} {b}) {rng.randint(1, 3)})" for a, b in sorted(roads)] if costs else []
     init += ["(= (total-cost) 0)"] if costs else []
-    goal = [f"(item-at {i} {rng.choice(nodes)})" for i in items]
+    kind_of = {i: rng.choice(["k0", "k1"]) for i in items}
+    init += [f"(kind {i} {k})" for i, k in kind_of.items()] if kinds else []
+    if kinds:
+        goal = sorted({f"(served {rng.choice(list(kind_of.values()))} {rng.choice(nodes)})" for _ in items})
+    else:
+        goal = [f"(item-at {i} {rng.choice(nodes)})" for i in items]
     goal += [f"(at {rng.choice(nodes)})"] if rng.random() < 0.3 else []
     pay = (lambda amount: f"(increase (total-cost) {amount})") if costs else (lambda amount: "")
     free, taken, given = ("", "", "") if bag else ("(free ?h)", "(not (free ?h))", "(free ?h)")
+    stow_actions = f"""(:action stow :parameters (?h - hand ?i - item) :precondition (holding ?h ?i)
+    :effect (and (in-sack ?i) (not (holding ?h ?i)) {given} {pay(1)}))
+  (:action take :parameters (?h - hand ?i - item) :precondition (and (in-sack ?i) {free})
+    :effect (and (holding ?h ?i) (not (in-sack ?i)) {taken} {pay(1)}))"""
     chute_action = f"""(:action chute :parameters (?h - hand ?i - item ?a ?b - node)
     :precondition (and (at ?a) (holding ?h ?i) (chute ?a ?b))
     :effect (and (item-at ?i ?b) (not (holding ?h ?i)) {given} {pay(1)}))"""
     domain = f"""(define (domain carrying)
   (:requirements :strips :typing{" :action-costs" if costs else ""})
-  (:types node item hand)
+  (:types node item hand kind)
   (:predicates (at ?n - node) (road ?a ?b - node) (item-at ?i - item ?n - node)
-               (holding ?h - hand ?i - item) (free ?h - hand) (chute ?a ?b - node))
+               (holding ?h - hand ?i - item) (free ?h - hand) (chute ?a ?b - node) (in-sack ?i - item)
+               (kind ?i - item ?k - kind) (served ?k - kind ?n - node))
   {"(:functions (road-cost ?a ?b - node) (total-cost))" if costs else ""}
   (:action move :parameters (?a ?b - node) :precondition (and (at ?a) (road ?a ?b))
     :effect (and (not (at ?a)) (at ?b) {pay("(road-cost ?a ?b)")}))
   (:action pick :parameters (?h - hand ?i - item ?n - node)
     :precondition (and (at ?n) (item-at ?i ?n) {free})
     :effect (and (holding ?h ?i) (not (item-at ?i ?n)) {taken} {pay(1)}))
-  (:action drop :parameters (?h - hand ?i - item ?n - node) :precondition (and (at ?n) (holding ?h ?i))
-    :effect (and (item-at ?i ?n) (not (holding ?h ?i)) {given} {pay(1)}))
-  {chute_action if chute else ""})
+  (:action drop :parameters (?h - hand ?i - item ?n - node {"?k - kind" if kinds else ""})
+    :precondition (and (at ?n) (holding ?h ?i) {"(kind ?i ?k)" if kinds else ""})
+    :effect (and (item-at ?i ?n) (not (holding ?h ?i)) {given} {"(served ?k ?n)" if kinds else ""} {pay(1)}))
+  {chute_action if chute else ""}
+  {stow_actions if stow else ""})
 """
     problem = f"""(define (problem carry-{seed}) (:domain carrying)
-  (:objects {" ".join(nodes)} - node {" ".join(items)} - item {" ".join(hand_names)} - hand)
+  (:objects {" ".join(nodes)} - node {" ".join(items)} - item {" ".join(hand_names)} - hand k0 k1 - kind)
   (:init {" ".join(init)})
   (:goal (and {" ".join(goal)}))
   {"(:metric minimize (total-cost))" if costs else ""})
@@ -94,21 +110,27 @@ def bounds(seed: int, tmp_path, **shape) -> tuple[int | None, int | str]:
     return found, fd_optimum(*files, domain, problem, tmp_path / "fd")
 
 
-def test_the_bound_never_exceeds_the_optimum_and_is_mostly_it(tmp_path):
-    pairs = [bounds(seed, tmp_path / str(seed)) for seed in range(30)]
+GOALS = {"objects": {}, "kinds": {"kinds": True}}  # a goal per object; goals any object of a kind serves
+
+
+@pytest.mark.parametrize("goals", GOALS)
+def test_the_bound_never_exceeds_the_optimum_and_is_mostly_it(goals, tmp_path):
+    pairs = [bounds(seed, tmp_path / str(seed), **GOALS[goals]) for seed in range(30)]
     solved = [(found, optimum) for found, optimum in pairs if isinstance(optimum, int) and optimum > 0]
     assert len(solved) >= 25 and all(found is not None for found, _ in solved)
     assert all(0 < found <= optimum for found, optimum in solved), solved
-    assert sum(found == optimum for found, optimum in solved) >= len(solved) // 2, solved
+    # a kind's goal may take any of its objects: the bound takes the nearest for each at once
+    assert sum(found == optimum for found, optimum in solved) >= len(solved) // (2 if goals == "objects" else 3), solved
 
 
-def test_the_transport_search_finds_the_optimum_fast_downward_proves(tmp_path):
+@pytest.mark.parametrize("goals", GOALS)
+def test_the_transport_search_finds_the_optimum_fast_downward_proves(goals, tmp_path):
     """cheapest_plan with the transport bound: the same optimum as Fast Downward's blind A* on
     each generated problem, by a plan the problem accepts at that cost; where it is stopped, an
     f-layer no greater."""
     checked = 0
     for seed in range(30):
-        files, domain, problem, task, costs = generated(seed, tmp_path / str(seed))
+        files, domain, problem, task, costs = generated(seed, tmp_path / str(seed), **GOALS[goals])
         shaped = transport(task, costs) if task.verdict is None else None
         if shaped is None:
             continue
@@ -123,6 +145,29 @@ def test_the_transport_search_finds_the_optimum_fast_downward_proves(tmp_path):
     assert checked >= 25
 
 
+@pytest.mark.parametrize("shape", ["one hand", "a sack", "a bag", "a chute", "kinds, a sack"])
+def test_the_tour_bound_never_exceeds_the_optimum(shape, tmp_path):
+    """The tour bound (the cheapest order of first picks and goal puts, and letting go of the
+    hand's object between them) holds with a sack or a bag besides the hand, and is mostly the
+    optimum there."""
+    pairs = []
+    for seed in range(20):
+        files, domain, problem, task, costs = generated(seed, tmp_path / str(seed), **TOURS[shape])
+        if task.verdict is None:
+            pairs.append((tour_bound(task, costs), fd_optimum(*files, domain, problem, tmp_path / str(seed) / "fd")))
+    pairs = [(found, optimum) for found, optimum in pairs if optimum != 0]  # the goal holds: nothing to bound
+    found = [(bound, optimum) for bound, optimum in pairs if bound is not None]  # a kind's goal has no position
+    assert len(found) >= 10 and all(0 < bound <= optimum for bound, optimum in found), pairs
+    assert sum(bound == optimum for bound, optimum in found) >= len(found) // 2, pairs
+
+
+TOURS = {
+    "one hand": {},
+    "a sack": {"stow": True},
+    "a bag": {"bag": True},
+    "a chute": {"chute": True},
+    "kinds, a sack": {"kinds": True, "stow": True},
+}
 SHAPES = {"two hands": {"hands": 2}, "a bag": {"bag": True}, "a chute": {"chute": True}}
 
 
