@@ -183,8 +183,8 @@ def test_the_counting_bounds_count_what_lm_cut_misses():
 
 def test_a_short_search_gives_a_bound_below_the_plan_not_a_verdict():
     """One second is too short for A* on an official courier(10, 10) problem: the bound is the
-    f-value it reached or the LP's, below the validated plan's length, never called the optimum
-    (its bag is not a hand the transport search takes)."""
+    f-value it reached, the tour bound or the LP's, below the validated plan's length, never
+    called the optimum (its bag is not a hand the transport search takes)."""
     if not SHARED.is_dir():
         pytest.skip("the official benchmark (../shared/benchmark/taskography-pddl) is not beside this checkout")
     domain = load_domain(str(SHARED / "taskographyv3tiny10bagslots10.pddl"))
@@ -192,7 +192,8 @@ def test_a_short_search_gives_a_bound_below_the_plan_not_a_verdict():
     report = plan(domain, problem, scrub="instances", bound_seconds=1)
     assert report.status == "solved"
     assert not report.bound.optimum and 0 < report.bound.value < report.cost
-    assert any(how in report.bound.source for how in ("f-layer", "initial state", "operator-counting bound"))
+    sources = ("f-layer", "initial state", "tour bound", "operator-counting bound")
+    assert any(how in report.bound.source for how in sources)
     assert report.as_json()["gap"] == pytest.approx((report.cost - report.bound.value) / report.bound.value)
 
 
