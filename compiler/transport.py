@@ -1,22 +1,29 @@
-"""The moving part of a SAS+ task, its roads, and the transport bound they give.
+"""The moving part of a SAS+ task, its roads, and the bounds and search they give.
 
 A task's moving part is an agent's position: the variables that only moves change, where the
 moves read nothing else (a robot's room, place and location). Every other operator then happens
 at positions, and between two of them a plan's moves cost at least the cheapest route: the
-roads. benchmarks/direct_delivery.py searches over them; `transport_bound` bounds the optimum by
-them.
+roads. benchmarks/direct_delivery.py searches over them; tgc.bounds bounds the optimum by them.
 
-The transport bound, for tasks where one variable (a hand) holds the objects a goal asks to move,
-one at a time. Each misplaced object must be picked up where it lies (the first operator to set
-the hand to it, which finds the object as it started) and put down by an operator that makes its
-goal true. While the hand holds the object the agent walks; put down on the way, it is picked up
-again where it was put, so those walks join into one from where it lay to where its goal is put:
-at least the cheapest route between the two. The hand holds one object at a time, so these walks
-are apart, and what the agent walks besides them is a flow from its start and each goal put to
-each first pick and its end: at least the cheapest assignment of the one to the other (the
-Hungarian method). The bound is the sum, with the cheapest pick and put of each object: sound
-for any plan, putting down on the way included, and on rearrangement within a few steps of the
-optimum where the state equation and landmarks see only the picks and puts, not the carrying.
+The transport bound, for tasks where one hand carries what the goal asks to move, one object at
+a time (a fact says which object the hand holds; no two such facts hold at once). Each misplaced
+goal is made true by putting an object down, and the object was carried there: from where it
+lay (its first pick, which finds it as it started) or from the goal it served before. Put down
+on the way, it is picked up again where it was put, so the walks it is held on join into one
+from that start to the goal's put: at least the cheapest route between the two. The hand holds
+one object at a time, so these walks are apart, and what the agent walks besides them is a
+flow from its start and each goal's put to each carry's start and its end. So the optimum is at
+least the cheapest assignment (the Hungarian method) of each goal to where the walk before it
+comes from, costing the cheapest route from there through where its object is picked up to its
+put, with the picks and puts: sound for any plan, putting down on the way included, and on
+rearrangement within a few steps of the optimum, where the state equation and landmarks see
+only the picks and puts, not the carrying. `cheapest_plan` is A* with it as heuristic over the
+task with the moves contracted; it proves rearrangement(10) optima in seconds.
+
+The tour bound, for objects that travel in more than a hand (a bag): the agent's walk passes
+each object's first pick and goal put in an order where the put follows the pick (Held-Karp's
+dynamic program), and where the hand holds one object at a time, an object whose put does not
+follow its pick at once is let go of and picked up again in between.
 """
 
 from __future__ import annotations
@@ -266,10 +273,11 @@ def transport(task, costs: list[int]) -> Transport | None:
     roads = Roads(task, costs, position)
     for holding in _holdings(task.operators, goals, position):
         held = set(holding.values())
-        if not _one_at_a_time(task, held):
+        exclusive = _exclusive(task, held)
+        if exclusive is None:
             continue
         objects = _carried(task, costs, held)
-        if not all(_picked_where_put(task, roads, o) for o in objects):
+        if not all(_seen_going(task.operators, o, exclusive) and _picked_where_put(task, roads, o) for o in objects):
             continue
         index = {o.held: k for k, o in enumerate(objects)}
         served = []
@@ -330,8 +338,12 @@ def tour_bound(task, costs: list[int]) -> int | None:
         return None
     operators, roads = task.operators, Roads(task, costs, position)
     objects = _carried(task, costs, set(puts_of))
-    hand = _one_at_a_time(task, set(puts_of))
-    count_picks = not {i for o in objects for i in o.picks} & {i for puts in puts_of.values() for i in puts}
+    exclusive = _exclusive(task, set(puts_of))
+    picks = {i for o in objects for i in o.picks}
+    count_picks = not picks & {i for puts in puts_of.values() for i in puts}
+    # a drop counts where every operator that lets an object go is one, and none picks another up
+    clean_drops = exclusive is not None and all(_seen_going(operators, o, exclusive) for o in objects)
+    clean_drops = clean_drops and not picks & {i for o in objects for i in o.drops}
     steps, kept = 0, []
     for o in objects:
         held = task.state[o.held[0]] == o.held[1]
@@ -343,7 +355,8 @@ def tour_bound(task, costs: list[int]) -> int | None:
         picked = {roads.start} if held else {at for i in first for at in roads.sites(i)}
         put = {at for i in puts for at in roads.sites(i)}
         if len(picked) == 1 and len(put) == 1:
-            let_go = min(costs[i] for i in o.drops) + o.pick_cost if hand else 0
+            let_go = (min(costs[i] for i in o.drops) if clean_drops else 0) + (o.pick_cost if count_picks else 0)
+            let_go = let_go if exclusive is not None else 0
             kept.append((roads.cheapest(picked, put), held, picked.pop(), put.pop(), let_go))
     kept.sort(key=lambda object_: -object_[0])
     events = []  # (position, its pick's event: None for a pick or the put of one held at the start, let go)
@@ -539,23 +552,33 @@ def _carried(task, costs: list[int], held: set[tuple[int, int]]) -> list[Carried
     return found
 
 
-def _one_at_a_time(task, held: set[tuple[int, int]]) -> bool:
-    """Whether no reachable state holds two of the `held` facts: they are values of one
-    variable, or at most one of them and some other facts holds, an invariant checked as Fast
-    Downward's invariant synthesis does (at most one holds at the start; an operator that makes
-    one true makes one only, and reads and changes another). The other facts start as a token
-    every operator that makes a held fact true reads and changes (a free hand) and grow by what
-    an operator gives for the one it makes true (the free hand a put makes true for the object
-    it holds)."""
-    if len({var for var, _ in held}) <= 1:
-        return True
+def _exclusive(task, held: set[tuple[int, int]]) -> set[tuple[int, int]] | None:
+    """Facts, the `held` ones among them, no two of which any reachable state holds; None where
+    none are found. Found as Fast Downward's invariant synthesis finds them (at most one holds at
+    the start; an operator that makes one true makes one only, and reads and changes another),
+    from the held facts and a token every operator that makes one of them true reads and changes
+    (a free hand), grown by what an operator gives for the one it makes true (the free hand a
+    put makes true for the object it holds); else, where the held facts are values of one
+    variable, those alone."""
     operators = task.operators
     making = [i for i, op in enumerate(operators) if any(f in held and op.pre.get(f[0]) != f[1] for f in _effects(op))]
-    for token in [set()] + [{fact} for fact in sorted(_read_by_all(operators, making) - held)]:
+    for token in [{fact} for fact in sorted(_read_by_all(operators, making) - held)] + [set()]:
         members = held | token
         if _closed(operators, members) and sum(task.state[var] == value for var, value in members) <= 1:
-            return True
-    return False
+            return members
+    return set(held) if len({var for var, _ in held}) <= 1 else None
+
+
+def _seen_going(operators, carried: Carried, exclusive: set[tuple[int, int]]) -> bool:
+    """Whether every operator that may end the fact that says `carried` is held reads it (is one
+    of its drops): an operator that changes its variable, unless it reads another value of it or
+    another of the `exclusive` facts (then the object is not held)."""
+    var, value = carried.held
+    for op in operators:
+        if any(v == var and x != value for _, v, x in op.effects) and op.pre.get(var) != value:
+            if op.pre.get(var) is None and not any(f in exclusive and f != carried.held for f in op.pre.items()):
+                return False
+    return True
 
 
 def _closed(operators, members: set[tuple[int, int]]) -> bool:
