@@ -194,6 +194,9 @@ class Transport:
         puts = {i for g in goals for _, ops, _, _ in g.puts for i in ops}
         self.count_picks = not puts & {i for o in objects for i in o.picks}
         self.place = {at: n for n, at in enumerate(roads.positions)}  # position -> its index in the arrays below
+        self._watched = [sorted({var for var, _ in o.unmade}) for o in objects]  # what decides its first picks
+        self._firsts: dict[tuple, tuple | None] = {}
+        self._away: dict[tuple, numpy.ndarray] = {}  # position -> the cheapest routes from it
         put_sites = {
             (g.goal, k): [self.place[at] for i in ops for at in roads.sites(i)]
             for g in goals
@@ -216,6 +219,19 @@ class Transport:
             for g in goals
         ]  # fmt: skip
 
+    def _first(self, k: int, state):
+        """Where object `k` may be picked up first from `state` (position indices) and the
+        cheapest such pick, found once per value of the variables that decide it; None where
+        nowhere."""
+        o = self.objects[k]
+        key = (k, tuple(state[var] for var in self._watched[k]))
+        if key not in self._firsts:
+            first = o.first_picks(self.operators, state)
+            picked = min((self.costs[i] for i in first), default=0) if self.count_picks else 0
+            sites = numpy.array([self.place[at] for i in first for at in self.roads.sites(i)], dtype=numpy.int64)
+            self._firsts[key] = (sites, picked) if len(sites) else None
+        return self._firsts[key]
+
     def _picked_again(self, k: int, lets_go: bool) -> int:
         return self.objects[k].pick_cost if lets_go and self.count_picks else 0
 
@@ -232,18 +248,23 @@ class Transport:
         for k, o in enumerate(self.objects):
             if state[o.held[0]] == o.held[1]:
                 starts[k] = numpy.array([self.place[here]]), 0
-            elif first := o.first_picks(self.operators, state):
-                picked = min(self.costs[i] for i in first) if self.count_picks else 0
-                starts[k] = numpy.array([self.place[at] for i in first for at in roads.sites(i)]), picked
-        sources = numpy.array([roads.away([here])] + [self.from_puts[n] for n in left])
+            elif (first := self._first(k, state)) is not None:
+                starts[k] = first
+        if here not in self._away:
+            self._away[here] = roads.away([here])
+        sources = numpy.array([self._away[here]] + [self.from_puts[n] for n in left])
         columns = []
         for n in left:
-            g, best = self.goals[n], numpy.full(len(sources), UNREACHABLE, dtype=numpy.int64)
+            g = self.goals[n]
             ways = [(starts[k][0], starts[k][1] + put_cost, (g.goal, k)) for k, _, put_cost, _ in g.puts if k in starts]
             ways += [(sites, cost, key) for h, sites, cost, key in self.after[n] if h in left]
-            for sites, cost, key in ways:
-                best = numpy.minimum(best, (sources[:, sites] + self.to_put[key][sites]).min(axis=1) + cost)
-            columns.append(best)
+            if not ways:
+                columns.append(numpy.full(len(sources), UNREACHABLE, dtype=numpy.int64))
+                continue
+            # every way at once: to where its object is picked up, and on to its put
+            sites = numpy.concatenate([sites for sites, _, _ in ways])
+            onward = numpy.concatenate([self.to_put[key][sites] + cost for sites, cost, key in ways])
+            columns.append((sources[:, sites] + onward).min(axis=1))
         columns.append((sources + self.to_end).min(axis=1))
         matrix = numpy.minimum(numpy.stack(columns, axis=1), UNREACHABLE)
         return _assigned(matrix.tolist())
