@@ -2,11 +2,12 @@
 where it starts to its goal? Per problem of plan_quality.py's splits: the default's length
 (`tgc plan --scrub`) beside that optimum, found by an exact search here.
 
-Why: `tgc plan --bound` gives a lower bound on the optimum, and on rearrangement(10) and courier
-its gap to the plans is 40-60 %, which cannot say whether the plans or the bound are far. The
-best direct plan is an upper bound on the optimum (every such plan is a plan) and the optimum
-itself wherever putting an item down on the way never pays: a default plan as long as it is
-close to optimal, and what is left of the gap is the bound's.
+Why: the best direct plan is an upper bound on the optimum (every such plan is a plan) and the
+optimum itself wherever putting an item down on the way never pays: a default plan as long as
+it is close to optimal. It settled, before `tgc plan --bound` found rearrangement's optima (the
+transport search, tgc.transport), that the plans were close and the bounds far; beside those
+optima it says whether putting down ever pays (on the official rearrangement(10) problems 0-7,
+never).
 
 How: on the SCRUBbed problem (the domain's `scrub: optimal:` mode, which keeps the optimum), tgc's
 SAS+ task is cut into its moving part (tgc.transport's: the variables only the moves change,

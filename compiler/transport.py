@@ -361,7 +361,10 @@ def tour_bound(task, costs: list[int]) -> int | None:
     objects = _carried(task, costs, set(puts_of))
     exclusive = _exclusive(task, set(puts_of))
     picks = {i for o in objects for i in o.picks}
-    count_picks = not picks & {i for puts in puts_of.values() for i in puts}
+    # a pick counts where no operator is both a pick and a put, nor the pick of two objects
+    count_picks = not picks & {i for puts in puts_of.values() for i in puts} and len(picks) == sum(
+        len(o.picks) for o in objects
+    )
     # a drop counts where every operator that lets an object go is one, and none picks another up
     clean_drops = exclusive is not None and all(_seen_going(operators, o, exclusive) for o in objects)
     clean_drops = clean_drops and not picks & {i for o in objects for i in o.drops}
@@ -533,16 +536,19 @@ def _misplaced(task):
     """The moving part of `task` and its misplaced goals, each with the facts every put of it
     (operator that makes it true) reads off the moving part (one may say its object is held)
     and the puts; None where there is no moving part, the task has conditional effects, or no
-    goal is misplaced."""
+    goal is misplaced. Of goals an operator makes true together only the first is kept: the
+    bounds count a put per goal."""
     operators = task.operators
     position = moving_part(operators)
     if position is None or any(condition for op in operators for condition, _, _ in op.effects):
         return None
     misplaced = [(var, value) for var, value in sorted(task.goal) if var not in position and task.state[var] != value]
-    goals = []
+    goals, taken = [], set()
     for fact in misplaced:
         puts = [i for i, op in enumerate(operators) if fact in _effects(op)]
-        goals.append((fact, sorted(f for f in _read_by_all(operators, puts) if f[0] not in position), puts))
+        if taken.isdisjoint(puts):  # one step that makes two goals true serves one of them here
+            goals.append((fact, sorted(f for f in _read_by_all(operators, puts) if f[0] not in position), puts))
+            taken.update(puts)
     return (position, goals) if goals else None
 
 

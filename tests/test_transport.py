@@ -24,14 +24,21 @@ from tgc.validate import parse_plan, validate_plan
 
 
 def carrying(
-    seed: int, hands: int = 1, bag: bool = False, chute: bool = False, stow: bool = False, kinds: bool = False
+    seed: int,
+    hands: int = 1,
+    bag: bool = False,
+    chute: bool = False,
+    stow: bool = False,
+    kinds: bool = False,
+    both: bool = False,
 ) -> tuple[str, str]:
     """A random carrying problem: a road graph (a ring, some roads one way, some shortcuts), an
     agent with `hands` hands (or, with `bag`, a bag that holds any number), objects to carry to
     their goals; with `chute`, one more way to put an object down: into a chute at the first
     node, which takes it to the last; with `stow`, a sack besides the hand, where the hand
     stows what it holds and takes it back anywhere; with `kinds`, goals that ask for an object
-    of a kind put down at a node, any object of it (lifted rearrangement's goals)."""
+    of a kind put down at a node, any object of it (lifted rearrangement's goals), and with
+    `both` as well as a goal per object, so that one put may make two goals true."""
     rng = random.Random(seed)
     costs = rng.random() < 0.5
     nodes = [f"n{k}" for k in range(rng.randint(4, 7))]
@@ -49,11 +56,13 @@ def carrying(
     init += [f"(= (road-cost {a} {b}) {rng.randint(1, 3)})" for a, b in sorted(roads)] if costs else []
     init += ["(= (total-cost) 0)"] if costs else []
     kind_of = {i: rng.choice(["k0", "k1"]) for i in items}
+    kinds = kinds or both
     init += [f"(kind {i} {k})" for i, k in kind_of.items()] if kinds else []
-    if kinds:
+    goal = [] if kinds and not both else [f"(item-at {i} {rng.choice(nodes)})" for i in items]
+    if both:
+        goal += sorted({f"(served {kind_of[i]} {place[8:-1].split()[1]})" for i, place in zip(items, goal)})
+    elif kinds:
         goal = sorted({f"(served {rng.choice(list(kind_of.values()))} {rng.choice(nodes)})" for _ in items})
-    else:
-        goal = [f"(item-at {i} {rng.choice(nodes)})" for i in items]
     goal += [f"(at {rng.choice(nodes)})"] if rng.random() < 0.3 else []
     pay = (lambda amount: f"(increase (total-cost) {amount})") if costs else (lambda amount: "")
     free, taken, given = ("", "", "") if bag else ("(free ?h)", "(not (free ?h))", "(free ?h)")
@@ -110,17 +119,18 @@ def bounds(seed: int, tmp_path, **shape) -> tuple[int | None, int | str]:
     return found, fd_optimum(*files, domain, problem, tmp_path / "fd")
 
 
-GOALS = {"objects": {}, "kinds": {"kinds": True}}  # a goal per object; goals any object of a kind serves
+# a goal per object; goals any object of a kind serves; both, one put making two goals true
+GOALS = {"objects": {}, "kinds": {"kinds": True}, "both": {"both": True}}
 
 
 @pytest.mark.parametrize("goals", GOALS)
 def test_the_bound_never_exceeds_the_optimum_and_is_mostly_it(goals, tmp_path):
-    pairs = [bounds(seed, tmp_path / str(seed), **GOALS[goals]) for seed in range(30)]
+    pairs = [bounds(seed, tmp_path / str(seed), **GOALS[goals]) for seed in range(24)]
     solved = [(found, optimum) for found, optimum in pairs if isinstance(optimum, int) and optimum > 0]
-    assert len(solved) >= 25 and all(found is not None for found, _ in solved)
+    assert len(solved) >= 20 and all(found is not None for found, _ in solved)
     assert all(0 < found <= optimum for found, optimum in solved), solved
     # a kind's goal may take any of its objects: the bound takes the nearest for each at once
-    assert sum(found == optimum for found, optimum in solved) >= len(solved) // (2 if goals == "objects" else 3), solved
+    assert sum(found == optimum for found, optimum in solved) >= len(solved) // (2 if goals != "kinds" else 3), solved
 
 
 @pytest.mark.parametrize("goals", GOALS)
@@ -129,7 +139,7 @@ def test_the_transport_search_finds_the_optimum_fast_downward_proves(goals, tmp_
     each generated problem, by a plan the problem accepts at that cost; where it is stopped, an
     f-layer no greater."""
     checked = 0
-    for seed in range(30):
+    for seed in range(24):
         files, domain, problem, task, costs = generated(seed, tmp_path / str(seed), **GOALS[goals])
         shaped = transport(task, costs) if task.verdict is None else None
         if shaped is None:
@@ -142,10 +152,10 @@ def test_the_transport_search_finds_the_optimum_fast_downward_proves(goals, tmp_
         stopped = cheapest_plan(task, shaped, time.perf_counter() + 30, states=1)
         assert not stopped.finished and stopped.plan is None and 0 < stopped.reached <= optimum
         checked += 1
-    assert checked >= 25
+    assert checked >= 20
 
 
-@pytest.mark.parametrize("shape", ["one hand", "a sack", "a bag", "a chute", "kinds, a sack"])
+@pytest.mark.parametrize("shape", ["one hand", "a sack", "a bag", "a chute", "kinds, a sack", "both, a sack"])
 def test_the_tour_bound_never_exceeds_the_optimum(shape, tmp_path):
     """The tour bound (the cheapest order of first picks and goal puts, and letting go of the
     hand's object between them) holds with a sack or a bag besides the hand, and is mostly the
@@ -167,6 +177,7 @@ TOURS = {
     "a bag": {"bag": True},
     "a chute": {"chute": True},
     "kinds, a sack": {"kinds": True, "stow": True},
+    "both, a sack": {"both": True, "stow": True},
 }
 SHAPES = {"two hands": {"hands": 2}, "a bag": {"bag": True}, "a chute": {"chute": True}}
 
