@@ -124,35 +124,27 @@ GOALS = {"objects": {}, "kinds": {"kinds": True}, "both": {"both": True}}
 
 
 @pytest.mark.parametrize("goals", GOALS)
-def test_the_bound_never_exceeds_the_optimum_and_is_mostly_it(goals, tmp_path):
-    pairs = [bounds(seed, tmp_path / str(seed), **GOALS[goals]) for seed in range(24)]
-    solved = [(found, optimum) for found, optimum in pairs if isinstance(optimum, int) and optimum > 0]
-    assert len(solved) >= 20 and all(found is not None for found, _ in solved)
-    assert all(0 < found <= optimum for found, optimum in solved), solved
-    # a kind's goal may take any of its objects: the bound takes the nearest for each at once
-    assert sum(found == optimum for found, optimum in solved) >= len(solved) // (2 if goals != "kinds" else 3), solved
-
-
-@pytest.mark.parametrize("goals", GOALS)
-def test_the_transport_search_finds_the_optimum_fast_downward_proves(goals, tmp_path):
-    """cheapest_plan with the transport bound: the same optimum as Fast Downward's blind A* on
-    each generated problem, by a plan the problem accepts at that cost; where it is stopped, an
-    f-layer no greater."""
-    checked = 0
+def test_the_bound_and_the_search_against_fast_downwards_optimum(goals, tmp_path):
+    """On each generated problem the transport bound is at most Fast Downward's optimum (its
+    own translator, blind A*) and mostly equal; cheapest_plan with it finds that optimum, by a
+    plan the problem accepts at that cost, and stopped early, an f-layer no greater."""
+    pairs = []
     for seed in range(24):
         files, domain, problem, task, costs = generated(seed, tmp_path / str(seed), **GOALS[goals])
         shaped = transport(task, costs) if task.verdict is None else None
         if shaped is None:
             continue
         optimum = fd_optimum(*files, domain, problem, tmp_path / str(seed) / "fd")
+        pairs.append((shaped.bound(task.state), optimum))
         found = cheapest_plan(task, shaped, time.perf_counter() + 30)
         assert found.finished and found.cost == optimum, seed
         steps = parse_plan(Source("search", "\n".join(f"({task.operators[i].name})" for i in found.plan)))
         assert validate_plan(domain, problem, steps).cost == optimum
         stopped = cheapest_plan(task, shaped, time.perf_counter() + 30, states=1)
         assert not stopped.finished and stopped.plan is None and 0 < stopped.reached <= optimum
-        checked += 1
-    assert checked >= 20
+    assert len(pairs) >= 20 and all(0 < found <= optimum for found, optimum in pairs), pairs
+    # a kind's goal may take any of its objects: the bound takes the nearest for each at once
+    assert sum(found == optimum for found, optimum in pairs) >= len(pairs) // (2 if goals != "kinds" else 3), pairs
 
 
 @pytest.mark.parametrize("shape", ["one hand", "a sack", "a bag", "a chute", "kinds, a sack", "both, a sack"])
