@@ -271,8 +271,8 @@ class Transport:
 
 
 def _assigned(matrix: list[list[int]]) -> int | None:
-    """The cheapest assignment of the rows to distinct columns (the Hungarian method); None
-    where every one takes an UNREACHABLE entry."""
+    """The cost of the cheapest assignment of the rows to distinct columns (the Hungarian
+    method); None where even it takes an UNREACHABLE entry (no assignment avoids one)."""
     from scipy.optimize import linear_sum_assignment
 
     if not matrix:
@@ -483,8 +483,8 @@ def cheapest_plan(task, shaped: Transport, deadline: float, states: int = MAX_ST
             return Search(False, None, None, reached, expanded)
         at = tuple(state[var] for var in roads.order)
         if all(state[var] == value for var, value in goal):
-            total = g + roads.cheapest([at], shaped.ends)
-            heapq.heappush(heap, (total, next(tie), total, state, True))
+            if (last := roads.cheapest([at], shaped.ends)) < UNREACHABLE:  # else no end is reached from here
+                heapq.heappush(heap, (g + last, next(tie), g + last, state, True))
             continue
         distance = roads.route(at)
         for i in work:
