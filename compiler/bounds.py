@@ -15,10 +15,10 @@ where its time ends, the largest f it reached (at least h of the initial state) 
 bound. Features LM-cut takes no part of are compiled away first, as for fd-opt-lmcut (the one
 action a goal that is not a conjunction adds is taken off the bound); where they cannot be
 (recursive derived predicates), A* searches blind (h = 0: its f-layers are the costs it has
-explored to). Where neither finishes, the bound is the largest of their f-layers and three
-bounds on the same problem's SAS+ task, found beside the search on the other core:
-tgc.transport's transport bound and tour bound (where a bag carries more than the hand, as in
-courier), then tgc.lpbound's operator-counting bound (LM-cut's landmarks and the state
+explored to). Where neither finishes, the bound is the largest of their f-layers (the transport
+search's first is the transport bound) and two bounds on the same problem's SAS+ task, found
+beside the search on the other core: tgc.transport's tour bound (where a bag carries more than
+the hand, as in courier), then tgc.lpbound's operator-counting bound (LM-cut's landmarks and the state
 equation, a quarter of the seconds at most going to the landmarks, then the integer program with
 relaxed plans for the seconds left; its solver stops where A* decides the problem first).
 """
@@ -41,7 +41,6 @@ BLIND_PLANNER = "fd-lama-first"  # only what it is handed (all of ADL): the sear
 LP_SHARE = 0.25  # of the bound's seconds, at most, for LM-cut's landmarks of the counting bound
 COUNTING_SOURCE = "the operator-counting bound (LM-cut's landmarks, the state equation, relaxed plans)"
 TOUR_SOURCE = "the tour bound (the cheapest order of each object's first pick and goal put, and letting go between)"
-TRANSPORT_SOURCE = "the transport bound (each object's cheapest carry to its goal, and the walk between the carries)"
 TRANSPORT_SHARE = 0.5  # of the bound's seconds, at most, for the transport search (before A* with LM-cut)
 TRANSPORT_SEARCH = "A* over the moves contracted, with the transport bound"
 STATES_PER_MB = 1000  # states the transport search keeps per MB it may use (about a kilobyte each)
@@ -190,11 +189,12 @@ class _Counting(threading.Thread):
 def task_bounds(counted, budget=None):
     """Yields bounds on `counted` (counted_task's: a SAS+ task and its costs, or None where tgc
     cannot ground or translate the problem), each as it is found with what found it:
-    tgc.transport's transport bound (at once) and tour bound, then tgc.lpbound's
-    operator-counting bound within `budget` (a tgc.lpbound.Budget: by default the LP alone);
-    nothing where none finds one (the relaxation reaches no goal: the search decides that case)."""
+    tgc.transport's tour bound, then tgc.lpbound's operator-counting bound within `budget` (a
+    tgc.lpbound.Budget: by default the LP alone); nothing where none finds one (the relaxation
+    reaches no goal: the search decides that case). The transport bound is not among them: where
+    it holds, lower_bound's transport search has already reached at least it (its first f)."""
     from tgc.lpbound import Budget, operator_counting_bound
-    from tgc.transport import tour_bound, transport_bound
+    from tgc.transport import tour_bound
 
     if counted is None:
         return
@@ -202,8 +202,6 @@ def task_bounds(counted, budget=None):
     if task.verdict is not None:  # decided without a search: the goal holds, or is out of reach
         yield from [(0, COUNTING_SOURCE)] if task.verdict == "solved" else []
         return
-    if (carried := transport_bound(task, costs)) is not None:
-        yield carried, TRANSPORT_SOURCE
     if (toured := tour_bound(task, costs)) is not None:
         yield toured, TOUR_SOURCE
     if (counting := operator_counting_bound(task, costs, budget or Budget())) is not None:

@@ -190,9 +190,7 @@ class Transport:
     def __init__(self, task, costs: list[int], roads: Roads, objects: list[Carried], goals: list[Served]):
         self.operators, self.costs, self.roads, self.objects, self.goals = task.operators, costs, roads, objects, goals
         self.ends = _ends(task, roads)
-        # an operator that is a put and a pick is one step, not two: picks are then not counted
-        puts = {i for g in goals for _, ops, _, _ in g.puts for i in ops}
-        self.count_picks = not puts & {i for o in objects for i in o.picks}
+        self.count_picks = _picks_count(objects, {i for g in goals for _, ops, _, _ in g.puts for i in ops})
         self.place = {at: n for n, at in enumerate(roads.positions)}  # position -> its index in the arrays below
         self._watched = [sorted({var for var, _ in o.unmade}) for o in objects]  # what decides its first picks
         self._firsts: dict[tuple, tuple | None] = {}
@@ -360,12 +358,9 @@ def tour_bound(task, costs: list[int]) -> int | None:
     operators, roads = task.operators, Roads(task, costs, position)
     objects = _carried(task, costs, set(puts_of))
     exclusive = _exclusive(task, set(puts_of))
-    picks = {i for o in objects for i in o.picks}
-    # a pick counts where no operator is both a pick and a put, nor the pick of two objects
-    count_picks = not picks & {i for puts in puts_of.values() for i in puts} and len(picks) == sum(
-        len(o.picks) for o in objects
-    )
+    count_picks = _picks_count(objects, {i for puts in puts_of.values() for i in puts})
     # a drop counts where every operator that lets an object go is one, and none picks another up
+    picks = {i for o in objects for i in o.picks}
     clean_drops = exclusive is not None and all(_seen_going(operators, o, exclusive) for o in objects)
     clean_drops = clean_drops and not picks & {i for o in objects for i in o.drops}
     steps, kept = 0, []
@@ -380,7 +375,7 @@ def tour_bound(task, costs: list[int]) -> int | None:
         put = {at for i in puts for at in roads.sites(i)}
         if len(picked) == 1 and len(put) == 1:
             let_go = (min(costs[i] for i in o.drops) if clean_drops else 0) + (o.pick_cost if count_picks else 0)
-            let_go = let_go if exclusive is not None else 0
+            let_go = let_go if exclusive is not None else 0  # two may be held at once: none let go
             kept.append((roads.cheapest(picked, put), held, picked.pop(), put.pop(), let_go))
     kept.sort(key=lambda object_: -object_[0])
     events = []  # (position, its pick's event: None for a pick or the put of one held at the start, let go)
@@ -521,6 +516,13 @@ def _steps(roads: Roads, came: dict, state: tuple, ends: list[tuple]) -> list[in
     at = chain[0][2] if chain else roads.start
     distance = roads.route(at)
     return steps + roads.path(at, min(ends, key=lambda end: distance.get(end, UNREACHABLE)))
+
+
+def _picks_count(objects: list[Carried], puts: set[int]) -> bool:
+    """Whether each pick costs a step of its own in the bounds: no operator is both a pick and
+    one of the `puts`, nor a pick of two objects (one step, not two)."""
+    picks = [i for o in objects for i in o.picks]
+    return len(set(picks)) == len(picks) and set(picks).isdisjoint(puts)
 
 
 def _effects(op) -> set[tuple[int, int]]:
