@@ -137,19 +137,20 @@ def run_engine(engine, domain, target, work: Path, timeout, memory_mb, ready=Non
 
 
 def attempt(
-    report, engine, domain, problem, target, timeout, memory_mb, start, workdir=None, improving=False, deadline=None
+    report, engine, domain, problem, target, timeout, memory_mb, start, workdir=None, improve_on=None, deadline=None
 ):
-    """One planner run on `target`, its times added to `report`, its plan improved where
-    `improving` (until `deadline`, less the time to validate, where one is given) and validated
-    on `problem`. The ground task for improving is made while the planner runs (started as it
-    starts, so that it does not slow the writing of what the planner reads)."""
+    """One planner run on `target`, its times added to `report`, its plan improved on the
+    problem `improve_on` where one is given (`target`, or one with more objects to choose from,
+    of which the plan is a plan too; until `deadline`, less the time to validate, where one is
+    given) and validated on `problem`. The ground task for improving is made while the planner
+    runs (started as it starts, so that it does not slow the writing of what the planner reads)."""
 
     grounding = None
 
     def ready():
         nonlocal grounding
         report.compile_seconds += time.perf_counter() - start
-        grounding = _Grounding(domain, target) if improving else None
+        grounding = _Grounding(domain, improve_on) if improve_on is not None else None
 
     with tempfile.TemporaryDirectory(prefix="tgc-plan-") as tmp:
         result, note, handed = run_engine(engine, domain, target, workdir or Path(tmp), timeout, memory_mb, ready)

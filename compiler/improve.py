@@ -6,9 +6,13 @@ that holds most of the plan: fluents that only those actions change) and its *wo
 other step), and blocks of work are moved to other places in the sequence, every stretch of moves
 between two work steps re-planned as a cheapest route (Dijkstra over the moving fluents, the
 rest of the state fixed, as the moves cannot change it), and a stretch of work that comes back to
-a state it left (but for the position: an item put down and picked up again) cut out; with
-restarts, iterated local search goes on kicking the best order and descending again until the
-deadline. Then two classical post-processing steps, repeated while they help and time is left:
+a state it left (but for the position: an item put down and picked up again) cut out. Where
+no block move helps, objects are swapped in the work (another item to carry where the goal
+names a class, another receptacle to fill: in every step that names either, or in one), each
+step then the action that names the new object and applies where it is reached. With
+restarts, iterated local search goes on kicking the best order (block moves and a swap) and
+descending again until the deadline. Then two classical post-processing steps, repeated while
+they help and time is left:
 - plan-neighbourhood graph search (Nakhost & Müller, ICAPS 2010): a cheapest-path search from the
   initial state over the states the plan visits and every state within `depth` steps of them,
   so detours, cycles and roundabout routes the first search took are cut wherever a shortcut
@@ -23,6 +27,7 @@ caller validates it on the full problem as every plan.
 
 from __future__ import annotations
 
+import functools
 import heapq
 import itertools
 import random
@@ -36,6 +41,7 @@ MAX_DEPTH = 4
 MAX_STATES = 300_000  # states one neighbourhood search may hold (~100 MB): past it, the plan stays
 MAX_BLOCK = 4  # work steps moved together (a pick, its put and the openings between)
 KICK_MOVES = 3  # random block moves before each restart of the descent
+KICK_SWAP_TRIES = 20  # random swaps tried for the one each kick makes
 MAX_ROUTE_STATES = 20_000  # states one route search may settle: past it, no route is known there
 
 
@@ -148,6 +154,8 @@ class _Task:
         self.index = _Index(self.ops.values())
         self.init = _mask(grounded.init)
         self.goal, self.goal_false = _mask(grounded.goal), _mask(grounded.goal_false)
+        atoms = (grounded.fluents[f] for f in (*grounded.goal, *grounded.goal_false))
+        self.goal_objects = {name for atom in atoms for name in atom[1:]}
 
     def holds(self, state: int, need: int, need_false: int) -> bool:
         return state & need == need and not state & need_false
@@ -380,6 +388,7 @@ class _Schedule:
     spent: list[int]
     legs: list[tuple[_Op, ...]]
 
+    @functools.cached_property
     def cost(self) -> int:
         return self.spent[-1] + _cost(self.legs[-1]) + _cost(self.work)
 
@@ -388,6 +397,35 @@ class _Schedule:
         for leg, op in zip(self.legs, self.work):
             steps += [*leg, op]
         return steps + list(self.legs[-1])
+
+
+@dataclass(frozen=True)
+class _Renamed:
+    """A work step with two objects swapped in its arguments (another item to carry, another
+    receptacle to fill): which ground action it becomes is chosen where it is reached, as what
+    the new object's other arguments are (where it lies, what it is) depends on the state then.
+    Of the actions that name the swapped objects where it does and apply there but for the
+    moves, one that keeps most of the other arguments, then the one reached by the cheapest
+    route."""
+
+    args: tuple[str, ...]  # the step's arguments, swapped
+    candidates: tuple[_Op, ...]  # the actions of its name that name the new objects there
+    cost: int  # the cheapest of them: a bound on what the step costs
+
+    def resolve(self, task: _Task, routes: _Routes, state: int) -> _Op | None:
+        moving = routes.moving
+        applying = [op for op in self.candidates if task.holds(state, op.pre & ~moving, op.pre_false & ~moving)]
+        if not applying:
+            return None
+        kept = {op: sum(a == b for a, b in zip(op.action.args, self.args)) for op in applying}
+        most = max(kept.values())
+        best = None
+        for op in applying:
+            if kept[op] == most:
+                found = routes.route(state, op.pre & moving, op.pre_false & moving)
+                if found is not None and (best is None or found[0] < best[0]):
+                    best = (found[0], op)
+        return best and best[1]
 
 
 def _realize(task, routes, work, prefix: _Schedule | None, start: int, bound: float):
@@ -404,6 +442,10 @@ def _realize(task, routes, work, prefix: _Schedule | None, start: int, bound: fl
     done_cost, rest_cost = _cost(done), _cost(work[start:])  # rest_cost: a bound, as a cut may drop some
     for op in [*work[start:], None]:
         state, cost = states[-1], spent[-1]
+        if isinstance(op, _Renamed):
+            op = op.resolve(task, routes, state)
+            if op is None:
+                return None
         need, need_false = (task.goal, task.goal_false) if op is None else (op.pre, op.pre_false)
         if not task.holds(state, need & ~moving, need_false & ~moving):
             return None
@@ -435,6 +477,16 @@ class _Reorderer:
 
     def __init__(self, task: _Task, moving: int, moves: list[_Op], clock: Clock):
         self.task, self.routes = task, _Routes(task, moving, moves, clock)
+        self.slots: dict[tuple[str, int, str], list[_Op]] = defaultdict(list)  # (name, position, object)
+        for op in task.ops.values():
+            if not _changes(op) & moving:
+                for position, name in enumerate(op.action.args):
+                    self.slots[(op.action.name, position, name)].append(op)
+        self.fillers: dict[tuple[str, int], set[str]] = defaultdict(set)  # (name, position): objects
+        for name, position, filler in self.slots:
+            self.fillers[(name, position)].add(filler)
+        self.named: dict[tuple, tuple[_Op, ...]] = {}  # candidates(), kept
+        self.swap_rng = random.Random(0)
 
     def schedule(self, work: list[_Op], bound: float) -> _Schedule | None:
         return _realize(self.task, self.routes, work, None, 0, bound)
@@ -462,20 +514,97 @@ class _Reorderer:
                         if j == i:
                             continue
                         moved = rest[:j] + block + rest[j:]
-                        found = _realize(self.task, self.routes, moved, best, min(i, j), best.cost())
+                        found = _realize(self.task, self.routes, moved, best, min(i, j), best.cost)
                         if found is not None:
                             best = self.descent = found
                             improving = True
                             break
+            if not improving:
+                for one, other, only in self.swaps(best.work):
+                    if self.routes.clock.over():
+                        return best
+                    swapped = self.swapped(best, one, other, only)
+                    if swapped is None or self.routes.clock.over(len(best.work)):  # a realization replays the work
+                        continue
+                    found = _realize(self.task, self.routes, swapped[0], best, swapped[1], best.cost)
+                    if found is not None:
+                        best = self.descent = found
+                        improving = True
+                        break
         return best
 
+    def swaps(self, work: list[_Op]):
+        """Objects to swap in the work, (one, other, step): in every step (step None) that
+        names either, each object the work names with every other that fills each place the
+        first fills there; in one step, each object with every other that fills its place.
+        Objects the goal names are never swapped: the goal needs their own facts."""
+        fixed = self.task.goal_objects
+        places: dict[str, set[tuple[str, int]]] = defaultdict(set)
+        for op in work:
+            for position, name in enumerate(op.action.args):
+                places[name].add((op.action.name, position))
+        for name, where in places.items():
+            if name not in fixed:
+                others = set.intersection(*(self.fillers[place] for place in where)) - fixed - {name}
+                for other in sorted(others):
+                    if other not in places or name < other:
+                        yield name, other, None
+        for k, op in enumerate(work):
+            for position, name in enumerate(op.action.args):
+                if name not in fixed:
+                    for other in sorted(self.fillers[(op.action.name, position)] - fixed - {name}):
+                        yield name, other, k
+
+    def candidates(self, name: str, fixed: tuple[tuple[int, str], ...]) -> tuple[_Op, ...]:
+        """The work actions called `name` that name each (position, object) of `fixed`."""
+        key = (name, fixed)
+        if key not in self.named:
+            shortest = min((self.slots.get((name, p, a), ()) for p, a in fixed), key=len)
+            self.named[key] = tuple(c for c in shortest if all(c.action.args[p] == a for p, a in fixed))
+        return self.named[key]
+
+    def swapped(self, schedule: _Schedule, one: str, other: str, only: int | None) -> tuple[list, int] | None:
+        """The schedule's work with `one` and `other` swapped in every step that names either
+        (or in step `only`; see _Renamed), and the first step changed; None where a step has no
+        action to become, or none of the first's applies where it stands (but for the moves)."""
+        swap, moving = {one: other, other: one}, self.routes.moving
+        changed, first = list(schedule.work), None
+        for k, op in enumerate(schedule.work):
+            args = op.action.args
+            if (one not in args and other not in args) or (only is not None and k != only):
+                continue
+            new = tuple(swap.get(a, a) for a in args)
+            candidates = self.candidates(op.action.name, tuple((p, a) for p, a in enumerate(new) if args[p] in swap))
+            if first is None:
+                state = schedule.states[k]
+                if not any(self.task.holds(state, c.pre & ~moving, c.pre_false & ~moving) for c in candidates):
+                    return None
+                first = k
+            if not candidates:
+                return None
+            changed[k] = _Renamed(new, candidates, min(c.cost for c in candidates))
+        return (changed, first) if first is not None else None
+
     def kick(self, schedule: _Schedule, rng: random.Random, moves: int = KICK_MOVES) -> _Schedule:
-        """`schedule` after `moves` random block moves that keep it a plan, whatever they cost
-        (fewer where time runs out): where iterated local search restarts its descent."""
+        """`schedule` after `moves` random block moves and one random swap (a tried few: where
+        none gives a plan, none) that keep it a plan, whatever they cost (fewer where time runs
+        out): where iterated local search restarts its descent. The swap draws from a random
+        stream of its own, so a task with no swaps to make gets the block moves it always got."""
         try:
-            return self._kick(schedule, rng, moves)
+            return self._swap_kick(self._kick(schedule, rng, moves))
         except _OutOfTime:
             return schedule
+
+    def _swap_kick(self, schedule: _Schedule) -> _Schedule:
+        swaps = list(self.swaps(schedule.work))
+        for _ in range(KICK_SWAP_TRIES if swaps else 0):
+            swapped = self.swapped(schedule, *self.swap_rng.choice(swaps))
+            if self.routes.clock.over() or swapped is None:
+                continue
+            moved = _realize(self.task, self.routes, swapped[0], schedule, swapped[1], float("inf"))
+            if moved is not None:
+                return moved
+        return schedule
 
     def _kick(self, schedule: _Schedule, rng: random.Random, moves: int) -> _Schedule:
         for _ in range(moves * 20):
@@ -518,8 +647,8 @@ def _reorder(reorderer: _Reorderer, plan: list[_Op], restarts: bool, patience: i
     stale = 0
     while restarts and stale != patience and not reorderer.routes.clock.over():
         found = reorderer.descend(reorderer.kick(best, rng))
-        stale = 0 if found.cost() < best.cost() else stale + 1
-        if found.cost() <= best.cost():
+        stale = 0 if found.cost < best.cost else stale + 1
+        if found.cost <= best.cost:
             best = found
     return best.plan()
 

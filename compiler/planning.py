@@ -22,6 +22,9 @@ IMPROVE_RESERVE, IMPROVE_SHARE = 0.4, 0.25
 # the planner that looks for the first plan: by default, and in place of an anytime one where it
 # has none within a budget; its limit there where --timeout sets none
 FIRST_PLANNER, FIRST_PLAN_TIMEOUT = "fd-lama-first", 30.0
+# SCRUB's instances mode plans on one instance per goal literal; the plan is improved where it
+# may choose among this many
+IMPROVE_CHOICES = 3
 
 
 def scrubbed_targets(domain: ir.Domain, problem: ir.Problem, mode: str | None) -> list[tuple[str | None, ir.Problem]]:
@@ -36,6 +39,19 @@ def scrubbed_targets(domain: ir.Domain, problem: ir.Problem, mode: str | None) -
         return [(mode, first)]
     complete = scrub(domain, problem, "routes")
     return [(mode, first)] if first == complete else [(mode, first), ("routes", complete)]
+
+
+def improvement_target(domain: ir.Domain, problem: ir.Problem, mode: str | None, target: ir.Problem) -> ir.Problem:
+    """The problem a plan of `target` (SCRUBbed in `mode`) is improved on: in `instances` mode,
+    `target` with the objects of IMPROVE_CHOICES instances per goal literal (another item to
+    carry, another receptacle to fill: tgc.improve swaps them), so the plan is a plan of it
+    too; else `target`."""
+    if mode != "instances" or not domain.relations.instances:
+        return target
+    from tgc.passes.scrub import restrict, scrub
+
+    wider = scrub(domain, problem, mode, choices=IMPROVE_CHOICES)
+    return restrict(problem, {o.name for o in (*target.objects, *wider.objects)})
 
 
 def _after_scrub(report: PlanReport, mode: str) -> None:
@@ -140,7 +156,8 @@ def _plan(domain, problem, planner_name, timeout, memory_mb, scrub, started, sta
             log.info("SCRUB (%s) kept %d of %d objects", mode, len(target.objects), len(problem.objects))
         report.objects_kept, report.facts_kept = len(target.objects), len(target.init)
         if left is None or left > 0:
-            attempt(report, engine, domain, problem, target, left, memory_mb, start, workdir, improving, deadline)
+            improve_on = improvement_target(domain, problem, mode, target) if improving else None
+            attempt(report, engine, domain, problem, target, left, memory_mb, start, workdir, improve_on, deadline)
             start = time.perf_counter()
         else:
             report.status = "timeout"

@@ -192,6 +192,85 @@ def test_only_a_position_is_routed(tmp_path):
         assert improve(grounded, plan, time.perf_counter() + 10) == plan
 
 
+CHOICE = ROOT / "tests" / "data" / "choice"
+
+
+def choice(name: str):
+    domain = parse_domain(read_source(CHOICE / "domain.pddl"))
+    return domain, parse_problem(read_source(CHOICE / f"{name}.pddl"), domain)
+
+
+FETCH_FAR = """
+move c0 c1
+move c1 c2
+move c2 c3
+move c3 c4
+move c4 c5
+move c5 c6
+pick far c6
+move c6 c5
+move c5 c4
+move c4 c3
+move c3 c2
+store far n c2
+"""
+
+
+def test_another_object_serves_a_goal_that_names_none():
+    """The bin is to be full of any parcel, and the first plan fetches the far one: the near
+    parcel swapped in for it (in every step that names it: its pick, where it lies, and its
+    store) gives the shortest plan, which no reorder of the far parcel's work and no
+    neighbourhood (depth 0 here) reaches."""
+    domain, problem = choice("any-parcel")
+    first = steps(FETCH_FAR)
+    assert validate_plan(domain, problem, [Step(*s) for s in first])
+    better = improve(ground(domain, problem), first, time.perf_counter() + 10, depth=0)
+    assert better == steps("move c0 c1\npick a c1\nmove c1 c2\nstore a n c2")
+
+
+def test_another_bin_in_one_step():
+    """Both parcels stored in the near bin, walking back for the second: the far bin swapped in
+    for that one store alone gives the shortest plan (a swap in every step that names the bin
+    would carry the first parcel to the far bin too)."""
+    domain, problem = choice("any-bin")
+    one_bin = steps(
+        """
+move c0 c1
+pick a c1
+move c1 c2
+store a n c2
+move c2 c3
+move c3 c4
+move c4 c5
+pick c c5
+move c5 c4
+move c4 c3
+move c3 c2
+store c n c2
+"""
+    )
+    assert validate_plan(domain, problem, [Step(*s) for s in one_bin])
+    better = improve(ground(domain, problem), one_bin, time.perf_counter() + 10, depth=0)
+    assert better == one_bin[:7] + steps("pick c c5\nmove c5 c6\nstore c f c6")
+
+
+def test_a_kick_swaps_an_object_where_one_can_be():
+    """Iterated local search's kick makes one random swap besides its block moves, whatever it
+    costs, so the descent after it starts from another choice of objects: here, from the
+    shortest plan, the far parcel in place of the near one."""
+    import random
+
+    from tgc.improve import _reorderer, _Task
+
+    domain, problem = choice("any-parcel")
+    task = _Task(ground(domain, problem))
+    shortest = [task.ops[step] for step in steps("move c0 c1\npick a c1\nmove c1 c2\nstore a n c2")]
+    reorderer = _reorderer(task, shortest, Clock(work=10_000))
+    kicked = reorderer.kick(reorderer.schedule(shortest[1::2], 100), random.Random(0), moves=0)
+    assert [str(op.action) for op in kicked.work] == ["(pick far c6)", "(store far n c2)"]
+    assert task.is_goal(task.run(kicked.plan())[-1]) and kicked.cost == 12
+
+
 def test_restarts_keep_the_plan_valid_and_never_worse():
     domain, problem = delivery()
     grounded = ground(domain, problem)

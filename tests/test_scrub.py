@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import os
+from collections import defaultdict
 from pathlib import Path
 
 import networkx as nx
@@ -290,6 +291,33 @@ def test_instances_follow_a_tour_from_the_agent():
     assert _nearest_instances(links, [["cup", "sink"]], {"r0"}) == {"c1", "s1"}
     # two cups asked for: a different cup (and sink) per literal, the second from where the first ended
     assert _nearest_instances(links, [["cup", "sink"], ["cup", "sink"]], {"r0"}) == {"c1", "s1", "c2", "s0"}
+    # a second tour (choices for the plan's improvement) takes the instances the first did not
+    assert _nearest_instances(links, [["cup", "sink"]], {"r0"}, tours=2) == {"c1", "s1", "c2", "s0"}
+    assert _nearest_instances(links, [["cup", "sink"]], {"r0"}, tours=3) == {"c1", "s1", "c2", "s0"}
+
+
+@needs_official
+def test_the_improvement_chooses_among_more_instances_than_the_planner():
+    """In instances mode the plan is improved on the SCRUBbed problem with IMPROVE_CHOICES
+    instances per goal literal, which holds every object the planner's problem does (so its
+    plan is a plan there) and more instances of each goal class."""
+    from tgc.planning import IMPROVE_CHOICES, improvement_target
+
+    domain = load_domain("lifted-rearrangement")
+    full = load_problem(OFFICIAL_PDDL / "taskographyv4tiny5_test" / "problem96.pddl", domain)
+    target = scrub(domain, full, "instances")
+    wider = improvement_target(domain, full, "instances", target)
+    assert names(target) < names(wider) <= names(scrub(domain, full, "routes"))
+    classes = {a.name for f in ir.walk(full.goal) if isinstance(f, ir.Atom) for a in f.args}
+    of_class = defaultdict(set)
+    for fact in full.init:
+        if fact.predicate in domain.relations.instances and fact.args[1].name in classes:
+            of_class[fact.args[1].name].add(fact.args[0].name)
+    for kept in (names(target), names(wider)):
+        assert all(kept & instances for instances in of_class.values())
+    assert any(len(names(wider) & i) > len(names(target) & i) for i in of_class.values())
+    assert all(len(names(wider) & i) <= IMPROVE_CHOICES * len(full.goal.operands) for i in of_class.values())
+    assert improvement_target(domain, full, "routes", target) is target
 
 
 LOCKS = Path(__file__).parent / "data" / "locks"

@@ -232,10 +232,15 @@ def _tree_parents(tree: dict, root) -> dict:
 
 
 def scrub(
-    domain: ir.Domain, problem: ir.Problem, mode: str = "paths", seeds: frozenset[str] = frozenset()
+    domain: ir.Domain,
+    problem: ir.Problem,
+    mode: str = "paths",
+    seeds: frozenset[str] = frozenset(),
+    choices: int = 1,
 ) -> ir.Problem:
     """`problem` sparsified for its goal (see the module docstring for the modes); `seeds` are
-    kept like goal objects, with what reaching them needs (SEEK's closure)."""
+    kept like goal objects, with what reaching them needs (SEEK's closure); in `instances` mode,
+    `choices` instances per goal literal (more, for a plan's improvement to choose among)."""
     if mode not in MODES:
         raise TgcError(f"unknown SCRUB mode '{mode}'", hint=did_you_mean(mode, MODES) or "modes: " + ", ".join(MODES))
     relations = _relations(domain)
@@ -245,7 +250,7 @@ def scrub(
     kept = links.close(set(agents), agents)
     agent_rooms = kept & links.rooms.keys()
     if mode == "instances":
-        kept |= _nearest_instances(links, literals, agent_rooms)
+        kept |= _nearest_instances(links, literals, agent_rooms, choices)
     kept |= {name for literal in literals for name in literal} | seeds
     kept = links.close(kept, kept)
     if mode == "authors":
@@ -326,12 +331,13 @@ def _within(facts: Iterable[ir.Atom], kept: set[str]) -> Iterator[ir.Atom]:
             yield fact
 
 
-def _nearest_instances(links: _Links, literals: list[list[str]], start: set[str]) -> set[str]:
+def _nearest_instances(links: _Links, literals: list[list[str]], start: set[str], tours: int = 1) -> set[str]:
     """Instances for the goal literals' class arguments, chosen along a greedy tour of the room
     graph from the agent's rooms `start`: next comes the literal whose instances (each argument's
     nearest to the one before it, a different instance per literal while the class has enough)
     the fewest room hops reach, and the tour goes on from its last instance. Nearest to the
-    agent alone would pair an item with a receptacle on another floor."""
+    agent alone would pair an item with a receptacle on another floor. Each of `tours` tours
+    takes instances the ones before did not, while a class has more: the first is the one tour."""
 
     @cache
     def rooms(instance: str) -> frozenset:
@@ -346,24 +352,28 @@ def _nearest_instances(links: _Links, literals: list[list[str]], start: set[str]
         return (min((reached[r] for r in rooms(instance) if r in reached), default=len(links.rooms) + 1), instance)
 
     taken: dict[str, set[str]] = defaultdict(set)
-    pending = [literal for literal in literals if any(links.instances.get(name) for name in literal)]
-    here, chosen = frozenset(start), set()
-    while pending:
-        tours = []
-        for number, literal in enumerate(pending):
-            position, total, picks = here, 0, []
-            for name in literal:
-                candidates = links.instances.get(name)
-                if not candidates:
-                    continue
-                fresh = [c for c in candidates if c not in taken[name]] or candidates
-                steps, pick = min(hops(position, c) for c in fresh)
-                total, position = total + steps, rooms(pick) or position
-                picks.append((name, pick))
-            tours.append((total, number, picks, position))
-        _, number, picks, here = min(tours, key=lambda tour: tour[:2])
-        for name, pick in picks:
-            taken[name].add(pick)
-            chosen.add(pick)
-        del pending[number]
-    return chosen
+
+    def tour() -> set[str]:
+        pending = [literal for literal in literals if any(links.instances.get(name) for name in literal)]
+        here, chosen = frozenset(start), set()
+        while pending:
+            options = []
+            for number, literal in enumerate(pending):
+                position, total, picks = here, 0, []
+                for name in literal:
+                    candidates = links.instances.get(name)
+                    if not candidates:
+                        continue
+                    fresh = [c for c in candidates if c not in taken[name]] or candidates
+                    steps, pick = min(hops(position, c) for c in fresh)
+                    total, position = total + steps, rooms(pick) or position
+                    picks.append((name, pick))
+                options.append((total, number, picks, position))
+            _, number, picks, here = min(options, key=lambda option: option[:2])
+            for name, pick in picks:
+                taken[name].add(pick)
+                chosen.add(pick)
+            del pending[number]
+        return chosen
+
+    return set().union(*(tour() for _ in range(tours)))
