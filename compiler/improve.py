@@ -154,8 +154,8 @@ class _Task:
         self.index = _Index(self.ops.values())
         self.init = _mask(grounded.init)
         self.goal, self.goal_false = _mask(grounded.goal), _mask(grounded.goal_false)
-        atoms = (grounded.fluents[f] for f in (*grounded.goal, *grounded.goal_false))
-        self.goal_objects = {name for atom in atoms for name in atom[1:]}
+        self.fluents = grounded.fluents
+        self.goal_objects = {name for f in (*grounded.goal, *grounded.goal_false) for name in self.fluents[f][1:]}
 
     def holds(self, state: int, need: int, need_false: int) -> bool:
         return state & need == need and not state & need_false
@@ -392,11 +392,39 @@ class _Schedule:
     def cost(self) -> int:
         return self.spent[-1] + _cost(self.legs[-1]) + _cost(self.work)
 
+    @functools.cached_property
+    def needed_after(self) -> list[int]:
+        """Per work step k, the fluents work steps k on need (one more entry: none)."""
+        needed = [0]
+        for op in reversed(self.work):
+            needed.append(needed[-1] | op.pre)
+        return needed[::-1]
+
     def plan(self) -> list[_Op]:
         steps = []
         for leg, op in zip(self.legs, self.work):
             steps += [*leg, op]
         return steps + list(self.legs[-1])
+
+
+class _Options:
+    """The actions a renamed step may become, and those of them that apply in a state but for
+    the moves, kept per state of the fluents they read (where the new object lies, mostly)."""
+
+    def __init__(self, task: _Task, moving: int, candidates: tuple[_Op, ...]):
+        self.task, self.moving, self.candidates = task, moving, candidates
+        self.reads = 0
+        for op in candidates:
+            self.reads |= (op.pre | op.pre_false) & ~moving
+        self.cost = min((op.cost for op in candidates), default=0)  # a bound on what the step costs
+        self.seen: dict[int, tuple[_Op, ...]] = {}
+
+    def applying(self, state: int) -> tuple[_Op, ...]:
+        key = state & self.reads
+        if key not in self.seen:
+            holds, moving = self.task.holds, self.moving
+            self.seen[key] = tuple(op for op in self.candidates if holds(key, op.pre & ~moving, op.pre_false & ~moving))
+        return self.seen[key]
 
 
 @dataclass(frozen=True)
@@ -409,17 +437,18 @@ class _Renamed:
     route."""
 
     args: tuple[str, ...]  # the step's arguments, swapped
-    candidates: tuple[_Op, ...]  # the actions of its name that name the new objects there
-    cost: int  # the cheapest of them: a bound on what the step costs
+    options: _Options  # the actions of its name that name the new objects there
 
-    def resolve(self, task: _Task, routes: _Routes, state: int) -> _Op | None:
-        moving = routes.moving
-        applying = [op for op in self.candidates if task.holds(state, op.pre & ~moving, op.pre_false & ~moving)]
+    @property
+    def cost(self) -> int:
+        return self.options.cost
+
+    def resolve(self, routes: _Routes, state: int) -> _Op | None:
+        applying = self.options.applying(state)
         if not applying:
             return None
         kept = {op: sum(a == b for a, b in zip(op.action.args, self.args)) for op in applying}
-        most = max(kept.values())
-        best = None
+        most, moving, best = max(kept.values()), routes.moving, None
         for op in applying:
             if kept[op] == most:
                 found = routes.route(state, op.pre & moving, op.pre_false & moving)
@@ -443,7 +472,7 @@ def _realize(task, routes, work, prefix: _Schedule | None, start: int, bound: fl
     for op in [*work[start:], None]:
         state, cost = states[-1], spent[-1]
         if isinstance(op, _Renamed):
-            op = op.resolve(task, routes, state)
+            op = op.resolve(routes, state)
             if op is None:
                 return None
         need, need_false = (task.goal, task.goal_false) if op is None else (op.pre, op.pre_false)
@@ -485,7 +514,8 @@ class _Reorderer:
         self.fillers: dict[tuple[str, int], set[str]] = defaultdict(set)  # (name, position): objects
         for name, position, filler in self.slots:
             self.fillers[(name, position)].add(filler)
-        self.named: dict[tuple, tuple[_Op, ...]] = {}  # candidates(), kept
+        self.named: dict[tuple, _Options] = {}  # options(), kept
+        self.links: dict[tuple[_Op, int], frozenset[str]] = {}  # linked(), kept
         self.swap_rng = random.Random(0)
 
     def schedule(self, work: list[_Op], bound: float) -> _Schedule | None:
@@ -555,34 +585,45 @@ class _Reorderer:
                     for other in sorted(self.fillers[(op.action.name, position)] - fixed - {name}):
                         yield name, other, k
 
-    def candidates(self, name: str, fixed: tuple[tuple[int, str], ...]) -> tuple[_Op, ...]:
+    def linked(self, op: _Op, needed: int) -> frozenset[str]:
+        """The objects of what links `op` to the plan's other steps (but for the moves): what it
+        needs that is false at first (an earlier step made it true), and what it makes true that
+        later steps need (`needed`)."""
+        key = (op, needed & op.add)
+        if key not in self.links:
+            links = (op.pre & ~self.task.init | op.add & needed) & ~self.routes.moving
+            self.links[key] = frozenset(name for fluent in _bits(links) for name in self.task.fluents[fluent][1:])
+        return self.links[key]
+
+    def options(self, name: str, fixed: tuple[tuple[int, str], ...]) -> _Options:
         """The work actions called `name` that name each (position, object) of `fixed`."""
         key = (name, fixed)
         if key not in self.named:
             shortest = min((self.slots.get((name, p, a), ()) for p, a in fixed), key=len)
-            self.named[key] = tuple(c for c in shortest if all(c.action.args[p] == a for p, a in fixed))
+            found = tuple(c for c in shortest if all(c.action.args[p] == a for p, a in fixed))
+            self.named[key] = _Options(self.task, self.routes.moving, found)
         return self.named[key]
 
     def swapped(self, schedule: _Schedule, one: str, other: str, only: int | None) -> tuple[list, int] | None:
         """The schedule's work with `one` and `other` swapped in every step that names either
-        (or in step `only`; see _Renamed), and the first step changed; None where a step has no
-        action to become, or none of the first's applies where it stands (but for the moves)."""
-        swap, moving = {one: other, other: one}, self.routes.moving
+        (or in step `only`), each keeping the objects of what links it to the plan's other steps
+        (the item a pick holds for the put after it; see _Renamed), and the first step changed; None where a
+        step has no action to become, or none of the first's applies where it stands (but for
+        the moves)."""
+        swap = {one: other, other: one}
         changed, first = list(schedule.work), None
         for k, op in enumerate(schedule.work):
             args = op.action.args
             if (one not in args and other not in args) or (only is not None and k != only):
                 continue
             new = tuple(swap.get(a, a) for a in args)
-            candidates = self.candidates(op.action.name, tuple((p, a) for p, a in enumerate(new) if args[p] in swap))
-            if first is None:
-                state = schedule.states[k]
-                if not any(self.task.holds(state, c.pre & ~moving, c.pre_false & ~moving) for c in candidates):
-                    return None
-                first = k
-            if not candidates:
+            linked = self.linked(op, schedule.needed_after[k + 1])
+            fixed = tuple((p, new[p]) for p, a in enumerate(args) if a in swap or a in linked)
+            options = self.options(op.action.name, fixed)
+            if not options.candidates or (first is None and not options.applying(schedule.states[k])):
                 return None
-            changed[k] = _Renamed(new, candidates, min(c.cost for c in candidates))
+            first = k if first is None else first
+            changed[k] = _Renamed(new, options)
         return (changed, first) if first is not None else None
 
     def kick(self, schedule: _Schedule, rng: random.Random, moves: int = KICK_MOVES) -> _Schedule:
