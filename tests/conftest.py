@@ -29,6 +29,13 @@ needs_official = pytest.mark.skipif(
 )
 
 
+def official_problems(folder: Path, stride: int) -> list[Path]:
+    """The problems of an official folder that a conformance test reads: every `stride`-th (in
+    name order, so each folder's first is always read), or with TGC_CONFORMANCE=all every one."""
+    problems = sorted(folder.glob("problem*.pddl"))
+    return problems if os.environ.get("TGC_CONFORMANCE") == "all" else problems[::stride]
+
+
 def _bfws_unavailable() -> str | None:
     from tgc.backends.planners import PLANNERS
 

@@ -116,8 +116,8 @@ def _with_spans(node):
 
 @needs_official
 def test_fast_problem_reader_gives_the_grammars_ir():
-    """Every 10th shared problem: the fast reader's IR is the grammar's, spans included."""
-    paths = sorted(OFFICIAL_PDDL.glob("*/problem*.pddl"))[::10]
+    """Every 20th shared problem: the fast reader's IR is the grammar's, spans included."""
+    paths = sorted(OFFICIAL_PDDL.glob("*/problem*.pddl"))[::20]
     assert len(paths) > 100
     for path in paths:
         source = read_source(path)

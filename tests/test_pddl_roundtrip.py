@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import OFFICIAL_DOMAINS, OFFICIAL_PDDL, needs_official
+from conftest import OFFICIAL_DOMAINS, OFFICIAL_PDDL, needs_official, official_problems
 from tgc.backends.pddl import render_domain, render_problem
 from tgc.errors import Source, read_source
 from tgc.pddl.reader import parse_domain, parse_problem
@@ -39,8 +39,9 @@ def test_domain_round_trip(path):
 @needs_official
 @pytest.mark.parametrize("folder", _problem_folders(), ids=lambda p: p.name)
 def test_every_problem_round_trips(folder):
+    """Every 4th problem per folder (TGC_CONFORMANCE=all: every one)."""
     domain = parse_domain(read_source(_domain_of(folder)))
-    problems = sorted(folder.glob("problem*.pddl"))
+    problems = official_problems(folder, 4)
     assert problems
     for path in problems:
         problem = parse_problem(read_source(path), domain)

@@ -8,7 +8,7 @@ from functools import lru_cache
 
 import pytest
 
-from conftest import OFFICIAL_PDDL, needs_official
+from conftest import OFFICIAL_PDDL, needs_official, official_problems
 from tgc.errors import read_source
 from tgc.loading import load_domain
 from tgc.passes.bind import Task, bind
@@ -29,7 +29,8 @@ def folders():
 @needs_official
 @pytest.mark.parametrize("folder", folders(), ids=lambda p: p.name)
 def test_official_problems_round_trip_through_scenes(folder):
-    problems = sorted(folder.glob("problem*.pddl"))
+    """Every 4th problem per folder (TGC_CONFORMANCE=all: every one)."""
+    problems = official_problems(folder, 4)
     assert problems
     for path in problems:
         read = scene_from_problem(read_source(path))

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
-import os
 from collections import defaultdict
 from pathlib import Path
 
@@ -13,7 +12,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from conftest import OFFICIAL_PDDL, needs_more_items_than_exist, needs_official, run_tgc
+from conftest import OFFICIAL_PDDL, needs_more_items_than_exist, needs_official, official_problems, run_tgc
 from tgc import ir
 from tgc.backends.planners import PLANNERS
 from tgc.backends.planners.base import Result
@@ -94,19 +93,17 @@ def names(problem: ir.Problem) -> set[str]:
 @pytest.mark.parametrize("folder", conformance_folders(), ids=lambda p: p.name)
 def test_ours_keep_no_more_than_the_authors(folder):
     """paths ⊆ the authors' scrubbed problem (or, where ../shared has none, our authors mode,
-    which equals theirs on the grounded folders), and instances ⊆ paths."""
+    which equals theirs on the grounded folders), and instances ⊆ paths: every 4th problem per
+    folder (TGC_CONFORMANCE=all: every one)."""
     domain = load_domain(BUILTIN[folder.name[12]])
     theirs = authors_folder(folder)
-    for path in sorted(folder.glob("problem*.pddl")):
+    for path in official_problems(folder, 4):
         full = parse_problem(read_source(path), domain)
         official = parse_problem(read_source(theirs / path.name), domain) if theirs.is_dir() else None
         authors = names(official) if official else names(scrub(domain, full, "authors"))
         paths, instances = scrub(domain, full, "paths"), scrub(domain, full, "instances")
         assert names(instances) <= names(paths) <= authors, path
         assert set(paths.init) <= set(full.init) and paths.goal == full.goal
-
-
-STRIDE = 1 if os.environ.get("TGC_CONFORMANCE") == "all" else 20  # CI plans every 20th problem
 
 
 @needs_official
@@ -116,7 +113,7 @@ def test_lama_first_solves_our_scrubbed_problems(folder):
     validates on the full problem, wherever a plan exists. Every 20th problem per folder here;
     TGC_CONFORMANCE=all plans them all."""
     domain = load_domain(BUILTIN[folder.name[12]])
-    for path in sorted(folder.glob("problem*.pddl"))[::STRIDE]:
+    for path in official_problems(folder, 20):
         full = load_problem(path, domain)
         if needs_more_items_than_exist(full):
             continue  # no plan exists (56 official lifted problems); a planner only times out on them

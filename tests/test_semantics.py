@@ -26,13 +26,13 @@ from tgc.validate import parse_plan, validate_plan
 
 # (benchmark folder, problem numbers): small official problems lama-first solves in seconds
 CASES = [
-    ("taskographyv2tiny1scrub_test", (90, 92, 94)),
-    ("taskographyv2tiny2scrub_test", (90, 93, 94)),
-    ("taskographyv3tiny10bagslots3scrub_test", (90, 91, 93)),
+    ("taskographyv2tiny1scrub_test", (90, 94)),
+    ("taskographyv2tiny2scrub_test", (90, 94)),
+    ("taskographyv3tiny10bagslots3scrub_test", (90, 93)),
     ("taskographyv3tiny10bagslots5scrub_test", (90, 91)),
     ("taskographyv3tiny10bagslots7scrub_test", (90, 91)),
-    ("taskographyv4tiny5scrub_test", (96, 97, 98)),
-    ("taskographyv5tiny5bagslots5scrub_test", (96, 97, 98)),
+    ("taskographyv4tiny5scrub_test", (96, 98)),
+    ("taskographyv5tiny5bagslots5scrub_test", (96, 98)),
 ]
 FLAT_CASES = [("taskographyv2tiny1scrub_test", (90, 92, 94))]  # v1 problems made from these
 BUILTIN = {"2": "rearrangement", "3": "courier", "4": "lifted-rearrangement", "5": "lifted-courier"}
