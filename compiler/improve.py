@@ -514,6 +514,7 @@ class _Reorderer:
         self.fillers: dict[tuple[str, int], set[str]] = defaultdict(set)  # (name, position): objects
         for name, position, filler in self.slots:
             self.fillers[(name, position)].add(filler)
+        self.listed: tuple[list, list] = ([], [])  # the work a kick's swaps were last listed for, and they
         self.named: dict[tuple, _Options] = {}  # options(), kept
         self.links: dict[tuple[_Op, int], frozenset[str]] = {}  # linked(), kept
         self.swap_rng = random.Random(0)
@@ -637,7 +638,11 @@ class _Reorderer:
             return schedule
 
     def _swap_kick(self, schedule: _Schedule) -> _Schedule:
-        swaps = list(self.swaps(schedule.work))
+        if self.listed[0] != schedule.work:  # kicks start from the best order, which seldom changes
+            self.listed = (schedule.work, list(self.swaps(schedule.work)))
+            if self.routes.clock.over(len(self.listed[1])):  # work: the swaps listed
+                raise _OutOfTime
+        swaps = self.listed[1]
         for _ in range(KICK_SWAP_TRIES if swaps else 0):
             swapped = self.swapped(schedule, *self.swap_rng.choice(swaps))
             if self.routes.clock.over() or swapped is None:
