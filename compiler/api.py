@@ -5,12 +5,15 @@ raise `tgc.TgcError`, whose `render()` is the CLI's located message."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from tgc import ir
 from tgc.attempt import PlanReport
 from tgc.errors import Source, TgcError
-from tgc.scenes.load import LoadedScene
 from tgc.validate import Validation
+
+if TYPE_CHECKING:  # the scene model imports networkx (~0.15 s), which planning PDDL never needs
+    from tgc.scenes.load import LoadedScene
 
 
 def load_domain(ref: str | Path, params: dict[str, str] | None = None) -> ir.Domain:

@@ -19,6 +19,18 @@ def test_import_tgc_loads_no_pass_until_used():
     assert out.strip() == "['tgc']"
 
 
+def test_planning_pddl_never_imports_the_scene_model():
+    """A program that plans its own PDDL does not pay for networkx (~0.15 s), which only the
+    scene model needs."""
+    code = (
+        "import sys, tgc; d = tgc.load_domain(sys.argv[1]); p = tgc.load_problem(sys.argv[2], d);"
+        "r = tgc.plan(d, p); print(r.status, 'networkx' in sys.modules)"
+    )
+    roads = ROOT / "tests" / "data" / "costs"
+    command = [sys.executable, "-c", code, roads / "roads-domain.pddl", roads / "roads-problem.pddl"]
+    assert subprocess.run(command, capture_output=True, text=True, check=True).stdout.split() == ["solved", "False"]
+
+
 def test_entry_points_plan_validate_scrub_and_write_pddl():
     domain = tgc.load_domain("rearrangement")
     problem = tgc.load_problem(APARTMENT, domain)
