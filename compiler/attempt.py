@@ -28,6 +28,9 @@ IMPROVE_WORK_PER_STEP = 4_000  # and per step of the plan: a short plan of a sma
 # benchmarks/plan_quality.py every shorter order came within 2 kicks of the last): a small problem's
 # plan, often optimal already, is not held up by kicks to the end of its work
 IMPROVE_PATIENCE = 4
+# with a budget, where one hand carries (tgc.transport), weighted A* over the moves contracted
+# gets this share of what is left of it before iterated local search improves the better plan
+BUDGET_SEARCH_SHARE = 0.5
 IMPROVE_CAP = 10.0  # seconds: where the default improvement's work takes longer, it stops, and says so
 VALIDATE_RESERVE = 0.03  # with a budget: the time left to validate the improved plan
 
@@ -110,7 +113,15 @@ class _Grounding(threading.Thread):
                 "the ground task for improving the plan was not ready within the cap: not improved" if late else "",
             )
         plan = [(s.action, s.args) for s in steps]
-        better = improve(self.grounded, plan, depth=IMPROVE_DEPTH, restarts=True, clock=clock, patience=patience)
+        others = ()
+        if clock.deadline is not None:  # a budget: weighted A* over the moves contracted, for a share of it
+            from tgc.transport import anytime_plan
+
+            share = BUDGET_SEARCH_SHARE * (clock.deadline - time.perf_counter())
+            others = tuple(filter(None, [anytime_plan(self.grounded, time.perf_counter() + share)]))
+        better = improve(
+            self.grounded, plan, depth=IMPROVE_DEPTH, restarts=True, clock=clock, patience=patience, others=others
+        )
         note = ""
         if clock.capped:
             note = f"plan improvement stopped at its {IMPROVE_CAP:g} s cap: this plan may differ from run to run"

@@ -240,7 +240,13 @@ def counted_task(domain: ir.Domain, problem: ir.Problem):
         task = pruned_task(grounded)
     except TgcError:
         return None
-    return task, [op.cost if grounded.metric else 1 for op in task.operators]
+    return task, operator_costs(grounded, task)
+
+
+def operator_costs(grounded, task) -> list[int]:
+    """What each operator of `task` (the SAS+ task of `grounded`) costs: its action's own cost
+    where the problem is judged by cost, else a step."""
+    return [op.cost if grounded.metric else 1 for op in task.operators]
 
 
 def _goal_action_cost(domain: ir.Domain) -> int:

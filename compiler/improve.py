@@ -707,12 +707,14 @@ def improve(
     restarts: bool = False,
     clock: Clock | None = None,
     patience: int | None = None,
+    others: tuple[list[tuple], ...] = (),
 ) -> list[tuple] | None:
     """A plan of `grounded` no costlier than `steps` ((action, args) pairs, a plan of it): its
     work reordered, then neighbourhood searches to `depth` and action elimination, until
     `deadline` (perf_counter seconds; or `clock`'s end) or until nothing more helps; with
     `restarts`, the rest goes to iterated local search over the order (with `patience`: until
-    that many kicks in a row find nothing cheaper). None where the steps are not a plan of this
+    that many kicks in a row find nothing cheaper). Where one of `others` (plans found another
+    way) is a cheaper plan, it is improved instead. None where the steps are not a plan of this
     ground task."""
     clock = clock or Clock(deadline)
     task = _Task(grounded)
@@ -720,6 +722,11 @@ def improve(
     states = task.run(plan)
     if states is None or not task.is_goal(states[-1]):
         return None
+    for other in others:
+        found = [task.ops[step] for step in other if step in task.ops]
+        reached = task.run(found)
+        if reached is not None and task.is_goal(reached[-1]) and _cost(found) < _cost(plan):
+            plan = found
     reorderer = _reorderer(task, plan, clock)
     if reorderer is not None:
         plan = _shorter(plan, _reorder(reorderer, plan, restarts=False))

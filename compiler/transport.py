@@ -36,8 +36,11 @@ from dataclasses import dataclass
 
 import numpy
 
+from tgc.errors import TgcError
+
 UNREACHABLE = 10**9  # an assignment's cost where no route exists
 TOUR_EVENTS = 20  # of the tour bound's dynamic program (an array of 2^n by n: 84 MB at 20)
+ANYTIME_WEIGHTS = (2, 1.5, 1.25, 1)  # anytime_plan's weighted A* runs, in turn
 MAX_STATES = 500_000  # that cheapest_plan keeps, at most (a state is a tuple of every variable's value)
 HELD_CHOICES = 64  # of the ways to choose, per goal, which fact its puts read says its object is held
 
@@ -207,15 +210,34 @@ class Transport:
             roads.away([roads.positions[n] for k, _, _, _ in g.puts for n in put_sites[(g.goal, k)]]) for g in goals
         ]
         self.to_end = roads.towards(self.ends)
-        # per goal, the ways its object may come from another goal's put: (that goal, its put
-        # positions, the pick again and the put they cost)
-        self.after = [
-            [(h, numpy.array(put_sites[(before.goal, k)]), self._picked_again(k, lets_go) + put_cost, (g.goal, k))
-             for k, _, put_cost, _ in g.puts
-             for h, before in enumerate(goals) if before is not g
-             for other, _, _, lets_go in before.puts if other == k]
+        # per goal, its puts' objects as rows: the object of each row, what its put costs, the
+        # route from every position to one of its puts, and the row of each object (-1: none)
+        self.put_objects = [numpy.array([k for k, _, _, _ in g.puts], dtype=numpy.int64) for g in goals]
+        self.put_costs = [numpy.array([c for _, _, c, _ in g.puts], dtype=numpy.int64) for g in goals]
+        self.to_puts = [
+            numpy.array([self.to_put[(g.goal, k)] for k, _, _, _ in g.puts], dtype=numpy.int64).reshape(
+                len(g.puts), len(roads.positions)
+            )
             for g in goals
-        ]  # fmt: skip
+        ]
+        self.put_row = []
+        for rows in self.put_objects:
+            row = numpy.full(len(objects), -1, dtype=numpy.int64)
+            row[rows] = numpy.arange(len(rows))
+            self.put_row.append(row)
+        # per goal, the ways its object may come from another goal's put, all at once: that
+        # goal, where it is picked up again (one of that goal's put positions), and the route
+        # on to this goal's put with the pick again and the put it costs
+        self.after = []
+        for g in goals:
+            ways = [
+                (h, site, self.to_put[(g.goal, k)][site] + self._picked_again(k, lets_go) + put_cost)
+                for k, _, put_cost, _ in g.puts
+                for h, before in enumerate(goals) if before is not g
+                for other, _, _, lets_go in before.puts if other == k
+                for site in put_sites[(before.goal, k)]
+            ]  # fmt: skip
+            self.after.append(tuple(numpy.array([way[i] for way in ways], dtype=numpy.int64) for i in range(3)))
 
     def _first(self, k: int, state):
         """Where object `k` may be picked up first from `state` (position indices) and the
@@ -242,27 +264,38 @@ class Transport:
         roads = self.roads
         here = tuple(state[var] for var in roads.order)
         left = [n for n, g in enumerate(self.goals) if state[g.goal[0]] != g.goal[1]]
-        starts = {}  # object -> the positions where it is picked up first from here, and what that costs
+        is_left = numpy.zeros(len(self.goals), dtype=bool)
+        is_left[left] = True
+        # where each object is picked up first from here, and what that costs: (object, site, cost) rows
+        owners, sites, picks = [], [], []
         for k, o in enumerate(self.objects):
             if state[o.held[0]] == o.held[1]:
-                starts[k] = numpy.array([self.place[here]]), 0
-            elif (first := self._first(k, state)) is not None:
-                starts[k] = first
+                found = numpy.array([self.place[here]]), 0
+            elif (found := self._first(k, state)) is None:
+                continue
+            owners += [k] * len(found[0])
+            sites.append(found[0])
+            picks += [found[1]] * len(found[0])
+        owners, picks = numpy.array(owners, dtype=numpy.int64), numpy.array(picks, dtype=numpy.int64)
+        sites = numpy.concatenate(sites) if sites else numpy.zeros(0, dtype=numpy.int64)
         if here not in self._away:
             self._away[here] = roads.away([here])
         sources = numpy.array([self._away[here]] + [self.from_puts[n] for n in left])
         columns = []
         for n in left:
-            g = self.goals[n]
-            ways = [(starts[k][0], starts[k][1] + put_cost, (g.goal, k)) for k, _, put_cost, _ in g.puts if k in starts]
-            ways += [(sites, cost, key) for h, sites, cost, key in self.after[n] if h in left]
-            if not ways:
+            # every way at once: to where a goal's object is picked up (where it lies, or
+            # again where it served another goal still to be served), and on to its put
+            rows = self.put_row[n][owners]
+            served = rows >= 0
+            rows, at = rows[served], sites[served]
+            onward = self.to_puts[n][rows, at] + picks[served] + self.put_costs[n][rows]
+            before, again, again_onward = self.after[n]
+            still = is_left[before]
+            at, onward = numpy.concatenate([at, again[still]]), numpy.concatenate([onward, again_onward[still]])
+            if not len(at):
                 columns.append(numpy.full(len(sources), UNREACHABLE, dtype=numpy.int64))
                 continue
-            # every way at once: to where its object is picked up, and on to its put
-            sites = numpy.concatenate([sites for sites, _, _ in ways])
-            onward = numpy.concatenate([self.to_put[key][sites] + cost for sites, cost, key in ways])
-            columns.append((sources[:, sites] + onward).min(axis=1))
+            columns.append((sources[:, at] + onward).min(axis=1))
         columns.append((sources + self.to_end).min(axis=1))
         matrix = numpy.minimum(numpy.stack(columns, axis=1), UNREACHABLE)
         return _assigned(matrix.tolist())
@@ -448,12 +481,14 @@ class Search:
     expanded: int
 
 
-def cheapest_plan(task, shaped: Transport, deadline: float, states: int = MAX_STATES) -> Search:
+def cheapest_plan(task, shaped: Transport, deadline: float, states: int = MAX_STATES, weight: float = 1) -> Search:
     """A* over `task` with its moves contracted (a step goes by the cheapest route to a position
     where an operator that is not a move applies, and applies it) and the transport bound from
     each state as its heuristic: admissible, so with re-opening the first goal it expands is a
     cheapest plan, and every f it expands is at most the optimum. Stops at `deadline`
-    (time.perf_counter()) or past `states` states kept."""
+    (time.perf_counter()) or past `states` states kept. With a `weight` above 1, weighted A*
+    (f = g + weight · h): a plan sooner, at most `weight` times the optimum's cost, and no
+    bound (`reached` is 0)."""
     roads, operators, costs = shaped.roads, task.operators, shaped.costs
     position, moving = set(roads.order), set(roads.moves)
     work = [i for i in range(len(operators)) if i not in moving]
@@ -464,17 +499,17 @@ def cheapest_plan(task, shaped: Transport, deadline: float, states: int = MAX_ST
         return Search(True, None, None, 0, 0)
     best, came = {start: 0}, {}  # state -> cost so far, and (the state before, operator, site)
     tie = itertools.count()
-    heap = [(first, next(tie), 0, start, False)]
+    heap = [(weight * first, next(tie), 0, start, False)]
     reached = expanded = 0
     while heap:
         f, _, g, state, ended = heapq.heappop(heap)
-        reached = max(reached, f)
+        reached = max(reached, f) if weight == 1 else 0
         if ended:  # the goal holds and the last route, where the goal names a position, is walked
             return Search(True, _steps(roads, came, state, shaped.ends), g, reached, expanded)
         if g > best[state]:
             continue
         expanded += 1
-        if len(best) > states or (expanded % 256 == 0 and time.perf_counter() > deadline):
+        if len(best) > states or (expanded % 16 == 0 and time.perf_counter() > deadline):
             return Search(False, None, None, reached, expanded)
         at = tuple(state[var] for var in roads.order)
         if all(state[var] == value for var, value in goal):
@@ -498,8 +533,38 @@ def cheapest_plan(task, shaped: Transport, deadline: float, states: int = MAX_ST
                 cost = g + distance[site] + costs[i]
                 if cost < best.get(after, cost + 1) and (estimate := shaped.bound(after)) is not None:
                     best[after], came[after] = cost, (state, i, site)
-                    heapq.heappush(heap, (cost + estimate, next(tie), cost, after, False))
+                    heapq.heappush(heap, (cost + weight * estimate, next(tie), cost, after, False))
     return Search(True, None, None, reached, expanded)
+
+
+def anytime_plan(grounded, deadline: float) -> list[tuple[str, tuple[str, ...]]] | None:
+    """The cheapest plan of `grounded` (a tgc.passes.ground task) that weighted A* over its
+    moves contracted finds by `deadline`, with the weights ANYTIME_WEIGHTS in turn (the last,
+    1, is A*: where it finishes, its plan is the task's optimum), as (action, args) steps, moves
+    included; None where the task is not shaped as the transport bound needs, or no plan is
+    found in time."""
+    from tgc.backends.sas import pruned_task
+    from tgc.bounds import operator_costs
+
+    try:
+        task = pruned_task(grounded)
+    except TgcError:
+        return None
+    costs = operator_costs(grounded, task)
+    shaped = transport(task, costs)
+    best = None
+    for weight in ANYTIME_WEIGHTS if shaped is not None else ():
+        if time.perf_counter() >= deadline:
+            break
+        found = cheapest_plan(task, shaped, deadline, weight=weight)
+        if found.plan is not None and (best is None or found.cost < best.cost):
+            best = found
+        if not found.finished:
+            break  # a lower weight would take longer still
+    if best is None:
+        return None
+    names = [task.operators[i].name.split() for i in best.plan]
+    return [(name[0], tuple(name[1:])) for name in names]
 
 
 def _steps(roads: Roads, came: dict, state: tuple, ends: list[tuple]) -> list[int]:

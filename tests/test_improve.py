@@ -271,6 +271,35 @@ def test_a_kick_swaps_an_object_where_one_can_be():
     assert task.is_goal(task.run(kicked.plan())[-1]) and kicked.cost == 12
 
 
+def test_a_cheaper_plan_found_another_way_is_improved_instead():
+    domain, problem = choice("any-parcel")
+    grounded, shortest = ground(domain, problem), steps("move c0 c1\npick a c1\nmove c1 c2\nstore a n c2")
+    no_work = Clock(work=1)  # nothing is improved: what is returned is where it starts
+    assert improve(grounded, steps(FETCH_FAR), clock=no_work, others=(shortest,)) == shortest
+    not_a_plan = shortest[:2]  # and one that is no plan is not taken
+    assert improve(grounded, steps(FETCH_FAR), clock=Clock(work=1), others=(not_a_plan,)) == steps(FETCH_FAR)
+
+
+def test_a_budget_searches_over_the_moves_contracted_and_the_default_does_not(monkeypatch):
+    """With a budget, tgc.transport's weighted A* gets a share of it and its plan is improved
+    where it is cheaper; the default's fixed work (the same plan on any machine) runs no search
+    that depends on the wall."""
+    import tgc.transport
+    from tgc.planning import plan
+
+    calls = []
+
+    def recorded(grounded, deadline):
+        calls.append(deadline - time.perf_counter())
+        return None
+
+    monkeypatch.setattr(tgc.transport, "anytime_plan", recorded)
+    domain, problem = choice("any-parcel")
+    assert plan(domain, problem, timeout=30).length == 4 and not calls
+    assert plan(domain, problem, timeout=30, budget=3).length == 4
+    assert len(calls) == 1 and 0 < calls[0] < 1.5
+
+
 def test_restarts_keep_the_plan_valid_and_never_worse():
     domain, problem = delivery()
     grounded = ground(domain, problem)

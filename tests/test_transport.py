@@ -17,10 +17,11 @@ from tgc.backends.sas import Operator
 from tgc.bounds import counted_task, lower_bound
 from tgc.errors import Source
 from tgc.loading import load_domain, load_problem
+from tgc.passes.ground import ground
 from tgc.passes.scrub import scrub
 from tgc.planning import plan
-from tgc.transport import cheapest_plan, moving_part, tour_bound, transport, transport_bound
-from tgc.validate import parse_plan, validate_plan
+from tgc.transport import anytime_plan, cheapest_plan, moving_part, tour_bound, transport, transport_bound
+from tgc.validate import Step, parse_plan, validate_plan
 
 
 def carrying(
@@ -127,8 +128,9 @@ GOALS = {"objects": {}, "kinds": {"kinds": True}, "both": {"both": True}}
 def test_the_bound_and_the_search_against_fast_downwards_optimum(goals, tmp_path):
     """On each generated problem the transport bound is at most Fast Downward's optimum (its
     own translator, blind A*) and mostly equal; cheapest_plan with it finds that optimum, by a
-    plan the problem accepts at that cost, and stopped early, an f-layer no greater."""
-    pairs = []
+    plan the problem accepts at that cost, and stopped early, an f-layer no greater; weighted
+    (w = 2), a plan at most twice as dear and no bound; anytime_plan, the optimum."""
+    pairs, expanded = [], []
     for seed in range(24):
         files, domain, problem, task, costs = generated(seed, tmp_path / str(seed), **GOALS[goals])
         shaped = transport(task, costs) if task.verdict is None else None
@@ -142,7 +144,14 @@ def test_the_bound_and_the_search_against_fast_downwards_optimum(goals, tmp_path
         assert validate_plan(domain, problem, steps).cost == optimum
         stopped = cheapest_plan(task, shaped, time.perf_counter() + 30, states=1)
         assert not stopped.finished and stopped.plan is None and 0 < stopped.reached <= optimum
+        weighted = cheapest_plan(task, shaped, time.perf_counter() + 30, weight=2)
+        assert optimum <= weighted.cost <= 2 * optimum and weighted.reached == 0, seed  # no bound
+        expanded.append((found.expanded, weighted.expanded))
+        anytime = anytime_plan(ground(domain, problem), time.perf_counter() + 30)  # A* last: the optimum
+        assert validate_plan(domain, problem, [Step(*step) for step in anytime]).cost == optimum, seed
     assert len(pairs) >= 20 and all(0 < found <= optimum for found, optimum in pairs), pairs
+    a_star, weighted = (sum(counts) for counts in zip(*expanded))
+    assert weighted < a_star, (a_star, weighted)  # weighting makes for fewer expansions (~110 against 140-270)
     # a kind's goal may take any of its objects: the bound takes the nearest for each at once
     assert sum(found == optimum for found, optimum in pairs) >= len(pairs) // (2 if goals != "kinds" else 3), pairs
 
