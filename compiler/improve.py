@@ -514,7 +514,7 @@ class _Reorderer:
         self.fillers: dict[tuple[str, int], set[str]] = defaultdict(set)  # (name, position): objects
         for name, position, filler in self.slots:
             self.fillers[(name, position)].add(filler)
-        self.listed: tuple[list, list] = ([], [])  # the work a kick's swaps were last listed for, and they
+        self.listed: tuple[list, list] = ([], [])  # a kick's swaps: the work they were last listed for, and they
         self.named: dict[tuple, _Options] = {}  # options(), kept
         self.links: dict[tuple[_Op, int], frozenset[str]] = {}  # linked(), kept
         self.swap_rng = random.Random(0)
@@ -607,10 +607,10 @@ class _Reorderer:
 
     def swapped(self, schedule: _Schedule, one: str, other: str, only: int | None) -> tuple[list, int] | None:
         """The schedule's work with `one` and `other` swapped in every step that names either
-        (or in step `only`), each keeping the objects of what links it to the plan's other steps
-        (the item a pick holds for the put after it; see _Renamed), and the first step changed; None where a
-        step has no action to become, or none of the first's applies where it stands (but for
-        the moves)."""
+        (or in step `only`), each keeping the objects of what links it to the plan's other
+        steps (the item a pick holds for the put after it; see _Renamed), and the first step
+        changed; None where a step has no action to become, or none of the first's applies
+        where it stands (but for the moves)."""
         swap = {one: other, other: one}
         changed, first = list(schedule.work), None
         for k, op in enumerate(schedule.work):
@@ -718,15 +718,12 @@ def improve(
     ground task."""
     clock = clock or Clock(deadline)
     task = _Task(grounded)
-    plan = [task.ops[step] for step in steps if step in task.ops]  # the rest change nothing
-    states = task.run(plan)
-    if states is None or not task.is_goal(states[-1]):
+    plan = _plan_of(task, steps)
+    if plan is None:
         return None
-    for other in others:
-        found = [task.ops[step] for step in other if step in task.ops]
-        reached = task.run(found)
-        if reached is not None and task.is_goal(reached[-1]) and _cost(found) < _cost(plan):
-            plan = found
+    for other in map(functools.partial(_plan_of, task), others):
+        if other is not None and _cost(other) < _cost(plan):
+            plan = other
     reorderer = _reorderer(task, plan, clock)
     if reorderer is not None:
         plan = _shorter(plan, _reorder(reorderer, plan, restarts=False))
@@ -744,6 +741,13 @@ def improve(
     if restarts and reorderer is not None:
         plan = _eliminate(task, _shorter(plan, _reorder(reorderer, plan, restarts=True, patience=patience)), clock)
     return [(op.action.name, op.action.args) for op in plan]
+
+
+def _plan_of(task: _Task, steps: list[tuple]) -> list[_Op] | None:
+    """`steps` ((action, args) pairs) as the task's operators, where they are a plan of it."""
+    plan = [task.ops[step] for step in steps if step in task.ops]  # the rest change nothing
+    states = task.run(plan)
+    return plan if states is not None and task.is_goal(states[-1]) else None
 
 
 def _shorter(plan: list[_Op], other: list[_Op]) -> list[_Op]:
