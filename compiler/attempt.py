@@ -29,8 +29,9 @@ IMPROVE_WORK_PER_STEP = 4_000  # and per step of the plan: a short plan of a sma
 # plan, often optimal already, is not held up by kicks to the end of its work
 IMPROVE_PATIENCE = 4
 # with a budget, where one hand carries (tgc.transport), weighted A* over the moves contracted
-# gets this share of what is left of it before iterated local search improves the better plan
-BUDGET_SEARCH_SHARE = 0.5
+# gets this share of what is left of it before iterated local search improves the better plan,
+# where that share is at least BUDGET_SEARCH_LEAST seconds (its SAS+ task alone takes 0.1-0.3 s)
+BUDGET_SEARCH_SHARE, BUDGET_SEARCH_LEAST = 0.5, 0.25
 IMPROVE_CAP = 10.0  # seconds: where the default improvement's work takes longer, it stops, and says so
 VALIDATE_RESERVE = 0.03  # with a budget: the time left to validate the improved plan
 
@@ -118,7 +119,8 @@ class _Grounding(threading.Thread):
             from tgc.transport import anytime_plan
 
             share = BUDGET_SEARCH_SHARE * (clock.deadline - time.perf_counter())
-            others = tuple(filter(None, [anytime_plan(self.grounded, time.perf_counter() + share)]))
+            if share >= BUDGET_SEARCH_LEAST:
+                others = tuple(filter(None, [anytime_plan(self.grounded, time.perf_counter() + share)]))
         better = improve(
             self.grounded, plan, depth=IMPROVE_DEPTH, restarts=True, clock=clock, patience=patience, others=others
         )

@@ -282,8 +282,8 @@ def test_a_cheaper_plan_found_another_way_is_improved_instead():
 
 def test_a_budget_searches_over_the_moves_contracted_and_the_default_does_not(monkeypatch):
     """With a budget, tgc.transport's weighted A* gets a share of it and its plan is improved
-    where it is cheaper; the default's fixed work (the same plan on any machine) runs no search
-    that depends on the wall."""
+    where it is cheaper (not where the share would not pay for its SAS+ task); the default's
+    fixed work (the same plan on any machine) runs no search that depends on the wall."""
     import tgc.transport
     from tgc.planning import plan
 
@@ -298,6 +298,7 @@ def test_a_budget_searches_over_the_moves_contracted_and_the_default_does_not(mo
     assert plan(domain, problem, timeout=30).length == 4 and not calls
     assert plan(domain, problem, timeout=30, budget=3).length == 4
     assert len(calls) == 1 and 0 < calls[0] < 1.5
+    assert plan(domain, problem, timeout=30, budget=0.3).length == 4 and len(calls) == 1  # no time for it
 
 
 def test_restarts_keep_the_plan_valid_and_never_worse():
