@@ -210,9 +210,8 @@ class Transport:
             roads.away([roads.positions[n] for k, _, _, _ in g.puts for n in put_sites[(g.goal, k)]]) for g in goals
         ]
         self.to_end = roads.towards(self.ends)
-        # per goal, its puts' objects as rows: the object of each row, what its put costs, the
-        # route from every position to one of its puts, and the row of each object (-1: none)
-        self.put_objects = [numpy.array([k for k, _, _, _ in g.puts], dtype=numpy.int64) for g in goals]
+        # per goal, its puts' objects as rows: what each row's put costs, the route from every
+        # position to one of its puts, and the row of each object (-1: none)
         self.put_costs = [numpy.array([c for _, _, c, _ in g.puts], dtype=numpy.int64) for g in goals]
         self.to_puts = [
             numpy.array([self.to_put[(g.goal, k)] for k, _, _, _ in g.puts], dtype=numpy.int64).reshape(
@@ -221,9 +220,9 @@ class Transport:
             for g in goals
         ]
         self.put_row = []
-        for rows in self.put_objects:
+        for g in goals:
             row = numpy.full(len(objects), -1, dtype=numpy.int64)
-            row[rows] = numpy.arange(len(rows))
+            row[[k for k, _, _, _ in g.puts]] = numpy.arange(len(g.puts))
             self.put_row.append(row)
         # per goal, the ways its object may come from another goal's put, all at once: that
         # goal, where it is picked up again (one of that goal's put positions), and the route
