@@ -229,24 +229,28 @@ def _transport_search(domain: ir.Domain, problem: ir.Problem, counted, until: fl
 
 
 def counted_task(domain: ir.Domain, problem: ir.Problem):
-    """tgc's SAS+ task of the problem (tgc.backends.sas.pruned_task) and its operators' costs
-    (the actions' own where it is judged by cost, else steps); None where tgc cannot ground or
-    translate it."""
-    from tgc.backends.sas import pruned_task
+    """tgc's SAS+ task of the problem and its operators' costs (see counted_of); None where
+    tgc cannot ground or translate it."""
     from tgc.passes.ground import ground
 
     try:
         grounded = ground(domain, problem)
+    except TgcError:
+        return None
+    return counted_of(grounded)
+
+
+def counted_of(grounded):
+    """The SAS+ task of a ground task (tgc.backends.sas.pruned_task) and its operators' costs
+    (the actions' own where it is judged by cost, else steps); None where tgc cannot translate
+    it."""
+    from tgc.backends.sas import pruned_task
+
+    try:
         task = pruned_task(grounded)
     except TgcError:
         return None
-    return task, operator_costs(grounded, task)
-
-
-def operator_costs(grounded, task) -> list[int]:
-    """What each operator of `task` (the SAS+ task of `grounded`) costs: its action's own cost
-    where the problem is judged by cost, else a step."""
-    return [op.cost if grounded.metric else 1 for op in task.operators]
+    return task, [op.cost if grounded.metric else 1 for op in task.operators]
 
 
 def _goal_action_cost(domain: ir.Domain) -> int:

@@ -36,8 +36,6 @@ from dataclasses import dataclass
 
 import numpy
 
-from tgc.errors import TgcError
-
 UNREACHABLE = 10**9  # an assignment's cost where no route exists
 TOUR_EVENTS = 20  # of the tour bound's dynamic program (an array of 2^n by n: 84 MB at 20)
 ANYTIME_WEIGHTS = (2, 1.5, 1.25, 1)  # anytime_plan's weighted A* runs, in turn
@@ -542,14 +540,11 @@ def anytime_plan(grounded, deadline: float) -> list[tuple[str, tuple[str, ...]]]
     1, is A*: where it finishes, its plan is the task's optimum), as (action, args) steps, moves
     included; None where the task is not shaped as the transport bound needs, or no plan is
     found in time."""
-    from tgc.backends.sas import pruned_task
-    from tgc.bounds import operator_costs
+    from tgc.bounds import counted_of
 
-    try:
-        task = pruned_task(grounded)
-    except TgcError:
+    if (counted := counted_of(grounded)) is None:
         return None
-    costs = operator_costs(grounded, task)
+    task, costs = counted
     shaped = transport(task, costs)
     best = None
     for weight in ANYTIME_WEIGHTS if shaped is not None else ():

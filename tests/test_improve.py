@@ -19,9 +19,13 @@ COSTS = ROOT / "tests" / "data" / "costs"
 CARRY = ROOT / "examples" / "authoring"
 
 
+def read_pddl(domain_file, problem_file):
+    domain = parse_domain(read_source(domain_file))
+    return domain, parse_problem(read_source(problem_file), domain)
+
+
 def roads(metric: bool):
-    domain = parse_domain(read_source(COSTS / "roads-domain.pddl"))
-    problem = parse_problem(read_source(COSTS / "roads-problem.pddl"), domain)
+    domain, problem = read_pddl(COSTS / "roads-domain.pddl", COSTS / "roads-problem.pddl")
     if not metric:
         problem = ir.Problem(problem.name, domain.name, problem.objects, problem.init, problem.goal)
     return domain, problem
@@ -83,8 +87,7 @@ DELIVERY = ROOT / "tests" / "data" / "delivery"
 
 
 def delivery():
-    domain = parse_domain(read_source(DELIVERY / "domain.pddl"))
-    return domain, parse_problem(read_source(DELIVERY / "problem.pddl"), domain)
+    return read_pddl(DELIVERY / "domain.pddl", DELIVERY / "problem.pddl")
 
 
 def steps(text: str) -> list[tuple[str, tuple[str, ...]]]:
@@ -196,8 +199,7 @@ CHOICE = ROOT / "tests" / "data" / "choice"
 
 
 def choice(name: str):
-    domain = parse_domain(read_source(CHOICE / "domain.pddl"))
-    return domain, parse_problem(read_source(CHOICE / f"{name}.pddl"), domain)
+    return read_pddl(CHOICE / "domain.pddl", CHOICE / f"{name}.pddl")
 
 
 FETCH_FAR = """
