@@ -126,9 +126,31 @@ def test_fast_problem_reader_gives_the_grammars_ir():
         assert _with_spans(fast) == _with_spans(grammar.parse(source)), path
 
 
+def test_fast_problem_reader_gives_the_grammars_ir_on_the_projects_own_problems():
+    """Every problem file of the repository the fast reader reads (action costs' function values
+    and metric included) gives the grammar's IR, spans included."""
+    paths = [p for p in sorted(ROOT.glob("[et]*/**/*.pddl")) if "domain" not in p.name and "(problem" in p.read_text()]
+    read = 0
+    for path in paths:
+        source = read_source(path)
+        fast = read_problem(source)
+        if fast is not None:
+            read += 1
+            assert _with_spans(fast) == _with_spans(grammar.parse(source)), path
+    costs = read_problem(read_source(ROOT / "tests" / "data" / "costs" / "roads-problem.pddl"))
+    assert costs is not None and costs.metric and len(costs.function_values) == 3
+    assert read > 20
+
+
 @pytest.mark.parametrize(
     "text",
     [
+        "(define (problem p) (:domain d) (:init (= (f a) 1.5)) (:goal (at a)))",
+        "(define (problem p) (:domain d) (:init (= (f a) -1)) (:goal (at a)))",
+        "(define (problem p) (:domain d) (:init (= (f ?x) 1)) (:goal (at a)))",
+        "(define (problem p) (:domain d) (:init (= (and a) 1)) (:goal (at a)))",
+        "(define (problem p) (:domain d) (:goal (at a)) (:metric maximize (total-cost)))",
+        "(define (problem p) (:domain d) (:goal (at a)) (:metric minimize (f a)))",
         "(define (problem p) (:domain d) (:objects a) (:init (at a)) (:goal (forall (?x) (at ?x))))",
         "(define (problem p) (:domain d) (:init (= a a)) (:goal (at a)))",
         "(define (problem p) (:domain d) (:objects a - (either t u)) (:goal (at a)))",
@@ -138,8 +160,9 @@ def test_fast_problem_reader_gives_the_grammars_ir():
     ],
 )
 def test_fast_problem_reader_declines_the_unusual(text):
-    """Quantifiers, equality, either types, disjunction, a syntax error, a domain: the grammar
-    reads these (and reports the error with its position)."""
+    """Function values that are no whole number or no function of objects, a metric tgc does
+    not plan with, quantifiers, equality, either types, disjunction, a syntax error, a domain:
+    the grammar reads these (and reports the error with its position)."""
     assert read_problem(Source("p.pddl", text)) is None
 
 

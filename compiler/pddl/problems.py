@@ -1,5 +1,6 @@
-"""A fast reader for the usual shape of PDDL problem files: objects, init facts and a goal
-that is a conjunction of (negated) atoms, which is every Taskography problem.
+"""A fast reader for the usual shape of PDDL problem files: objects, init facts (and the
+function values of action costs), a goal that is a conjunction of (negated) atoms and a metric
+of total cost, which is every Taskography problem and most of the IPC's.
 
 Reading a problem is most of `tgc plan`'s own work on a scrubbed problem, and thousands of init
 facts are thousands of tokens through Lark's lexer and parser. This reader tokenizes with one
@@ -15,6 +16,7 @@ import re
 
 from tgc import ir
 from tgc.errors import Source, Span
+from tgc.limits import MAX_INT_DIGITS
 from tgc.pddl.requirements import UNSUPPORTED_REQUIREMENTS
 
 _TOKEN = re.compile(r";[^\n]*|[()]|[^\s();]+")
@@ -80,13 +82,16 @@ def read_problem(source: Source) -> ir.Problem | None:
             raise _Declined
     except _Declined:
         return None
+    facts, values = found.get(":init", ((), ()))
     return ir.Problem(
         name,
         found.get(":domain", ""),
         found.get(":objects", ()),
-        found.get(":init", ()),
+        facts,
         found.get(":goal", ir.TRUE),
         span,
+        metric=found.get(":metric", False),
+        function_values=values,
     )
 
 
@@ -116,24 +121,47 @@ def _objects(tokens: _Tokens) -> tuple[ir.TypedName, ...]:
     return tuple(out + [ir.TypedName(n, ir.OBJECT, s) for n, s in pending])
 
 
-def _atom(tokens: _Tokens) -> ir.Atom:
-    """`(p a b)` after its "(" has been read."""
-    predicate, span = tokens.name()
-    if predicate in ("and", "not", "or", "imply", "exists", "forall", "either"):
-        raise _Declined  # a keyword where the grammar wants an atom: let it say so
+def _named(tokens: _Tokens) -> tuple[str, tuple[ir.Constant, ...], Span]:
+    """`(p a b)` (an atom, or a function term) after its "(" has been read: name, args, span."""
+    name, span = tokens.name()
+    if name in ("and", "not", "or", "imply", "exists", "forall", "either"):
+        raise _Declined  # a keyword where the grammar wants a name: let it say so
     args = []
     while tokens.peek() != ")":
         args.append(ir.Constant(*tokens.name()))
     tokens.next()
-    return ir.Atom(predicate, tuple(args), span)
+    return name, tuple(args), span
 
 
-def _init(tokens: _Tokens) -> tuple[ir.Atom, ...]:
-    facts = []
+def _atom(tokens: _Tokens) -> ir.Atom:
+    return ir.Atom(*_named(tokens))
+
+
+def _init(tokens: _Tokens) -> tuple[tuple[ir.Atom, ...], tuple[tuple[ir.FunctionTerm, int], ...]]:
+    """The facts, and the function values but total-cost's (`(= (road-length a b) 5)`)."""
+    facts, values = [], []
     while tokens.peek() == "(":
         tokens.next()
-        facts.append(_atom(tokens))
-    return tuple(facts)
+        if tokens.peek() != "=":
+            facts.append(_atom(tokens))
+            continue
+        tokens.next()
+        tokens.expect("(")
+        term = ir.FunctionTerm(*_named(tokens))
+        number = tokens.next()
+        if not number.isdigit() or len(number.lstrip("0")) > MAX_INT_DIGITS:
+            raise _Declined  # the grammar's reader says what is wrong with it
+        tokens.expect(")")
+        if term.function != ir.TOTAL_COST:
+            values.append((term, int(number)))
+    return tuple(facts), tuple(values)
+
+
+def _metric(tokens: _Tokens) -> bool:
+    """`minimize (total-cost)`, the one metric tgc plans with (the grammar's reader refuses others)."""
+    for word in ("minimize", "(", ir.TOTAL_COST, ")"):
+        tokens.expect(word)
+    return True
 
 
 def _goal(tokens: _Tokens) -> ir.Formula:
@@ -160,4 +188,11 @@ def _literal(tokens: _Tokens) -> ir.Formula:
     return _atom(tokens)
 
 
-_SECTIONS = {":domain": _domain, ":requirements": _requirements, ":objects": _objects, ":init": _init, ":goal": _goal}
+_SECTIONS = {
+    ":domain": _domain,
+    ":requirements": _requirements,
+    ":objects": _objects,
+    ":init": _init,
+    ":goal": _goal,
+    ":metric": _metric,
+}
