@@ -5,6 +5,7 @@ every plan checked by tgc's validator and, where unified-planning reads the file
 coverage, validity, the median wall ratio and the cost ratio, per domain folder and in all.
 
     python benchmarks/ipc.py FOLDER [--smallest 2] [--timeout 60] [--tgc-args "--planner ff"]
+                               [--cold] [--repeat N]
 
 A domain folder holds `domain.pddl` and problems, or per problem `domain_P.pddl` / `P-domain.pddl`
 beside `P.pddl` (both layouts of Fast Downward's collection). Not run in CI: point it at a copy
@@ -75,31 +76,51 @@ def _up_valid(domain: Path, problem: Path, steps) -> bool | None:
         return None
 
 
-def compare(domain: Path, problem: Path, timeout: float, tgc_args: list[str]) -> dict:
+def _forget_pddl_domains() -> None:
+    """tgc's cache of PDDL domain files emptied (the built-ins' entries kept): a cold read."""
+    from tgc.cache import cache_dir
+
+    folder = cache_dir()
+    for entry in folder.glob("pddl-domain-*.json") if folder is not None and folder.is_dir() else ():
+        entry.unlink(missing_ok=True)
+
+
+def compare(
+    domain: Path, problem: Path, timeout: float, tgc_args: list[str], cold: bool = False, repeat: int = 1
+) -> dict:
+    """One problem's row: each planner run `repeat` times, in turn with the other (so a phase of
+    a loaded machine slows both), its wall the median; the plans are the last run's."""
     from tgc.backends.planners.fast_downward import driver
 
     with tempfile.TemporaryDirectory(prefix="tgc-ipc-") as tmp:
         work = Path(tmp)
         plan_file = work / "tgc.plan"
-        ours_wall, ours = _run(
-            [sys.executable, "-m", "tgc", "plan", str(domain), str(problem), "--out", str(plan_file), *tgc_args],
-            work,
-            timeout,
-        )
-        theirs_wall, theirs = _run(
-            [
-                sys.executable,
-                str(driver()),
-                "--plan-file",
-                "fd.plan",
-                "--alias",
-                "lama-first",
-                str(domain),
-                str(problem),
-            ],
-            work,
-            timeout,
-        )
+        ours_walls, theirs_walls = [], []
+        for _ in range(repeat):
+            if cold:
+                _forget_pddl_domains()
+            wall, ours = _run(
+                [sys.executable, "-m", "tgc", "plan", str(domain), str(problem), "--out", str(plan_file), *tgc_args],
+                work,
+                timeout,
+            )
+            ours_walls.append(wall)
+            wall, theirs = _run(
+                [
+                    sys.executable,
+                    str(driver()),
+                    "--plan-file",
+                    "fd.plan",
+                    "--alias",
+                    "lama-first",
+                    str(domain),
+                    str(problem),
+                ],
+                work,
+                timeout,
+            )
+            theirs_walls.append(wall)
+        ours_wall, theirs_wall = statistics.median(ours_walls), statistics.median(theirs_walls)
         row = {"domain": domain.parent.name, "problem": problem.name}
         for who, wall, run, path in (
             ("tgc", ours_wall, ours, plan_file),
@@ -131,6 +152,15 @@ def main() -> int:
     parser.add_argument("--smallest", type=int, default=2, help="problems per domain, smallest first (default: 2)")
     parser.add_argument("--timeout", type=float, default=60.0, help="wall seconds per planner and problem")
     parser.add_argument("--tgc-args", default="", help="more options for tgc plan, e.g. '--planner ff'")
+    parser.add_argument(
+        "--cold",
+        action="store_true",
+        help="tgc reads each domain file afresh (its cache of PDDL domains emptied before each run); "
+        "by default a domain's problems after its first find it cached, as a user's runs do",
+    )
+    parser.add_argument(
+        "--repeat", type=int, default=1, help="runs of each planner per problem, in turn; walls are medians"
+    )
     args = parser.parse_args()
     folders = (
         [args.folder] if any(args.folder.glob("*.pddl")) else sorted(p for p in args.folder.iterdir() if p.is_dir())
@@ -138,7 +168,7 @@ def main() -> int:
     rows = []
     for folder in folders:
         for domain, problem in problems_of(folder)[: args.smallest]:
-            rows.append(compare(domain, problem, args.timeout, shlex.split(args.tgc_args)))
+            rows.append(compare(domain, problem, args.timeout, shlex.split(args.tgc_args), args.cold, args.repeat))
             r = rows[-1]
             ours = "solved" if r["tgc_solved"] else "refused" if r["tgc_refused"] else "-"
             theirs = "solved" if r["fd_solved"] else "-"
@@ -155,6 +185,7 @@ def main() -> int:
         f"{sum(r['fd_solved'] for r in rows)}, both {len(both)}; tgc refused {sum(r['tgc_refused'] for r in rows)}"
     )
     print(f"plans tgc's validator rejects: {len(invalid)}; tgc plans UP's validator rejects: {len(up_invalid)}")
+    print("tgc read every domain file afresh (--cold)" if args.cold else "tgc's cache of PDDL domains as it was")
     if both:
         ratio = statistics.median(r["tgc_wall"] / r["fd_wall"] for r in both)
         cheaper = sum(r["tgc_cost"] < r["fd_cost"] for r in both if r.get("tgc_cost") is not None)

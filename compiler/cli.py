@@ -1,17 +1,17 @@
 """The `tgc` command line: the commands of tgc.commands, registered in the order `tgc --help`
 lists them. Heavy libraries (unified_planning) are imported by the commands that need them
-only, so `tgc --help` and `tgc compile --to pddl` start fast."""
+only, and a run of one command registers (and imports) that command alone, so `tgc --help`
+and `tgc plan` start fast."""
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import logging
 import os
 import sys
 
 from tgc import __version__
-from tgc.commands import bench, plan, planners, report, sample, sat, scene, scrub, serve, suites, train, validate
-from tgc.commands import compile as compile_
 from tgc.commands.common import EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_OK
 from tgc.errors import STRICT_VARIABLE, TgcError, did_you_mean, forget_warnings
 
@@ -21,7 +21,11 @@ OUT_OF_MEMORY = (
 )
 _RESERVE: bytearray | None = bytearray(1 << 22)  # freed to say so when memory has run out
 
-COMMANDS = (compile_, scene, sample, plan, validate, scrub, planners, sat, bench, train, report, suites, serve)
+# each module of tgc.commands registers the command of its name
+COMMANDS = (
+    "compile", "scene", "sample", "plan", "validate", "scrub", "planners", "sat", "bench", "train", "report", "suites",
+    "serve",
+)  # fmt: skip
 
 
 class Parser(argparse.ArgumentParser):
@@ -56,7 +60,9 @@ class Parser(argparse.ArgumentParser):
         return True
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
+    """The parser of every command, or where `argv` names a command first, of that one alone
+    (what parses `argv` the same: a command's options are its own)."""
     parser = Parser(
         prog="tgc",
         description="tgc, the Taskography compiler: planning domains in YAML or PDDL, compiled through "
@@ -65,8 +71,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"tgc {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
     commands.required = True
-    for command in COMMANDS:
-        command.register(commands)
+    named = [argv[0]] if argv and argv[0] in COMMANDS else COMMANDS
+    for name in named:
+        importlib.import_module(f"tgc.commands.{name}").register(commands)
     _add_common_options(parser)
     for _, command in leaf_commands(parser):
         command.set_defaults(command_parser=command)
@@ -116,7 +123,7 @@ def run() -> None:
 
 def main(argv: list[str] | None = None) -> int:
     try:
-        args = build_parser().parse_args(argv)
+        args = build_parser(sys.argv[1:] if argv is None else argv).parse_args(argv)
     except TgcError as exc:  # an argument type's own check (an --out tgc cannot write)
         print(exc.render(), file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -7,7 +7,6 @@ A `TgcError` carries a `Span` into the text it came from, so the CLI can print
 from __future__ import annotations
 
 import bisect
-import difflib
 import logging
 import os
 import re
@@ -162,6 +161,7 @@ def _clipped(line: str, column: int) -> tuple[str, int]:
 
 STRICT_VARIABLE = "TGC_STRICT"  # set by `--strict`; the environment carries it to tgc's own children
 _warned: set[str] = set()
+_warnings_given = 0  # every warn() call, said or not: what a cache checks before it stores a value
 
 
 def strict() -> bool:
@@ -174,9 +174,16 @@ def forget_warnings() -> None:
     _warned.clear()
 
 
+def warnings_given() -> int:
+    """How many warnings were given in this process so far (said, or said before and not again)."""
+    return _warnings_given
+
+
 def warn(message: str, span: Span | None = None, hint: str | None = None, where: str | None = None) -> None:
     """Input tgc can go on with but the user should know about, printed once on stderr at its
     position; under --strict it is a TgcError instead."""
+    global _warnings_given
+    _warnings_given += 1
     problem = TgcError(message, span, hint, where)
     if strict():
         problem.hint = ((hint + "; ") if hint else "") + "an error because of --strict"
@@ -189,6 +196,8 @@ def warn(message: str, span: Span | None = None, hint: str | None = None, where:
 
 def did_you_mean(name: str, known: Iterable[str]) -> str | None:
     """The hint for an unknown name: the nearest known names, or the known ones if few."""
+    import difflib  # only where a name is unknown: not on every start
+
     known = sorted(set(known))
     close = difflib.get_close_matches(name, known, n=3, cutoff=0.6)
     if close:

@@ -60,7 +60,10 @@ def _load_domain(ref: str, params: dict[str, str]) -> Domain:
                 "--param applies to YAML specs; a PDDL domain has no parameters",
                 hint=f"drop --param {next(iter(params))}=...",
             )
-        return with_builtin_sections(parse_domain(source))
+        # a PDDL domain is one file: its text (and where it is) keys its IR, so a benchmark's
+        # every problem after the first neither imports the grammar nor compares it with built-ins
+        key = f"{path}\n{path.resolve()}\n{source.text}"
+        return cached("pddl-domain", key, lambda: with_builtin_sections(parse_domain(source)), Domain)
     return _read_spec(source, params)
 
 
@@ -111,12 +114,11 @@ def _names_only(domain: Domain) -> Domain:
 
 @lru_cache(maxsize=1)
 def _builtin_vocabularies() -> dict[str, tuple]:
-    """Each built-in's vocabulary, from a cache of its names alone (a whole domain takes ~12 ms
-    to read back; a user's PDDL domain is compared with all of them on every run)."""
-    return {
-        name: _vocabulary(cached("vocabulary", name, lambda name=name: _names_only(load_domain(name)), Domain))
-        for name in builtin_domains()
-    }
+    """Each built-in's vocabulary, from one cache entry of their names alone (a whole domain
+    takes ~12 ms to read back; a PDDL domain file is compared with all of them where it is read)."""
+    names = tuple(builtin_domains())
+    domains = cached("vocabularies", repr(names), lambda: tuple(_names_only(load_domain(n)) for n in names), tuple)
+    return {name: _vocabulary(domain) for name, domain in zip(names, domains)}
 
 
 @lru_cache(maxsize=None)

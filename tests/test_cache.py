@@ -1,6 +1,7 @@
-"""The per-user cache of compiled built-in domains: hits equal fresh builds, edits miss it, an
-unusable cache is skipped, and a cache is data: a planted file runs nothing and builds nothing
-but IR, and a folder others may write to is not read."""
+"""The per-user cache of compiled domains (built-ins and PDDL files): hits equal fresh builds,
+edits miss it, what warned is not kept, an unusable cache is skipped, it lets go of old entries,
+and a cache is data: a planted file runs nothing and builds nothing but IR, and a folder others
+may write to is not read."""
 
 from __future__ import annotations
 
@@ -11,9 +12,13 @@ import sys
 
 import pytest
 
+from conftest import ROOT
 from tgc import cache, ir
+from tgc.errors import forget_warnings
 from tgc.ir import serialize
 from tgc.loading import load_domain
+
+DATA = ROOT / "tests" / "data"
 
 
 def test_a_cached_domain_equals_a_fresh_build(tmp_path, monkeypatch):
@@ -111,3 +116,55 @@ def test_an_unwritable_cache_is_skipped(tmp_path, monkeypatch):
     monkeypatch.setenv("XDG_CACHE_HOME", str(blocked))  # a file where the folder should be
     assert cache.cached("test", "k", lambda: ir.Type("built"), ir.Type) == ir.Type("built")
     assert os.listdir(tmp_path / "tgc") == [entry.name]
+
+
+def _grammar_imported(domain, cache_home) -> bool:
+    """Whether reading `domain` in a fresh process imported the PDDL grammar (and lark)."""
+    read = "import sys; from tgc.loading import load_domain; load_domain(sys.argv[1]); "
+    read += "print('tgc.pddl.grammar' in sys.modules, 'lark' in sys.modules)"
+    env = {**os.environ, "XDG_CACHE_HOME": str(cache_home)}
+    out = subprocess.run([sys.executable, "-c", read, str(domain)], env=env, capture_output=True, text=True, check=True)
+    return out.stdout.split() == ["True", "True"]
+
+
+def test_a_pddl_domain_file_is_parsed_once(tmp_path, monkeypatch):
+    domain = tmp_path / "choice.pddl"
+    domain.write_text((DATA / "choice" / "domain.pddl").read_text())
+    assert _grammar_imported(domain, tmp_path) and not _grammar_imported(domain, tmp_path)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    again = load_domain(str(domain))
+    monkeypatch.setenv("TGC_CACHE", "0")
+    fresh = load_domain(str(domain))
+    assert again == fresh and str(again.actions[0].span) == str(fresh.actions[0].span)
+    assert again.actions[0].span.source.name == str(domain)  # errors still point into the file
+    monkeypatch.delenv("TGC_CACHE")
+    domain.write_text(domain.read_text().replace("(:action ", "(:action renamed-", 1))  # an edit misses
+    assert _grammar_imported(domain, tmp_path) and load_domain(str(domain)) != fresh
+    elsewhere = tmp_path / "copy.pddl"
+    elsewhere.write_text(domain.read_text())  # the same text elsewhere: its own spans
+    assert load_domain(str(elsewhere)).actions[0].span.source.name == str(elsewhere)
+
+
+def test_a_domain_whose_reading_warned_is_not_stored(tmp_path, monkeypatch, caplog):
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    domain = ROOT / "examples" / "pddl" / "either.pddl"  # a predicate repeats a parameter name
+    for _ in range(2):
+        forget_warnings()
+        caplog.clear()
+        load_domain(str(domain))
+        assert "repeats parameter ?c" in caplog.text  # said again: it was read again
+    assert not list((tmp_path / "tgc").glob("pddl-domain-*.json"))
+
+
+def test_the_cache_lets_go_of_the_entries_used_longest_ago(tmp_path, monkeypatch):
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.setattr(cache, "ENTRIES", 8)
+    for key in range(8):
+        cache.cached("test", str(key), lambda key=key: ir.Type(f"t{key}"), ir.Type)
+    (tmp_path / "tgc" / "unrelated.txt").write_text("")  # not the cache's: kept
+    used = cache.cached("test", "0", lambda: ir.Type("rebuilt"), ir.Type)  # the oldest, used again
+    assert used == ir.Type("t0") and len(list((tmp_path / "tgc").glob("*.json"))) == 8
+    cache.cached("test", "new", lambda: ir.Type("new"), ir.Type)  # a 9th: down to 6, t0 among them
+    assert len(list((tmp_path / "tgc").glob("*.json"))) == 6 and (tmp_path / "tgc" / "unrelated.txt").exists()
+    assert cache.cached("test", "0", lambda: ir.Type("rebuilt"), ir.Type) == ir.Type("t0")
+    assert cache.cached("test", "1", lambda: ir.Type("rebuilt"), ir.Type) == ir.Type("rebuilt")

@@ -22,6 +22,19 @@ def test_help_describes_every_option():
         assert option in sub.stdout
 
 
+def test_a_command_registers_and_imports_itself_alone():
+    from tgc.cli import COMMANDS, build_parser, leaf_commands
+
+    assert {name.split()[1] for name, _ in leaf_commands(build_parser())} == set(COMMANDS)
+    assert {name.split()[1] for name, _ in leaf_commands(build_parser(["plan", "x.pddl"]))} == {"plan"}
+    assert {name.split()[1] for name, _ in leaf_commands(build_parser(["--version"]))} == set(COMMANDS)
+    code = "import sys\nfrom tgc.cli import main\ntry:\n    main(['plan', '--help'])\nexcept SystemExit:\n    pass\n"
+    code += "print('loaded:', *sorted(m for m in sys.modules if m.startswith('tgc.commands.')))"
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert "usage: tgc plan" in result.stdout
+    assert result.stdout.split("loaded:")[1].split() == ["tgc.commands.common", "tgc.commands.plan"]
+
+
 def test_compile_builtin_to_pddl(tmp_path):
     result = run_tgc("compile", "rearrangement", "--problem", EXAMPLE, "--out", tmp_path)
     assert result.returncode == 0, result.stderr
