@@ -149,6 +149,9 @@ def test_fast_problem_reader_gives_the_grammars_ir_on_the_projects_own_problems(
         "(define (problem p) (:domain d) (:init (= (f a) -1)) (:goal (at a)))",
         "(define (problem p) (:domain d) (:init (= (f ?x) 1)) (:goal (at a)))",
         "(define (problem p) (:domain d) (:init (= (and a) 1)) (:goal (at a)))",
+        "(define (problem p) (:domain d) (:init (= (f a) \u0663)) (:goal (at a)))",  # an Arabic-Indic 3
+        "(define (problem p) (:domain d) (:init (increase a)) (:goal (at a)))",
+        "(define (problem p) (:domain d) (:init (at a)) (:goal (when a)))",
         "(define (problem p) (:domain d) (:goal (at a)) (:metric maximize (total-cost)))",
         "(define (problem p) (:domain d) (:goal (at a)) (:metric minimize (f a)))",
         "(define (problem p) (:domain d) (:objects a) (:init (at a)) (:goal (forall (?x) (at ?x))))",

@@ -16,12 +16,14 @@ import re
 
 from tgc import ir
 from tgc.errors import Source, Span
+from tgc.ir.check import PDDL_KEYWORDS
 from tgc.limits import MAX_INT_DIGITS
 from tgc.pddl.requirements import UNSUPPORTED_REQUIREMENTS
 
 _TOKEN = re.compile(r";[^\n]*|[()]|[^\s();]+")
 _NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*")
 _REQUIREMENT = re.compile(r":[A-Za-z][A-Za-z0-9_\-]*")
+_WHOLE_NUMBER = re.compile(r"[0-9]+")  # ASCII, as the grammar's NUMBER (str.isdigit takes "²" and "٣")
 
 
 class _Declined(Exception):
@@ -124,7 +126,7 @@ def _objects(tokens: _Tokens) -> tuple[ir.TypedName, ...]:
 def _named(tokens: _Tokens) -> tuple[str, tuple[ir.Constant, ...], Span]:
     """`(p a b)` (an atom, or a function term) after its "(" has been read: name, args, span."""
     name, span = tokens.name()
-    if name in ("and", "not", "or", "imply", "exists", "forall", "either"):
+    if name in PDDL_KEYWORDS:
         raise _Declined  # a keyword where the grammar wants a name: let it say so
     args = []
     while tokens.peek() != ")":
@@ -149,7 +151,7 @@ def _init(tokens: _Tokens) -> tuple[tuple[ir.Atom, ...], tuple[tuple[ir.Function
         tokens.expect("(")
         term = ir.FunctionTerm(*_named(tokens))
         number = tokens.next()
-        if not number.isdigit() or len(number.lstrip("0")) > MAX_INT_DIGITS:
+        if not _WHOLE_NUMBER.fullmatch(number) or len(number.lstrip("0")) > MAX_INT_DIGITS:
             raise _Declined  # the grammar's reader says what is wrong with it
         tokens.expect(")")
         if term.function != ir.TOTAL_COST:
