@@ -63,7 +63,10 @@ def _load_domain(ref: str, params: dict[str, str]) -> Domain:
         # a PDDL domain is one file: its text (and where it is) keys its IR, so a benchmark's
         # every problem after the first neither imports the grammar nor compares it with built-ins
         key = f"{path}\n{path.resolve()}\n{source.text}"
-        return cached("pddl-domain", key, lambda: with_builtin_sections(parse_domain(source)), Domain)
+        domain = cached("pddl-domain", key, lambda: with_builtin_sections(parse_domain(source)), Domain)
+        if domain.scene is not None and log.isEnabledFor(logging.INFO):  # cached or not, -v says so
+            _tell_twin(domain)
+        return domain
     return _read_spec(source, params)
 
 
@@ -76,13 +79,19 @@ def with_builtin_sections(domain: Domain) -> Domain:
     twin = builtin_twin(domain)
     if twin is None:
         return domain
+    builtin = load_domain(twin)
+    return dataclasses.replace(domain, scene=builtin.scene, relations=builtin.relations)
+
+
+def _tell_twin(domain: Domain) -> None:
+    """-v's note, once a process per file, that a PDDL domain file is a built-in."""
     if domain.span and domain.span.source.name not in _told:
         _told.add(domain.span.source.name)
         log.info(
-            "%s is the built-in domain '%s': its scene binding and SCRUB relations apply", domain.span.source.name, twin
+            "%s is the built-in domain '%s': its scene binding and SCRUB relations apply",
+            domain.span.source.name,
+            builtin_twin(domain),
         )
-    builtin = load_domain(twin)
-    return dataclasses.replace(domain, scene=builtin.scene, relations=builtin.relations)
 
 
 def builtin_twin(domain: Domain) -> str | None:

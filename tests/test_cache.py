@@ -5,6 +5,7 @@ may write to is not read."""
 
 from __future__ import annotations
 
+import logging
 import os
 import pickle
 import subprocess
@@ -12,9 +13,9 @@ import sys
 
 import pytest
 
-from conftest import ROOT
-from tgc import cache, ir
-from tgc.errors import forget_warnings
+from conftest import OFFICIAL_PDDL, ROOT, needs_official
+from tgc import cache, ir, loading
+from tgc.errors import warnings_given
 from tgc.ir import serialize
 from tgc.loading import load_domain
 
@@ -145,15 +146,43 @@ def test_a_pddl_domain_file_is_parsed_once(tmp_path, monkeypatch):
     assert load_domain(str(elsewhere)).actions[0].span.source.name == str(elsewhere)
 
 
-def test_a_domain_whose_reading_warned_is_not_stored(tmp_path, monkeypatch, caplog):
+def test_a_domain_whose_reading_warned_is_not_stored(tmp_path, monkeypatch):
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     domain = ROOT / "examples" / "pddl" / "either.pddl"  # a predicate repeats a parameter name
     for _ in range(2):
-        forget_warnings()
-        caplog.clear()
+        before = warnings_given()
         load_domain(str(domain))
-        assert "repeats parameter ?c" in caplog.text  # said again: it was read again
+        assert warnings_given() > before  # warned again: it was read again
     assert not list((tmp_path / "tgc").glob("pddl-domain-*.json"))
+
+
+class _Said(logging.Handler):
+    """What tgc's log said, whatever a CLI run in this process did to its handlers."""
+
+    def __init__(self):
+        super().__init__(logging.INFO)
+        self.lines: list[str] = []
+
+    def emit(self, record):
+        self.lines.append(record.getMessage())
+
+
+@needs_official
+def test_a_cached_official_domain_file_is_still_said_to_be_its_builtin(tmp_path, monkeypatch):
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    said, log = _Said(), logging.getLogger("tgc")
+    monkeypatch.setattr(log, "level", logging.INFO)
+    log.addHandler(said)
+    try:
+        for _ in range(2):  # read, then read back from the cache
+            loading._told.clear()
+            domain = load_domain(str(OFFICIAL_PDDL / "taskographyv2tiny1scrub.pddl"))
+            assert domain.relations == load_domain("rearrangement").relations
+            assert sum("is the built-in domain 'rearrangement'" in line for line in said.lines) == 1
+            said.lines.clear()
+    finally:
+        log.removeHandler(said)
+    assert list((tmp_path / "tgc").glob("pddl-domain-*.json"))
 
 
 def test_the_cache_lets_go_of_the_entries_used_longest_ago(tmp_path, monkeypatch):
