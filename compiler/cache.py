@@ -52,10 +52,11 @@ def _fingerprint() -> str:
     return digest.hexdigest()
 
 
-def cached(kind: str, key: str, build: Callable[[], T], expected: type) -> T:
+def cached(kind: str, key: str, build: Callable[[], T], expected: type, check: Callable[[T], bool] | None = None) -> T:
     """`build()`, or what it returned last time for the same kind, key and tgc files: IR stored
     as JSON (tgc.ir.serialize, which builds nothing but IR nodes), read back only from a folder
-    this user owns that no one else may write to, and used only where it is an `expected`. A
+    this user owns that no one else may write to, and used only where it is an `expected` (that
+    passes `check`, where given: the items of a tuple, say). A
     cache that cannot be used is skipped (a -v note says why): the value is built again. A value
     whose building warned is not stored: read back, it would not warn again."""
     folder = cache_dir()
@@ -67,7 +68,7 @@ def cached(kind: str, key: str, build: Callable[[], T], expected: type) -> T:
     if trusted and path.is_file():
         try:
             value = serialize.loads(path.read_text(encoding="utf-8"))
-            if isinstance(value, expected):
+            if isinstance(value, expected) and (check is None or check(value)):
                 with contextlib.suppress(OSError):  # another tgc may have let go of it since
                     os.utime(path)  # used now: the last the cache lets go of
                 return value

@@ -126,7 +126,13 @@ def _builtin_vocabularies() -> dict[str, tuple]:
     """Each built-in's vocabulary, from one cache entry of their names alone (a whole domain
     takes ~12 ms to read back; a PDDL domain file is compared with all of them where it is read)."""
     names = tuple(builtin_domains())
-    domains = cached("vocabularies", repr(names), lambda: tuple(_names_only(load_domain(n)) for n in names), tuple)
+    domains = cached(
+        "vocabularies",
+        repr(names),
+        lambda: tuple(_names_only(load_domain(n)) for n in names),
+        tuple,
+        lambda found: len(found) == len(names) and all(isinstance(d, Domain) for d in found),
+    )
     return {name: _vocabulary(domain) for name, domain in zip(names, domains)}
 
 

@@ -197,3 +197,17 @@ def test_the_cache_lets_go_of_the_entries_used_longest_ago(tmp_path, monkeypatch
     assert len(list((tmp_path / "tgc").glob("*.json"))) == 6 and (tmp_path / "tgc" / "unrelated.txt").exists()
     assert cache.cached("test", "0", lambda: ir.Type("rebuilt"), ir.Type) == ir.Type("t0")
     assert cache.cached("test", "1", lambda: ir.Type("rebuilt"), ir.Type) == ir.Type("rebuilt")
+
+
+@pytest.mark.parametrize("planted", [(ir.Type("a type"),), (ir.Domain("one of five"),)])
+def test_a_planted_vocabularies_entry_of_the_wrong_items_is_rebuilt(tmp_path, monkeypatch, planted):
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    loading._builtin_vocabularies.cache_clear()
+    right = loading._builtin_vocabularies()
+    (entry,) = (tmp_path / "tgc").glob("vocabularies-*.json")
+    entry.write_text(serialize.dumps(planted))  # IR, a tuple, but not the built-ins' names
+    loading._builtin_vocabularies.cache_clear()
+    try:
+        assert loading._builtin_vocabularies() == right and len(right) == 5
+    finally:
+        loading._builtin_vocabularies.cache_clear()
