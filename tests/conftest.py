@@ -23,6 +23,18 @@ SHARED = ROOT.parent / "shared" / "benchmark"
 OFFICIAL_PDDL = SHARED / "taskography-pddl"
 OFFICIAL_DOMAINS = SHARED / "taskography-domains"
 
+
+def pytest_configure(config):
+    """tgc's byte code written once, before the suite (by the controller, not each xdist worker):
+    the suite starts hundreds of tgc processes, and where PYTHONDONTWRITEBYTECODE is set (as on
+    this project's machines) each would compile tgc afresh, ~0.3 s apiece."""
+    if not hasattr(config, "workerinput"):
+        import compileall
+
+        for folder in ("compiler", "backends"):
+            compileall.compile_dir(ROOT / folder, quiet=1)
+
+
 needs_official = pytest.mark.skipif(
     not OFFICIAL_PDDL.is_dir(),
     reason=f"the official Taskography benchmark is not at {OFFICIAL_PDDL} (it comes with ../shared)",
