@@ -171,7 +171,8 @@ class _Said(logging.Handler):
 def test_a_cached_official_domain_file_is_still_said_to_be_its_builtin(tmp_path, monkeypatch):
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     said, log = _Said(), logging.getLogger("tgc")
-    monkeypatch.setattr(log, "level", logging.INFO)
+    level = log.level
+    log.setLevel(logging.INFO)  # setLevel, not the attribute: it clears the loggers' cached answers
     log.addHandler(said)
     try:
         for _ in range(2):  # read, then read back from the cache
@@ -182,6 +183,7 @@ def test_a_cached_official_domain_file_is_still_said_to_be_its_builtin(tmp_path,
             said.lines.clear()
     finally:
         log.removeHandler(said)
+        log.setLevel(level)
     assert list((tmp_path / "tgc").glob("pddl-domain-*.json"))
 
 
