@@ -76,56 +76,34 @@ def _up_valid(domain: Path, problem: Path, steps) -> bool | None:
         return None
 
 
-def _forget_pddl_domains() -> None:
-    """tgc's cache of PDDL domain files emptied (the built-ins' entries kept): a cold read."""
-    from tgc.cache import cache_dir
-
-    folder = cache_dir()
-    for entry in folder.glob("pddl-domain-*.json") if folder is not None and folder.is_dir() else ():
-        entry.unlink(missing_ok=True)
-
-
 def compare(
     domain: Path, problem: Path, timeout: float, tgc_args: list[str], cold: bool = False, repeat: int = 1
 ) -> dict:
     """One problem's row: each planner run `repeat` times, in turn with the other (so a phase of
-    a loaded machine slows both), its wall the median; the plans are the last run's."""
+    a loaded machine slows both), its wall the median; the plans are the last run's. `cold`:
+    tgc's cache of PDDL domain files emptied before each of its runs (the built-ins' kept)."""
     from tgc.backends.planners.fast_downward import driver
+    from tgc.cache import forget
 
     with tempfile.TemporaryDirectory(prefix="tgc-ipc-") as tmp:
         work = Path(tmp)
         plan_file = work / "tgc.plan"
-        ours_walls, theirs_walls = [], []
+        plans = {"tgc": plan_file, "fd": work / "fd.plan"}
+        commands = {
+            "tgc": [sys.executable, "-m", "tgc", "plan", str(domain), str(problem), "--out", str(plan_file), *tgc_args],
+            "fd": [sys.executable, str(driver()), "--plan-file", "fd.plan", "--alias", "lama-first"]
+            + [str(domain), str(problem)],
+        }
+        walls, runs = {who: [] for who in commands}, {}
         for _ in range(repeat):
-            if cold:
-                _forget_pddl_domains()
-            wall, ours = _run(
-                [sys.executable, "-m", "tgc", "plan", str(domain), str(problem), "--out", str(plan_file), *tgc_args],
-                work,
-                timeout,
-            )
-            ours_walls.append(wall)
-            wall, theirs = _run(
-                [
-                    sys.executable,
-                    str(driver()),
-                    "--plan-file",
-                    "fd.plan",
-                    "--alias",
-                    "lama-first",
-                    str(domain),
-                    str(problem),
-                ],
-                work,
-                timeout,
-            )
-            theirs_walls.append(wall)
-        ours_wall, theirs_wall = statistics.median(ours_walls), statistics.median(theirs_walls)
+            for who, command in commands.items():
+                if cold and who == "tgc":
+                    forget("pddl-domain")
+                wall, runs[who] = _run(command, work, timeout)
+                walls[who].append(wall)
         row = {"domain": domain.parent.name, "problem": problem.name}
-        for who, wall, run, path in (
-            ("tgc", ours_wall, ours, plan_file),
-            ("fd", theirs_wall, theirs, work / "fd.plan"),
-        ):
+        for who, run in runs.items():
+            wall, path = statistics.median(walls[who]), plans[who]
             solved = run is not None and path.is_file()
             row[f"{who}_solved"], row[f"{who}_wall"] = solved, wall
             row[f"{who}_refused"] = run is not None and run.returncode == 2 and who == "tgc"

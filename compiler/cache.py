@@ -56,9 +56,9 @@ def cached(kind: str, key: str, build: Callable[[], T], expected: type, check: C
     """`build()`, or what it returned last time for the same kind, key and tgc files: IR stored
     as JSON (tgc.ir.serialize, which builds nothing but IR nodes), read back only from a folder
     this user owns that no one else may write to, and used only where it is an `expected` (that
-    passes `check`, where given: the items of a tuple, say). A
-    cache that cannot be used is skipped (a -v note says why): the value is built again. A value
-    whose building warned is not stored: read back, it would not warn again."""
+    passes `check`, where given: the items of a tuple, say). A cache that cannot be used is
+    skipped (a -v note says why): the value is built again. A value whose building warned is not
+    stored: read back, it would not warn again."""
     folder = cache_dir()
     if folder is None:
         return build()
@@ -99,10 +99,16 @@ def _let_go(folder: Path) -> None:
         return
     entries.sort(key=lambda entry: entry.stat().st_mtime_ns)
     for entry in entries[: len(entries) - ENTRIES * 3 // 4]:
-        try:
+        with contextlib.suppress(OSError):  # another tgc let go of it first
             os.unlink(entry.path)
-        except OSError:  # another tgc let go of it first
-            pass
+
+
+def forget(kind: str) -> None:
+    """Every entry of `kind` let go of (a benchmark's cold reads: `forget("pddl-domain")`)."""
+    folder = cache_dir()
+    if folder is not None and folder.is_dir():
+        for entry in folder.glob(f"{kind}-*.json"):
+            entry.unlink(missing_ok=True)
 
 
 def _trusted(folder: Path) -> bool | None:

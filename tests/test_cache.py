@@ -213,3 +213,12 @@ def test_a_planted_vocabularies_entry_of_the_wrong_items_is_rebuilt(tmp_path, mo
         assert loading._builtin_vocabularies() == right and len(right) == 5
     finally:
         loading._builtin_vocabularies.cache_clear()
+
+
+def test_forget_lets_go_of_one_kind_alone(tmp_path, monkeypatch):
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    cache.cached("test", "k", lambda: ir.Type("kept"), ir.Type)
+    cache.cached("other", "k", lambda: ir.Type("kept"), ir.Type)
+    cache.forget("test")
+    assert cache.cached("test", "k", lambda: ir.Type("rebuilt"), ir.Type) == ir.Type("rebuilt")
+    assert cache.cached("other", "k", lambda: ir.Type("rebuilt"), ir.Type) == ir.Type("kept")
