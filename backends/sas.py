@@ -7,8 +7,10 @@ process that already holds the IR and hands the search this text instead.
 Variables: each chosen mutex group (largest first, as Fast Downward's translator chooses them)
 becomes one finite-domain variable whose values are its atoms, plus `<none of those>` unless
 exactly one of them always holds; every other fluent is a binary variable. Fluents that appear
-negated in a condition, or in a conditional effect, stay binary (a finite-domain variable cannot
-say "not this value" in one condition). All mutex groups are written as mutex facts too.
+negated in a condition stay binary (a finite-domain variable cannot say "not this value" in one
+condition). Conditional effects change finite-domain variables as Fast Downward's translator
+has them do (see sas_operator): citycar's cars, on a road or at a junction, are one variable.
+Mutex groups that span variables are written as mutex facts too.
 
 Operators: those whose preconditions h² shows no reachable state holds are left out. Relaxed
 reachability keeps, say, picking an item up from every receptacle at every location it might be
@@ -41,7 +43,7 @@ class Variables:
         for a in problem.actions:
             binary_only.update(a.pre_false)
             for c in a.conditional:
-                binary_only.update((*c.when, *c.when_false, *c.add, *c.delete))
+                binary_only.update(c.when_false)
         self.binary_only = binary_only
         self.groups = mutex_groups(problem) + list(more_groups)
         self.values: list[list[str]] = []
@@ -95,9 +97,15 @@ class _Conflict(Exception):
 
 
 def _exactly_one(problem: GroundProblem, group: set[int]) -> bool:
-    """One of `group` holds initially and every action that deletes one adds one."""
+    """One of `group` holds initially and every effect that deletes one adds one, or its
+    action adds one unconditionally."""
+
+    def refills(added, deleted) -> bool:
+        return group.isdisjoint(deleted) or not group.isdisjoint(added)
+
     return len(group & problem.init) == 1 and all(
-        not group & set(a.delete) or group & set(a.add) for a in problem.actions
+        refills(a.add, a.delete) and all(refills((*c.add, *a.add), c.delete) for c in a.conditional)
+        for a in problem.actions
     )
 
 
@@ -134,29 +142,85 @@ class Operator:
 
 
 def sas_operator(variables: Variables, action) -> Operator | None:
-    """The action as an operator (None: its precondition is contradictory, or it changes nothing)."""
+    """The action as an operator (None: its precondition is contradictory, or it changes nothing).
+
+    PDDL's semantics in SAS+ effects, each of which sets one variable where its condition holds
+    before: an effect's condition is written without what the precondition says, and an effect
+    that cannot fire, or changes nothing, is left out. An add sets its variable to the atom. A
+    delete clears its variable where the atom holds (a condition on its variable, unless the
+    precondition says it) and no add of the action on that variable fires (an add wins over a
+    delete, as in PDDL): where an add's condition may not hold, one effect per way it fails."""
     pre: dict[int, int] = {}
     for var, value in [variables.fact[f] for f in action.pre] + [variables.negated(f) for f in action.pre_false]:
         if pre.setdefault(var, value) != value:
             return None
-    post: dict[int, tuple[list, int]] = {var: ([], value) for var, value in map(variables.fact.get, action.add)}
-    for f in action.delete:  # an add wins over a delete of the same fluent, as in PDDL
-        var, value = variables.fact[f]
-        if var in post:
-            continue
-        if var not in pre:  # it may not hold: clear the variable only where it does
-            post[var] = ([] if var in variables.binary else [(var, value)], variables.cleared(var))
-        elif pre[var] == value:  # else another value holds, so f is false already
-            post[var] = ([], variables.cleared(var))
-    effects = [(condition, var, value) for var, (condition, value) in sorted(post.items()) if pre.get(var) != value]
-    for c in action.conditional:
-        condition = [variables.fact[f] for f in c.when] + [variables.negated(f) for f in c.when_false]
-        changed = [variables.negated(f) for f in c.delete if f not in c.add] + [variables.fact[f] for f in c.add]
-        for var, value in changed:
-            if var in post:
-                raise _Conflict(f"{action} changes one fluent both always and conditionally")
-            effects.append((condition, var, value))
-    return Operator(" ".join((action.name, *action.args)), pre, effects, action.cost) if effects else None
+    fact = variables.fact
+    adds = [(_ALWAYS, *fact[f]) for f in action.add]  # (condition, variable, value)
+    deletes = [(_ALWAYS, *fact[f]) for f in action.delete]  # (condition, variable, the value deleted)
+    for c in action.conditional:  # the grounder leaves an effect's adds out of its deletes (PDDL: the add wins)
+        condition = _beyond(pre, [fact[f] for f in c.when] + [variables.negated(f) for f in c.when_false])
+        if condition is not None:
+            adds += [(condition, *fact[f]) for f in c.add]
+            deletes += [(condition, *fact[f]) for f in c.delete]
+    effects = {(_items(c), var): value for c, var, value in adds if value != pre.get(var) and value != c.get(var)}
+    adding = defaultdict(list)  # variable → the conditions of adds on it
+    for c, var, _ in adds:
+        adding[var].append(c)
+    for condition, var, value in deletes:
+        if pre.get(var, value) != value or condition.get(var, value) != value:
+            continue  # another value holds: the atom is false already
+        if var not in variables.binary and var not in pre:
+            condition = {**condition, var: value}
+        cases = _none_fires(variables, condition, adding.get(var, ()))
+        if cases is None:
+            raise _Conflict(f"{action} deletes an atom where more than {MAX_CASES} cases of its adds fail")
+        for case in cases:
+            effects[(_items(case), var)] = variables.cleared(var)
+    ordered = [(list(c), var, value) for (c, var), value in sorted(effects.items(), key=lambda e: (e[0][0] != (), e))]
+    return Operator(" ".join((action.name, *action.args)), pre, ordered, action.cost) if ordered else None
+
+
+_ALWAYS: dict[int, int] = {}  # the condition of an unconditional effect (never changed)
+
+
+def _items(condition: dict[int, int]) -> tuple[tuple[int, int], ...]:
+    return tuple(sorted(condition.items())) if condition else ()
+
+
+MAX_CASES = 64  # effects one delete may become (one per way the adds it yields to fail)
+
+
+def _beyond(pre: dict[int, int], facts) -> dict[int, int] | None:
+    """The facts the precondition does not say (None: they contradict it or each other)."""
+    condition: dict[int, int] = {}
+    for var, value in facts:
+        if pre.get(var, value) != value or condition.setdefault(var, value) != value:
+            return None
+    return {var: value for var, value in condition.items() if var not in pre}
+
+
+def _none_fires(variables: Variables, condition: dict[int, int], conditions: list[dict[int, int]]):
+    """`condition` extended in each way that none of `conditions` holds (one fact of each made
+    false: another value of its variable), where it does not make that condition false
+    already; None where there are more than MAX_CASES ways."""
+    cases = [condition]
+    for other in conditions:
+        extended = []
+        for case in cases:
+            if any(case.get(var, value) != value for var, value in other.items()):
+                extended.append(case)  # false in this case already
+                continue
+            extended += [
+                {**case, var: x}
+                for var, value in other.items()
+                if var not in case
+                for x in range(len(variables.values[var]))
+                if x != value
+            ]
+        if len(extended) > MAX_CASES:
+            return None
+        cases = extended
+    return cases
 
 
 def causal_graph_order(count: int, operators: list[Operator], goal) -> list[int]:
@@ -281,17 +345,23 @@ def h2_reachable(state: list[int], operators: list[Operator], goal) -> "PairReac
     """Which pairs of facts some reachable state may hold together, by forward h² (Haslum and
     Geffner's fixpoint over fact pairs, as in Fast Downward's h² preprocessor): a test
     `pairwise(facts)`, False only where no reachable state holds all `facts`, for facts of some
-    precondition or of the goal. Those are the only facts tracked: a pair of them is derived
-    from pairs of them alone, so the others need not be numbered. None where more than
+    precondition, effect condition or of the goal. Those are the only facts tracked: a pair of
+    them is derived from pairs of them alone, so the others need not be numbered. None where more than
     H2_MAX_FACTS facts are tracked (the pairs grow with their square).
 
     with_[f] is the bit set of the facts reached together with f (f itself once f is reached).
-    An effect's conditions are ignored, and a fact it sets pairs with every effect of its
-    operator, so conditional effects are over-approximated too."""
+    The effects of one condition (none, for the unconditional ones) are a rule of their own: its
+    facts are reached where the precondition and the condition hold together, and pair with
+    what holds there but on the variables they and the unconditional effects set, and with every
+    fact the operator may set (other conditions may hold too)."""
     number: dict[tuple[int, int], int] = {}
     for facts in [goal, *(op.pre.items() for op in operators)]:
         for fact in facts:
             number.setdefault(fact, len(number))
+    for op in operators:
+        for condition, _, _ in op.effects:
+            for fact in condition:
+                number.setdefault(fact, len(number))
     if len(number) > H2_MAX_FACTS:
         return None
     var_mask: dict[int, int] = defaultdict(int)
@@ -303,23 +373,31 @@ def h2_reachable(state: list[int], operators: list[Operator], goal) -> "PairReac
     for fact in enumerate(state):
         if fact in number:
             with_[number[fact]] = reached
-    compiled = {}  # operators alike on the tracked facts count once
+    compiled = {}  # rules alike on the tracked facts count once
     for op in operators:
-        pre = [number[fact] for fact in op.pre.items()]
-        added = [(number[(var, value)], var) for _, var, value in op.effects if (var, value) in number]
-        pre_mask, added_mask = bits(pre), bits(f for f, _ in added)  # an effect may be written twice
+        by_condition: dict[tuple, list[tuple[int, int]]] = defaultdict(list)
         unconditional = 0
-        for condition, var, _ in op.effects:
+        for condition, var, value in op.effects:
+            by_condition[tuple(condition)].append((var, value))
             if not condition:
                 unconditional |= var_mask[var]
-        unchanged = ~unconditional  # the key shares its ints: on a full problem, extra ones slow h² 2.5×
-        adds = [(f, other_values[var]) for f, var in added]
-        compiled[(pre_mask, added_mask, unchanged)] = (pre, pre_mask, adds, added_mask, unchanged)
+        pairs_with = bits(number[fact] for facts in by_condition.values() for fact in facts if fact in number)
+        for condition, facts in by_condition.items():
+            pre = [number[fact] for fact in (*op.pre.items(), *condition)]
+            added = [(number[fact], fact[0]) for fact in facts if fact in number]
+            own = bits(f for f, _ in added)  # an effect may be written twice
+            changed = unconditional
+            for var, _ in facts if condition else ():
+                changed |= var_mask[var]
+            unchanged = ~changed  # the key shares its ints: on a full problem, extra ones slow h² 2.5×
+            adds = [(f, other_values[var]) for f, var in added]
+            pre_mask = bits(pre)
+            compiled[(pre_mask, own, unchanged, pairs_with)] = (pre, pre_mask, adds, pairs_with, unchanged, own)
     compiled = _relaxed_order(list(compiled.values()), reached)
     grown_before = (1 << len(number)) - 1  # facts whose partners grew since an operator's last evaluation
     while grown_before:
         grown = 0
-        for pre, pre_mask, adds, added_mask, unchanged in compiled:
+        for pre, pre_mask, adds, pairs_with, unchanged, own in compiled:
             if pre_mask & ~reached or pre and not pre_mask & (grown_before | grown):
                 continue
             together = reached
@@ -327,7 +405,7 @@ def h2_reachable(state: list[int], operators: list[Operator], goal) -> "PairReac
                 together &= with_[f]
             if pre_mask & ~together:  # two of its preconditions are never reached together
                 continue
-            together = (together & unchanged) | added_mask
+            together = (together & unchanged) | pairs_with
             for f, others in adds:
                 new = ((together & others) | (1 << f)) & ~with_[f]
                 if not new:
@@ -339,7 +417,7 @@ def h2_reachable(state: list[int], operators: list[Operator], goal) -> "PairReac
                     low = new & -new
                     with_[low.bit_length() - 1] |= bit
                     new ^= low
-            reached |= added_mask
+            reached |= own
         compiled.reverse()  # facts travel both ways along the order in two rounds
         grown_before = grown
 
@@ -455,7 +533,7 @@ def pruned_task(problem: GroundProblem) -> PrunedTask:
     goal = _goal(problem, variables)
     if len({var for var, _ in goal}) < len(goal):
         return PrunedTask(verdict="unsolvable")
-    if not variables.values:  # no fluent changes, and the goal holds (else it is not reachable)
+    if not goal:  # static facts decided it (else it is not reachable), or no fluent changes
         return PrunedTask(verdict="solved")
     state = variables.initial_state(problem)
     pairwise = h2_reachable(state, operators, goal)
@@ -478,8 +556,8 @@ def mutex_cliques(problem: GroundProblem, variables: Variables, pairwise) -> lis
     found greedily (each fluent joins the largest group it is exclusive with): invariants that
     span predicates, which mutex_groups (one predicate, one free argument) cannot see, such as
     a block being on another, on the table or held (blocksworld: 41 → 11 variables, as Fast
-    Downward's invariant synthesis finds). Only fluents some precondition or the goal names
-    are tracked by h², so only those are merged; and only those no action deletes without
+    Downward's invariant synthesis finds). Only fluents some precondition, effect condition or
+    the goal names are tracked by h², so only those are merged; and only those no action deletes without
     requiring them, so that no operator gets a conditional effect (which optimal searches refuse)."""
     kept_binary = variables.binary_only | {f for a in problem.actions for f in set(a.delete) - set(a.pre)}
     bit = {
@@ -547,35 +625,11 @@ def useful_actions(problem: GroundProblem) -> GroundProblem | None:
 
 def translate(domain, problem) -> str | None:
     """tgc's SAS+ task of an IR problem for Fast Downward's search, or None where the grounder
-    or this writer cannot take it (a disjunction over fluents, say) or where its task is known
-    to be weaker than Fast Downward's: with conditional effects, whose fluents stay binary here
-    (citycar: lama-first times out at 60 s on tgc's task, and solves in 15 s on Fast Downward's,
-    see benchmarks/sas_translation.py). Fast Downward's own translator then reads the PDDL."""
+    or this writer cannot take it (a disjunction over fluents, say). Fast Downward's own
+    translator then reads the PDDL."""
     from tgc.passes.ground import ground
 
-    if _fluent_conditions(domain):
-        return None  # known before grounding: a large ADL task grounds in seconds for nothing
     try:
-        grounded = ground(domain, problem)
+        return sas_task(ground(domain, problem))
     except TgcError:
         return None
-    if any(a.conditional for a in grounded.actions):
-        return None
-    try:
-        return sas_task(grounded)
-    except TgcError:
-        return None
-
-
-def _fluent_conditions(domain) -> bool:
-    """Whether an effect's condition reads a predicate some action changes: grounding keeps
-    such a condition (static ones are decided there), so the task has conditional effects."""
-    from tgc import ir
-    from tgc.ir.features import fluent_predicates
-
-    fluents = fluent_predicates(domain)
-    return any(
-        isinstance(effect, ir.When)
-        and any(isinstance(n, ir.Atom) and n.predicate in fluents for n in ir.walk(effect.condition))
-        for effect in ir.walk_effects(e for a in domain.actions for e in a.effects)
-    )

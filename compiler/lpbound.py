@@ -100,7 +100,7 @@ def lm_cut(relaxed: Relaxation, costs: list[int], deadline: float = INFINITY):
     unreachable."""
     count = len(relaxed.facts)
     top, goal_fact = count, count + 1  # a fact every operator's precondition holds, and the goal's
-    pre = [p or [top] for p in relaxed.pre] + [relaxed.goal]
+    pre = [p or [top] for p in [*relaxed.pre, relaxed.goal]]
     add = [list(a) for a in relaxed.add] + [[goal_fact]]
     left = [float(c) for c in costs] + [0.0]
     achievers: list[list[int]] = [[] for _ in range(count + 2)]

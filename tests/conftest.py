@@ -73,6 +73,17 @@ def pddl_grammar_words() -> list[str]:
 TINY_SAMPLE = ("sample", "taskographyv2tiny1", "--generate", "tiny", "--train-problems", "1", "--test-problems", "1")
 
 
+def written_problem(folder: Path, domain_text: str, problem_text: str):
+    """The domain and problem of these PDDL texts, read from files written in `folder` (so that
+    messages and spans name files)."""
+    from tgc.loading import load_domain, load_problem
+
+    (folder / "domain.pddl").write_text(domain_text)
+    (folder / "problem.pddl").write_text(problem_text)
+    domain = load_domain(str(folder / "domain.pddl"))
+    return domain, load_problem(folder / "problem.pddl", domain)
+
+
 def run_tgc(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
     """Run the `tgc` CLI in a fresh interpreter, as a user would."""
     return subprocess.run(

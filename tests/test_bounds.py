@@ -12,6 +12,7 @@ from pathlib import Path
 
 import pytest
 
+from conftest import written_problem
 from differential import Generator
 from tgc.backends.planners.fast_downward import proves_unsolvable, translate_and_search
 from tgc.backends.planners.runner import run_limited
@@ -124,19 +125,11 @@ def test_the_counting_bounds_lie_between_lm_cut_and_the_optimum(tmp_path):
     assert checked >= 25, checked
 
 
-def _written(folder, domain_text: str, problem_text: str):
-    """The domain and problem of these PDDL texts, read from files written in `folder`."""
-    (folder / "domain.pddl").write_text(domain_text)
-    (folder / "problem.pddl").write_text(problem_text)
-    domain = load_domain(str(folder / "domain.pddl"))
-    return domain, load_problem(folder / "problem.pddl", domain)
-
-
 def test_an_effect_that_may_not_happen_consumes_nothing(tmp_path):
     """`o` makes g and, only where c holds (another action makes it), leaves a: a plan of one `o`
     keeps a and reaches the goal. Counted as surely consuming a, the state equation would allow
     no `o` at all."""
-    domain, problem = _written(
+    domain, problem = written_problem(
         tmp_path,
         "(define (domain maybe) (:requirements :strips :conditional-effects) (:predicates (a) (b) (c) (g))"
         " (:action o :parameters () :precondition (a) :effect (and (g) (when (c) (and (not (a)) (b)))))"
@@ -153,7 +146,7 @@ def test_a_solver_that_cannot_run_gives_no_counting_bound(tmp_path):
     from tgc.lpbound import Budget, counting_bounds
 
     task, costs = counted_task(
-        *_written(
+        *written_problem(
             tmp_path,
             "(define (domain two) (:requirements :strips) (:predicates (a) (b))"
             " (:action make-a :parameters () :precondition (and) :effect (a))"
@@ -179,6 +172,15 @@ def test_the_counting_bounds_count_what_lm_cut_misses():
     problem = scrub(domain, load_problem(SHARED / "taskographyv2medium10" / "problem0.pddl", domain), "paths")
     lp, integer, lm = _counting_bounds(domain, problem, integer_seconds=60)
     assert lm < lp < integer <= plan(domain, problem, scrub=None, timeout=60).length
+
+
+def test_an_empty_goal_costs_nothing():
+    """A goal static facts decide (folded away by grounding) is reached by the empty plan: LM-cut
+    says 0, not unreachable (the goal's own operator once had no precondition to start from)."""
+    from tgc.lpbound import Relaxation, lm_cut
+
+    assert lm_cut(Relaxation({(0, 0): 0}, {0}, [], [[0]], [[0]]), [1]) == ([], 0)
+    assert lm_cut(Relaxation({(0, 0): 0, (0, 1): 1}, {0}, [1], [[]], [[1]]), [3]) == ([[0]], 3)
 
 
 def test_a_short_search_gives_a_bound_below_the_plan_not_a_verdict():

@@ -4,6 +4,7 @@ the output of Fast Downward's own translator."""
 from __future__ import annotations
 
 import dataclasses
+import random
 import re
 import subprocess
 from pathlib import Path
@@ -13,18 +14,20 @@ from test_golden import check_golden
 from test_sat import BUILTIN, CARRY, SAMPLE
 from test_scrub import generated_problem
 
-from conftest import OFFICIAL_PDDL, ROOT, needs_official, run_tgc
+from conftest import OFFICIAL_PDDL, ROOT, needs_official, run_tgc, written_problem
+from differential import Generator
 from tgc.backends import sas
 from tgc.backends.pddl import write_pddl
 from tgc.backends.planners import planner
 from tgc.backends.planners.fast_downward import translator
 from tgc.backends.sas import SOLVED, UNSOLVABLE, Operator, Variables, h2_reachable, sas_operator, sas_task, translate
-from tgc.errors import Source
+from tgc.errors import Source, TgcError
 from tgc.loading import load_domain, load_problem
-from tgc.passes.ground import ground
+from tgc.passes.ground import ground, successor
 from tgc.passes.scrub import scrub
+from tgc.pddl.reader import parse_domain, parse_problem
 from tgc.planning import plan
-from tgc.validate import parse_plan, validate_plan
+from tgc.validate import _Simulator, parse_plan, validate_plan
 
 DISJUNCTIVE = """(define (domain switch)
   (:requirements :strips :disjunctive-preconditions)
@@ -86,10 +89,7 @@ def _folder(path: Path) -> Path:
 
 
 def switches(tmp_path: Path, domain_text: str, goal: str):
-    (tmp_path / "domain.pddl").write_text(domain_text)
-    (tmp_path / "problem.pddl").write_text(DISJUNCTIVE_PROBLEM.replace("(done)))", goal + "))"))
-    domain = load_domain(str(tmp_path / "domain.pddl"))
-    return domain, load_problem(tmp_path / "problem.pddl", domain)
+    return written_problem(tmp_path, domain_text, DISJUNCTIVE_PROBLEM.replace("(done)))", goal + "))"))
 
 
 @pytest.mark.parametrize("goal", ["(done)", "(and (on a) (off a))"])
@@ -119,25 +119,195 @@ def test_what_tgc_cannot_translate_goes_to_fast_downwards_translator(tmp_path):
     assert report.status == "solved" and report.length == 2
 
 
-CONDITIONAL = """(define (domain switch)
-  (:requirements :strips :conditional-effects)
-  (:predicates (on ?x) (off ?x) (done) (wired ?x))
-  (:action flip :parameters (?x) :precondition (off ?x)
-    :effect (and (on ?x) (not (off ?x)) (when (CONDITION) (done)))))
+TOKENS = """(define (domain tokens) (:requirements :adl)
+  (:types token place switch)
+  (:constants s0 s1 - switch)
+  (:predicates (at ?t - token ?p - place) (held ?t - token) (on ?s - switch) (lit ?p - place)
+    (link ?p ?q - place))
+  ACTIONS)
 """
+# actions that move tokens by conditional effects, in the shapes ADL domains use: a condition
+# that holds the atom its effect deletes (citycar's cars on a road), one that does not (the
+# delete then needs its own condition), adds that win over deletes, two moves under two
+# conditions, toggles by negative conditions, deletes of what no condition says
+TOKEN_ACTIONS = {
+    "move": """(:action move :parameters (?t - token ?p ?q - place) :precondition (and (at ?t ?p) (link ?p ?q))
+    :effect (and (at ?t ?q) (not (at ?t ?p)) (when (on s0) (lit ?q))))""",
+    "flip": """(:action flip :parameters (?s - switch) :precondition (and)
+    :effect (and (when (on ?s) (not (on ?s))) (when (not (on ?s)) (on ?s))))""",
+    "sweep": """(:action sweep :parameters (?p ?q - place) :precondition (link ?p ?q)
+    :effect (forall (?t - token) (when (at ?t ?p) (and (at ?t ?q) (not (at ?t ?p))))))""",
+    "drop": """(:action drop :parameters (?p - place) :precondition (lit ?p)
+    :effect (forall (?t - token) (when (held ?t) (and (at ?t ?p) (not (held ?t))))))""",
+    "vanish": """(:action vanish :parameters (?t - token ?p - place) :precondition (at ?t ?p)
+    :effect (and (not (at ?t ?p)) (when (on s1) (at ?t ?p)) (when (on s0) (held ?t))))""",
+    "grab": """(:action grab :parameters (?t - token ?p - place) :precondition (and (at ?t ?p) (not (held ?t)))
+    :effect (and (held ?t) (not (at ?t ?p))))""",
+    "scatter": """(:action scatter :parameters (?t - token ?p ?q ?r - place)
+    :precondition (and (at ?t ?p) (link ?p ?q) (link ?p ?r))
+    :effect (and (when (on s0) (and (at ?t ?q) (not (at ?t ?p)))) (when (on s1) (and (at ?t ?r) (not (at ?t ?p))))))""",
+    "carry": """(:action carry :parameters (?p ?q - place) :precondition (and (link ?p ?q) (lit ?p))
+    :effect (and (not (lit ?p)) (lit ?q)
+      (forall (?t - token) (when (and (held ?t) (not (on s1))) (and (at ?t ?q) (not (held ?t)))))))""",
+    "evict": """(:action evict :parameters (?p - place) :precondition (and)
+    :effect (forall (?t - token) (when (on s1) (not (at ?t ?p)))))""",
+    "forget": """(:action forget :parameters (?t - token ?p - place) :precondition (lit ?p)
+    :effect (not (at ?t ?p)))""",
+    "unlight": """(:action unlight :parameters (?p - place) :precondition (lit ?p)
+    :effect (and (not (lit ?p)) (forall (?t - token) (when (at ?t ?p) (and (not (at ?t ?p)) (held ?t))))))""",
+}
 
 
-@pytest.mark.parametrize("condition, translated", [("off ?x", False), ("wired ?x", True)])
-def test_conditional_effects_are_known_before_grounding(condition, translated, tmp_path, monkeypatch):
-    """A condition on a fluent goes to Fast Downward's translator without grounding first
-    (assembly's problems ground for a third of a second for nothing); one on a static
-    predicate is decided by grounding, and tgc's translation takes it."""
-    domain, problem = switches(tmp_path, CONDITIONAL.replace("CONDITION", condition), "(done)")
-    if not translated:
-        monkeypatch.setattr("tgc.passes.ground.ground", lambda *_: pytest.fail("grounded"))
-    assert (translate(domain, problem) is not None) is translated
+def token_case(seed: int) -> tuple[str, str]:
+    """A random domain of some of TOKEN_ACTIONS and a random problem of it (PDDL texts)."""
+    rng = random.Random(seed)
+    chosen = [name for name in TOKEN_ACTIONS if rng.random() < 0.55] or ["move"]
+    domain = TOKENS.replace("ACTIONS", "\n  ".join(TOKEN_ACTIONS[name] for name in chosen))
+    tokens = [f"t{i}" for i in range(rng.randint(1, 3))]
+    places = [f"p{i}" for i in range(rng.randint(2, 4))]
+    init = [f"(link {p} {q})" for p in places for q in places if p != q and rng.random() < 0.5]
+    init += [f"(held {t})" if rng.random() < 0.2 else f"(at {t} {rng.choice(places)})" for t in tokens]
+    init += [f"(on {s})" for s in ("s0", "s1") if rng.random() < 0.5]
+    init += [f"(lit {p})" for p in places if rng.random() < 0.4]
+    goal = [f"(at {t} {rng.choice(places)})" for t in rng.sample(tokens, rng.randint(1, len(tokens)))]
+    if rng.random() < 0.3:
+        goal.append(f"(lit {rng.choice(places)})")
+    problem = (
+        f"(define (problem tokens-{seed}) (:domain tokens) (:objects {' '.join(tokens)} - token "
+        f"{' '.join(places)} - place) (:init {' '.join(init)}) (:goal (and {' '.join(goal)})))"
+    )
+    return domain, problem
+
+
+def sas_state(variables: Variables, fluents) -> tuple[int, ...]:
+    """The SAS+ state of the ground state that holds `fluents` (two of one variable's: a failure)."""
+    state = [len(names) - 1 for names in variables.values]
+    for f in fluents:
+        var, value = variables.fact[f]
+        assert var in variables.binary or state[var] == len(variables.values[var]) - 1, "two atoms of a group"
+        state[var] = value
+    return tuple(state)
+
+
+def sas_successor(op: Operator, state: tuple[int, ...]) -> tuple[int, ...] | None:
+    """The state after `op` (None: not applicable); two effects that fire must not set one
+    variable to two values (the search would take one of them, whichever it applies last)."""
+    if any(state[var] != value for var, value in op.pre.items()):
+        return None
+    after, fired = list(state), {}
+    for condition, var, value in op.effects:
+        if all(state[v] == x for v, x in condition):
+            assert fired.setdefault(var, value) == value, f"{op.name} sets {var} to {fired[var]} and {value}"
+            after[var] = value
+    return tuple(after)
+
+
+def validator_successors(simulator: _Simulator, state: frozenset) -> set[frozenset]:
+    """Every state one action reaches from `state`, by the validator's semantics (every binding
+    of every action's parameters, no grounding)."""
+    view = simulator.closure(set(state))
+    found = set()
+    for action in simulator.domain.actions:
+        for binding in simulator.bindings(action.parameters, {}):
+            if simulator.holds(action.precondition, binding, view):
+                adds, deletes = set(), set()
+                simulator.changes(action.effects, view, binding, adds, deletes)
+                found.add(frozenset((state - deletes) | adds))
+    return found
+
+
+def check_translation(domain, problem, limit: int = 400) -> int:
+    """Breadth-first from the initial state (`limit` states at most): in every state, the
+    ground problem's actions and the SAS+ task's operators reach what the validator's
+    semantics reach, and the goal holds in each alike. Returns the count of effects with a
+    condition on a variable of more than two values (where the translation is least simple)."""
+    simulator = _Simulator(domain, problem)
+    grounded = ground(domain, problem)
+    number = {atom: i for i, atom in enumerate(grounded.fluents)}
+    fixed = frozenset(a for a in simulator.initial if a not in number)  # what no ground action changes
+    task = sas.pruned_task(grounded)
+    variables = task.variables if task.verdict is None else None
+    seen, frontier = {simulator.initial}, [simulator.initial]
+    while frontier and len(seen) < limit:
+        following = []
+        for state in frontier:
+            fluents = frozenset(number[a] for a in state if a in number)
+            assert fixed | {grounded.fluents[f] for f in fluents} == state
+            reached = validator_successors(simulator, state) - {state}
+            by_ground = {
+                fixed | {grounded.fluents[f] for f in after}
+                for a in grounded.actions
+                if (after := successor(a, fluents)) is not None
+            }
+            assert reached == by_ground - {state}
+            goal = simulator.holds(simulator.problem.goal, {}, simulator.closure(set(state)))
+            assert goal == (
+                grounded.goal_reachable and set(grounded.goal) <= fluents and not set(grounded.goal_false) & fluents
+            )
+            if variables is not None:
+                now = sas_state(variables, fluents)
+                by_task = {sas_successor(op, now) for op in task.operators} - {None, now}
+                assert by_task == {sas_state(variables, (number[a] for a in s if a in number)) for s in reached} - {now}
+                assert goal == all(now[var] == value for var, value in task.goal)
+            following += [s for s in reached if s not in seen]
+            seen.update(reached)
+        frontier = following
+    if task.verdict == "unsolvable":
+        assert not any(simulator.holds(simulator.problem.goal, {}, simulator.closure(set(s))) for s in seen)
+    if variables is None:
+        return 0
+    return sum(1 for op in task.operators for c, var, _ in op.effects if c and var not in variables.binary)
+
+
+def test_translation_moves_as_the_validator_does():
+    """The ground problem and tgc's SAS+ task against the validator's semantics, state by state,
+    on random domains of conditional effects that move tokens between places and on
+    tests/differential.py's domains (quantifiers, negative and derived conditions, equality)."""
+    cases = [token_case(seed) for seed in range(120)] + [Generator(seed).case() for seed in range(300)]
+    checked = multi_valued = 0
+    for domain_text, problem_text in cases:
+        domain = parse_domain(Source("domain.pddl", domain_text))
+        problem = parse_problem(Source("problem.pddl", problem_text), domain)
+        try:
+            conditioned = check_translation(domain, problem)
+        except TgcError:  # the grounder declines it (a disjunction over fluents)
+            continue
+        checked += 1
+        multi_valued += conditioned > 0
+    assert checked >= 220 and multi_valued >= 25, (checked, multi_valued)
+
+
+def test_conditional_effects_on_fluents_are_tgcs_own_task(tmp_path):
+    """sweep moves every token at a place to the next by a conditional effect whose condition
+    holds the atom it deletes (citycar's cars leaving a destroyed road): a token's places are one
+    variable (exactly one of them holds: no `<none of those>`), the effect one on it, and Fast
+    Downward searches tgc's task (not its translator's)."""
+    domain_text = TOKENS.replace("ACTIONS", TOKEN_ACTIONS["sweep"])
+    problem_text = """(define (problem sweep) (:domain tokens) (:objects t0 t1 - token p0 p1 p2 - place)
+      (:init (link p0 p1) (link p1 p2) (at t0 p0) (at t1 p1)) (:goal (and (at t0 p2) (at t1 p2))))"""
+    domain, problem = written_problem(tmp_path, domain_text, problem_text)
+    task = translate(domain, problem)
+    assert "3\nAtom at(t0, p0)\nAtom at(t0, p1)\nAtom at(t0, p2)\nend_variable" in task  # always one
+    assert re.search(r"^1 (\d+) 0 \1 -1 1$", task, re.M), "sweep p0 p1: where t0 is at p0, it is at p1"
     report = plan(domain, problem, "fd-lama-first", timeout=60)
-    assert report.status == ("solved" if not translated else "unsolvable"), report.message
+    assert report.plan == ["(sweep p0 p1)", "(sweep p1 p2)"], report.message  # both tokens, in the second
+
+
+def test_an_effect_condition_reached_late_still_adds(tmp_path):
+    """`a` adds r only where q holds, which `b` makes later; the grounder looks at `a` again when
+    q is reached, though nothing its precondition reads changed (it once did not: `c`, which
+    needs r, was never grounded, and the problem was called unsolvable)."""
+    domain, problem = written_problem(
+        tmp_path,
+        """(define (domain late) (:requirements :strips :conditional-effects) (:predicates (p) (q) (r) (s) (g))
+          (:action a :parameters () :precondition (p) :effect (when (q) (r)))
+          (:action b :parameters () :precondition (s) :effect (q))
+          (:action c :parameters () :precondition (r) :effect (g)))""",
+        "(define (problem late-1) (:domain late) (:init (p) (s)) (:goal (g)))",
+    )
+    assert [a.name for a in ground(domain, problem).actions] == ["a", "b", "c"]
+    report = plan(domain, problem, "fd-lama-first", timeout=60)
+    assert report.status == "solved" and report.plan == ["(b)", "(a)", "(c)"], report.message
 
 
 def reachable_states(state: list[int], operators: list[Operator]) -> set[tuple[int, ...]]:
@@ -147,14 +317,9 @@ def reachable_states(state: list[int], operators: list[Operator]) -> set[tuple[i
         successors = []
         for s in frontier:
             for op in operators:
-                if all(s[var] == value for var, value in op.pre.items()):
-                    after = list(s)
-                    for condition, var, value in op.effects:
-                        if all(s[v] == x for v, x in condition):
-                            after[var] = value
-                    if (t := tuple(after)) not in seen:
-                        seen.add(t)
-                        successors.append(t)
+                if (t := sas_successor(op, s)) is not None and t not in seen:
+                    seen.add(t)
+                    successors.append(t)
         frontier = successors
     return seen
 

@@ -259,7 +259,9 @@ class _Grounder:
         """The relaxed-reachable fluents (self.reached) and action bindings (self.found)."""
         self.schemas = {a.name: _Schema(a, self.fluent_predicates) for a in self.domain.actions}
         self.found = {a.name: {} for a in self.domain.actions}
+        self.dead: dict[str, set[tuple]] = {a.name: set() for a in self.domain.actions}
         new, first = set(self.reached), True
+        pending: dict[tuple, set[Atom]] = {}  # what a found binding's conditional effects may add, not reached yet
         while new or first:
             grown: set[Atom] = set()
             changed = {a[0] for a in new}
@@ -271,19 +273,30 @@ class _Grounder:
                     candidates = self.join(action, schema.joins)({})
                 else:
                     candidates = self._new_bindings(action, schema.joins, new)
-                found = self.found[action.name]
+                found, dead = self.found[action.name], self.dead[action.name]
+                again = bool(schema.condition_needs & changed)  # its effects' conditions may hold now
                 for binding in candidates:
                     key = tuple(binding[p.name] for p in action.parameters)
-                    if key in found and schema.incremental:
+                    if key in found:  # its precondition holds still: relaxed reachability only grows
+                        unreached = pending.get((action.name, key))
+                        if not again or not unreached or not (unreached := unreached - self.reached):
+                            continue
+                        pending[(action.name, key)] = unreached
+                    elif key in dead or any(
+                        self.literals(c, binding, relaxed=True) is None for c in schema.static_rest
+                    ):
+                        dead.add(key)  # false in every state: not tried again
                         continue
-                    if any(self.literals(c, binding, relaxed=True) is None for c in schema.rest):
+                    elif any(self.literals(c, binding, relaxed=True) is None for c in schema.fluent_rest):
                         continue
                     found[key] = binding
                     if schema.adds is not None:
                         grown.update(a for a in (add(binding) for add in schema.adds) if a not in self.reached)
-                    else:
-                        for _, adds, _ in self.effects(action.effects, binding, relaxed=True):
-                            grown.update(a for a in adds if a not in self.reached)
+                        continue
+                    for _, adds, _ in self.effects(action.effects, binding, relaxed=True):
+                        grown.update(a for a in adds if a not in self.reached)
+                    if schema.condition_needs and (action.name, key) not in pending:
+                        pending[(action.name, key)] = _possible_adds(action.effects, binding, self) - self.reached
             self.reached |= grown
             new, first = grown, False
 
@@ -401,8 +414,8 @@ class _Grounder:
 
 def mutex_groups(problem: GroundProblem) -> list[list[int]]:
     """Fluent groups p(x.., _, ..x) (one argument free) of which at most one is ever true: at
-    most one initially, and every action that adds one adds only one and deletes one it needs
-    (and none adds one conditionally)."""
+    most one initially, and every action adds one at most, conditional effects included, each
+    add where its effect's conditions already hold one or where it deletes one they hold."""
     candidates = defaultdict(list)
     for f, atom in enumerate(problem.fluents):
         for position in range(1, len(atom)):
@@ -418,23 +431,34 @@ def mutex_groups(problem: GroundProblem) -> list[list[int]]:
         if len(group) < 2 or len(group & problem.init) > 1:
             continue
         touching = {id(a): a for f in group for a in adders[f]} | {id(a): a for a in conditional}
-        balanced = all(
-            len(added) <= 1
-            and (not added - set(a.pre) or group & set(a.pre) & set(a.delete))
-            and not any(group & set(c.add) for c in a.conditional)
-            for a in touching.values()
-            for added in [group & set(a.add)]
-        )
-        if balanced:
+        if all(_adds_one_for_one(a, group) for a in touching.values()):
             groups.append(sorted(group))
     return groups
+
+
+def _adds_one_for_one(action: GroundAction, group: set[int]) -> bool:
+    """Whether `action` keeps at most one of `group` true: it adds one at most, by any of its
+    effects, and each effect that adds one requires one true already (so none other is) or
+    deletes, or has deleted unconditionally, one that it requires (its condition's fluents with
+    the precondition's)."""
+    required = set(action.pre)
+    parts = [(required, set(action.add), set(action.delete))]
+    parts += [(required | set(c.when), set(c.add), set(c.delete)) for c in action.conditional]
+    if len(set().union(*(group & add for _, add, _ in parts))) > 1:
+        return False
+    always_deleted = parts[0][2]
+    return all(
+        not (group & add) - required or group & required & (delete | always_deleted) for required, add, delete in parts
+    )
 
 
 class _Schema:
     """What grounding needs of one action, worked out once: the precondition's top-level atoms
     (joined; a binding the join gives makes them true), its negated fluent atoms (which the
-    delete relaxation ignores), the rest of it (checked per binding), and for effects that are
-    plain literals, functions from a binding to the ground atoms added and deleted."""
+    delete relaxation ignores), the rest of it (checked per binding), the fluent predicates
+    its precondition and its effects' conditions read (it is looked at again where one of
+    them grows), and for effects that are plain literals, functions from a binding to the
+    ground atoms added and deleted."""
 
     def __init__(self, action: ir.Action, fluents: set[str]):
         conjuncts = _conjuncts(action.precondition)
@@ -444,12 +468,33 @@ class _Schema:
         negated = [c.operand for c in residual if isinstance(c, ir.Not) and _is_fluent(c.operand, fluents)]
         self.negated = [_instantiator(a) for a in negated]  # the delete relaxation ignores them
         self.rest = [c for c in residual if not (isinstance(c, ir.Not) and c.operand in negated)]
+        reads_fluents = lambda c: any(isinstance(f, ir.Atom) and f.predicate in fluents for f in ir.walk(c))
+        self.static_rest = [c for c in self.rest if not reads_fluents(c)]
+        self.fluent_rest = [c for c in self.rest if reads_fluents(c)]
+        conditions = [e.condition for e in ir.walk_effects(action.effects) if isinstance(e, ir.When)]
+        self.condition_needs = {f.predicate for c in conditions for f in ir.walk(c) if isinstance(f, ir.Atom)} & fluents
         self.needs = {f.predicate for f in ir.walk(action.precondition) if isinstance(f, ir.Atom)} & fluents
+        self.needs |= self.condition_needs  # an effect's condition reached later adds more
         self.incremental = _joins_decide(action, fluents)
         self.adds = self.deletes = None
         if all(isinstance(e, ir.Literal) for e in action.effects):
             self.adds = [_instantiator(e.atom) for e in action.effects if not e.negated]
             self.deletes = [_instantiator(e.atom) for e in action.effects if e.negated]
+
+
+def _possible_adds(effects, binding: dict[str, str], grounder: _Grounder) -> set[Atom]:
+    """Every atom `effects` add under `binding` where all their conditions hold."""
+    atoms: set[Atom] = set()
+    for effect in effects:
+        if isinstance(effect, ir.Literal):
+            if not effect.negated:
+                atoms.add((effect.atom.predicate, *(binding.get(t.name, t.name) for t in effect.atom.args)))
+        elif isinstance(effect, ir.ForallEffect):
+            for _, inner in grounder._expand(ir.Forall(effect.variables, ir.TRUE), binding):
+                atoms |= _possible_adds(effect.effects, inner, grounder)
+        else:
+            atoms |= _possible_adds(effect.effects, binding, grounder)
+    return atoms
 
 
 def _is_fluent(f: ir.Formula, fluents: set[str]) -> bool:

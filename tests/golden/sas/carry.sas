@@ -4,7 +4,7 @@ end_version
 begin_metric
 0
 end_metric
-13
+12
 begin_variable
 var0
 -1
@@ -59,33 +59,11 @@ begin_variable
 var7
 -1
 2
-Atom lies(drill, base)
-NegatedAtom lies(drill, base)
-end_variable
-begin_variable
-var8
--1
-2
-Atom hand2(rover, drill)
-NegatedAtom hand2(rover, drill)
-end_variable
-begin_variable
-var9
--1
-3
-Atom lies(drill, hall)
-Atom lies(drill, lab)
-<none of those>
-end_variable
-begin_variable
-var10
--1
-2
 Atom hand2(rover, box)
 NegatedAtom hand2(rover, box)
 end_variable
 begin_variable
-var11
+var8
 -1
 4
 Atom lies(box, base)
@@ -94,7 +72,23 @@ Atom lies(box, lab)
 <none of those>
 end_variable
 begin_variable
-var12
+var9
+-1
+2
+Atom hand2(rover, drill)
+NegatedAtom hand2(rover, drill)
+end_variable
+begin_variable
+var10
+-1
+4
+Atom lies(drill, base)
+Atom lies(drill, hall)
+Atom lies(drill, lab)
+<none of those>
+end_variable
+begin_variable
+var11
 -1
 2
 Atom charged(drill)
@@ -110,16 +104,15 @@ begin_state
 1
 1
 1
-1
-1
-1
 0
+1
+2
 1
 end_state
 begin_goal
 2
-11 2
-12 0
+8 2
+11 0
 end_goal
 31
 begin_operator
@@ -127,7 +120,7 @@ drop1 rover box base
 1
 4 0
 2
-0 11 -1 0
+0 8 -1 0
 0 5 0 1
 1
 end_operator
@@ -136,7 +129,7 @@ drop1 rover box hall
 1
 4 1
 2
-0 11 -1 1
+0 8 -1 1
 0 5 0 1
 1
 end_operator
@@ -145,7 +138,7 @@ drop1 rover box lab
 1
 4 2
 2
-0 11 -1 2
+0 8 -1 2
 0 5 0 1
 1
 end_operator
@@ -154,8 +147,8 @@ drop1 rover drill base
 1
 4 0
 2
+0 10 -1 0
 0 6 0 1
-0 7 -1 0
 1
 end_operator
 begin_operator
@@ -163,7 +156,7 @@ drop1 rover drill hall
 1
 4 1
 2
-0 9 -1 0
+0 10 -1 1
 0 6 0 1
 1
 end_operator
@@ -172,7 +165,7 @@ drop1 rover drill lab
 1
 4 2
 2
-0 9 -1 1
+0 10 -1 2
 0 6 0 1
 1
 end_operator
@@ -181,8 +174,8 @@ drop2 rover box base
 1
 4 0
 2
-0 11 -1 0
-0 10 0 1
+0 8 -1 0
+0 7 0 1
 1
 end_operator
 begin_operator
@@ -190,8 +183,8 @@ drop2 rover box hall
 1
 4 1
 2
-0 11 -1 1
-0 10 0 1
+0 8 -1 1
+0 7 0 1
 1
 end_operator
 begin_operator
@@ -199,8 +192,8 @@ drop2 rover box lab
 1
 4 2
 2
-0 11 -1 2
-0 10 0 1
+0 8 -1 2
+0 7 0 1
 1
 end_operator
 begin_operator
@@ -208,8 +201,8 @@ drop2 rover drill base
 1
 4 0
 2
-0 8 0 1
-0 7 -1 0
+0 10 -1 0
+0 9 0 1
 1
 end_operator
 begin_operator
@@ -217,8 +210,8 @@ drop2 rover drill hall
 1
 4 1
 2
-0 9 -1 0
-0 8 0 1
+0 10 -1 1
+0 9 0 1
 1
 end_operator
 begin_operator
@@ -226,8 +219,8 @@ drop2 rover drill lab
 1
 4 2
 2
-0 9 -1 1
-0 8 0 1
+0 10 -1 2
+0 9 0 1
 1
 end_operator
 begin_operator
@@ -286,7 +279,7 @@ pick1 rover box base
 4 0
 6 1
 2
-0 11 0 3
+0 8 0 3
 0 5 1 0
 1
 end_operator
@@ -296,7 +289,7 @@ pick1 rover box hall
 4 1
 6 1
 2
-0 11 1 3
+0 8 1 3
 0 5 1 0
 1
 end_operator
@@ -306,7 +299,7 @@ pick1 rover box lab
 4 2
 6 1
 2
-0 11 2 3
+0 8 2 3
 0 5 1 0
 1
 end_operator
@@ -316,8 +309,8 @@ pick1 rover drill base
 4 0
 5 1
 2
+0 10 0 3
 0 6 1 0
-0 7 0 1
 1
 end_operator
 begin_operator
@@ -326,7 +319,7 @@ pick1 rover drill hall
 4 1
 5 1
 2
-0 9 0 2
+0 10 1 3
 0 6 1 0
 1
 end_operator
@@ -336,7 +329,7 @@ pick1 rover drill lab
 4 2
 5 1
 2
-0 9 1 2
+0 10 2 3
 0 6 1 0
 1
 end_operator
@@ -344,60 +337,60 @@ begin_operator
 pick2 rover box base
 2
 4 0
-8 1
+9 1
 2
-0 11 0 3
-0 10 1 0
+0 8 0 3
+0 7 1 0
 1
 end_operator
 begin_operator
 pick2 rover box hall
 2
 4 1
-8 1
+9 1
 2
-0 11 1 3
-0 10 1 0
+0 8 1 3
+0 7 1 0
 1
 end_operator
 begin_operator
 pick2 rover box lab
 2
 4 2
-8 1
+9 1
 2
-0 11 2 3
-0 10 1 0
+0 8 2 3
+0 7 1 0
 1
 end_operator
 begin_operator
 pick2 rover drill base
 2
 4 0
-10 1
+7 1
 2
-0 8 1 0
-0 7 0 1
+0 10 0 3
+0 9 1 0
 1
 end_operator
 begin_operator
 pick2 rover drill hall
 2
 4 1
-10 1
+7 1
 2
-0 9 0 2
-0 8 1 0
+0 10 1 3
+0 9 1 0
 1
 end_operator
 begin_operator
 pick2 rover drill lab
 2
 4 2
-10 1
+7 1
 2
-0 9 1 2
-0 8 1 0
+0 10 2 3
+0 9 1 0
 1
 end_operator
 begin_operator
@@ -406,10 +399,10 @@ recharge rover
 4 0
 5 1
 6 1
-8 1
-10 1
+7 1
+9 1
 1
-1 7 0 12 -1 0
+1 10 0 11 -1 0
 1
 end_operator
 0
