@@ -130,6 +130,15 @@ class _Grounding(threading.Thread):
         return (steps if better is None else [Step(name, args) for name, args in better]), note
 
 
+def _keep_planned(report, why: str) -> None:
+    """Said where tgc's improvement turned a valid plan into one the validator rejects (a bug of
+    tgc's, which must cost no plan): the planner's plan is the answer."""
+    said = f"tgc's improvement gave a plan the validator rejects ({why}): the planner's plan is kept"
+    said += "; please report this"
+    log.warning("%s", said)
+    report.message = "\n".join(filter(None, (report.message, said)))
+
+
 def run_engine(engine, domain, target, work: Path, timeout, memory_mb, ready=None):
     """`engine` on `target` in the folder `work`, handed what its costs rule and `prepare` make
     of it (IR or PDDL, as it takes); `ready()` is called as the planner starts. Its Result, the
@@ -175,7 +184,7 @@ def attempt(
     report.planner_seconds += result.wall
     report.plan, report.length, report.cost = [], None, None
     if result.plan is not None:
-        steps = handed.restore(parse_plan(Source("plan", result.plan)))
+        steps = planned = handed.restore(parse_plan(Source("plan", result.plan)))
         if grounding is not None:
             from tgc.improve import Clock
 
@@ -193,6 +202,9 @@ def attempt(
             log.info("improved the plan: %d steps to %d in %.2f s", report.first_length, len(steps), seconds)
         before = time.perf_counter()
         verdict = validate_plan(domain, problem, steps)
+        if not verdict and steps is not planned and (kept := validate_plan(domain, problem, planned)):
+            _keep_planned(report, verdict.message)  # the improvement's ground problem was not the problem's
+            steps, verdict = planned, kept
         report.validate_seconds += time.perf_counter() - before
         report.plan = [str(s) for s in steps]
         report.length, report.cost = len(steps), verdict.cost

@@ -8,12 +8,12 @@ import time
 
 from conftest import OFFICIAL_PDDL, ROOT, needs_bfws, needs_official, run_tgc
 from tgc import ir
-from tgc.errors import read_source
+from tgc.errors import Source, read_source
 from tgc.improve import Clock, improve
 from tgc.loading import load_domain, load_problem
 from tgc.passes.ground import ground
 from tgc.pddl.reader import parse_domain, parse_problem
-from tgc.validate import Step, validate_plan
+from tgc.validate import Step, parse_plan, validate_plan
 
 COSTS = ROOT / "tests" / "data" / "costs"
 CARRY = ROOT / "examples" / "authoring"
@@ -385,3 +385,17 @@ def test_a_budget_too_short_for_the_default_gives_no_worse_a_plan():
     short = plan(domain, problem, scrub="instances", budget=0.01, started=time.perf_counter())
     assert short.status == default.status == "solved" and short.first_length > default.length
     assert short.length <= default.length
+
+
+def test_an_improvement_the_validator_rejects_costs_no_plan(monkeypatch, caplog):
+    """Where the improvement's ground problem is not the problem (a grounding bug once made
+    a 3-step plan 0 steps, and `tgc plan` said "invalid"), the planner's valid plan is the answer,
+    and tgc says what happened."""
+    from tgc.planning import plan
+
+    monkeypatch.setattr("tgc.improve.improve", lambda *_, **__: [])  # "improved" to nothing
+    domain, problem = read_pddl(DELIVERY / "domain.pddl", DELIVERY / "problem.pddl")
+    report = plan(domain, problem, timeout=60)
+    assert report.status == "solved" and report.length == report.first_length >= 10
+    assert validate_plan(domain, problem, parse_plan(Source("plan", "\n".join(report.plan))))
+    assert "the planner's plan is kept" in report.message and "please report this" in caplog.text
