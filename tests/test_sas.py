@@ -293,6 +293,26 @@ def test_conditional_effects_on_fluents_are_tgcs_own_task(tmp_path):
     assert report.plan == ["(sweep p0 p1)", "(sweep p1 p2)"], report.message  # both tokens, in the second
 
 
+def test_a_delete_of_too_many_cases_goes_to_fast_downwards_translator(tmp_path):
+    """`hop` empties a token's place and puts it at ?h where another token is there: its
+    delete, written as effects, is one per way that none of four tokens is at ?h (5^4 > 64), so
+    tgc declines the task and Fast Downward's translator reads the PDDL; the plan validates."""
+    hop = """(:action hop :parameters (?t - token ?p ?h - place) :precondition (at ?t ?p)
+      :effect (and (not (at ?t ?p)) (forall (?u - token) (when (and (at ?u ?h) (not (= ?u ?t))) (at ?t ?h)))))"""
+    places = " ".join(f"(at t{i} p{i})" for i in range(5))
+    domain, problem = written_problem(
+        tmp_path,
+        TOKENS.replace("ACTIONS", hop),
+        "(define (problem hop) (:domain tokens) (:objects t0 t1 t2 t3 t4 - token p0 p1 p2 p3 p4 - place)"
+        f" (:init {places}) (:goal (and (at t0 p1) (at t4 p1))))",
+    )
+    with pytest.raises(TgcError, match="more than 64 cases"):
+        sas_task(ground(domain, problem))
+    assert translate(domain, problem) is None
+    report = plan(domain, problem, "fd-lama-first", timeout=60)
+    assert report.status == "solved" and report.length == 2, report.message
+
+
 def test_an_effect_condition_reached_late_still_adds(tmp_path):
     """`a` adds r only where q holds, which `b` makes later; the grounder looks at `a` again when
     q is reached, though nothing its precondition reads changed (it once did not: `c`, which
