@@ -228,9 +228,32 @@ class _Grounder:
         raise TypeError(f"not a formula: {f!r}")
 
     def _expand(self, f: ir.Exists | ir.Forall, binding: dict[str, str]):
-        names = [v.name for v in f.variables]
-        domains = [self.of_type.get(v.type, ()) for v in f.variables]
-        return [(f.body, {**binding, **dict(zip(names, values))}) for values in itertools.product(*domains)]
+        """(body, binding) for each binding of the quantified variables that matters: where the
+        body matters only with a static atom of them true (assembly's `forall ?prev (imply
+        (assemble-order ?prev ?part ?whole) ...)`), those of the static facts that match it,
+        found by their index, instead of every object of every type."""
+        types = {v.name: v.type for v in f.variables}
+        guard = _static_guard(f, self.fluent_predicates)
+        quantified = lambda t: isinstance(t, ir.Variable) and t.name in types
+        by_guard = [] if guard is None else [(i, t.name) for i, t in enumerate(guard.args) if quantified(t)]
+        if not by_guard:
+            domains = [self.of_type.get(t, ()) for t in types.values()]
+            return [(f.body, {**binding, **dict(zip(types, values))}) for values in itertools.product(*domains)]
+        keyed = [(i, t) for i, t in enumerate(guard.args) if not quantified(t)]
+        key = tuple(binding[t.name] if isinstance(t, ir.Variable) else t.name for _, t in keyed)
+        free = [name for name in types if name not in {name for _, name in by_guard}]
+        free_values = [self.of_type.get(types[name], ()) for name in free]
+        expanded = []
+        for fact in self._index(guard.predicate, tuple(i for i, _ in keyed)).get(key, ()):
+            inner: dict[str, str] = {}
+            for i, name in by_guard:
+                value = fact[1 + i]
+                if inner.setdefault(name, value) != value or value not in self.of_type_set.get(types[name], ()):
+                    break
+            else:
+                for values in itertools.product(*free_values):
+                    expanded.append((f.body, {**binding, **inner, **dict(zip(free, values))}))
+        return expanded
 
     def effects(self, effects, binding: dict[str, str], relaxed: bool, condition=()) -> list[tuple]:
         """(condition literals, adds, deletes) per effect group, the unconditional one first;
@@ -533,6 +556,24 @@ def _joins_decide(action: ir.Action, fluents: set[str]) -> bool:
     ]
     conditional = any(isinstance(e, ir.When) for e in ir.walk_effects(action.effects))
     return not outside and not conditional
+
+
+def _static_guard(f: ir.Exists | ir.Forall, fluents: set[str]) -> ir.Atom | None:
+    """A static atom without which the quantifier's body does not matter: a conjunct of an
+    existential's body, or of the condition of a universal's implication (or of what it
+    negates), where false makes the body true."""
+    body = f.body
+    if isinstance(f, ir.Exists):
+        candidates = _conjuncts(body)
+    elif isinstance(body, ir.Imply):
+        candidates = _conjuncts(body.condition)
+    elif isinstance(body, ir.Not):
+        candidates = _conjuncts(body.operand)
+    elif isinstance(body, ir.Or):
+        candidates = [o.operand for o in body.operands if isinstance(o, ir.Not)]
+    else:
+        candidates = []
+    return next((c for c in candidates if isinstance(c, ir.Atom) and c.predicate not in fluents), None)
 
 
 def _conjuncts(f: ir.Formula) -> list[ir.Formula]:
