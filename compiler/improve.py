@@ -227,6 +227,17 @@ def _neighbourhood(task: _Task, states: list[int], depth: int, clock: Clock) -> 
     return None
 
 
+def _beyond_the_work(task: _Task, states: list[int], depth: int, clock: Clock) -> bool:
+    """Whether the neighbourhood search to `depth` would generate more states than the work
+    left of a clock of work (the plan's states times their mean branching to the power
+    `depth`): finding nothing shorter, as it then must, it would spend all of it for nothing
+    (assembly's tasks branch ~100 ways: depth 2 around a 130-step plan is 1.3 million states)."""
+    if clock.work is None:
+        return False
+    branching = sum(1 for state in states for _ in task.successors(state)) / len(states)
+    return len(states) * branching**depth > clock.work - clock.spent
+
+
 def _eliminate(task: _Task, plan: list[_Op], clock: Clock) -> list[_Op]:
     """Greedy action elimination: each step in turn is dropped with the later steps that no
     longer apply, wherever what remains still reaches the goal at a lower cost (each try
@@ -729,7 +740,7 @@ def improve(
         plan = _shorter(plan, _reorder(reorderer, plan, restarts=False))
     plan = _eliminate(task, plan, clock)
     states, level = task.run(plan), 1
-    while level <= depth and not clock.over():
+    while level <= depth and not clock.over() and not _beyond_the_work(task, states, level, clock):
         found = _neighbourhood(task, states, level, clock)
         if found is None:
             break

@@ -399,3 +399,37 @@ def test_an_improvement_the_validator_rejects_costs_no_plan(monkeypatch, caplog)
     assert report.status == "solved" and report.length == report.first_length >= 10
     assert validate_plan(domain, problem, parse_plan(Source("plan", "\n".join(report.plan))))
     assert "the planner's plan is kept" in report.message and "please report this" in caplog.text
+
+
+def test_a_neighbourhood_search_that_cannot_finish_in_the_work_left_is_not_started():
+    """Six tokens on six places, every place linked to every other: each state has 30
+    successors, so the depth-2 search around a 6-step plan would generate ~6,300 states, more
+    than a clock of 3,000 units has; it is not started (it would find nothing shorter and spend
+    all of it), and the plan stays as it is. With 30,000 units it runs (and generates fewer: it
+    meets states twice)."""
+    import itertools
+    import sys
+
+    sys.path.insert(0, str(ROOT / "tests"))
+    from test_sas import TOKEN_ACTIONS, TOKENS
+
+    places = [f"p{i}" for i in range(6)]
+    links = " ".join(f"(link {p} {q})" for p, q in itertools.permutations(places, 2))
+    starts = " ".join(f"(at t{i} p{i})" for i in range(6))
+    goal = " ".join(f"(at t{i} p{(i + 1) % 6})" for i in range(6))
+    domain = parse_domain(Source("domain.pddl", TOKENS.replace("ACTIONS", TOKEN_ACTIONS["move"])))
+    problem = parse_problem(
+        Source(
+            "problem.pddl",
+            f"(define (problem wide) (:domain tokens) (:objects t0 t1 t2 t3 t4 t5 - token "
+            f"{' '.join(places)} - place) (:init {links} {starts}) (:goal (and {goal})))",
+        ),
+        domain,
+    )
+    grounded = ground(domain, problem)
+    steps = [("move", (f"t{i}", f"p{i}", f"p{(i + 1) % 6}")) for i in range(6)]
+    short, long = Clock(work=3_000), Clock(work=30_000)
+    assert improve(grounded, steps, depth=2, clock=short) == steps
+    assert short.spent < 1_000
+    assert improve(grounded, steps, depth=2, clock=long) == steps
+    assert long.spent > 3_000  # the depth-2 search, to its end
