@@ -282,7 +282,7 @@ class _Grounder:
         """The relaxed-reachable fluents (self.reached) and action bindings (self.found)."""
         self.schemas = {a.name: _Schema(a, self.fluent_predicates) for a in self.domain.actions}
         self.found = {a.name: {} for a in self.domain.actions}
-        self.dead: dict[str, set[tuple]] = {a.name: set() for a in self.domain.actions}
+        dead: dict[str, set[tuple]] = {a.name: set() for a in self.domain.actions}  # static part false
         new, first = set(self.reached), True
         pending: dict[tuple, set[Atom]] = {}  # what a found binding's conditional effects may add, not reached yet
         while new or first:
@@ -296,7 +296,7 @@ class _Grounder:
                     candidates = self.join(action, schema.joins)({})
                 else:
                     candidates = self._new_bindings(action, schema.joins, new)
-                found, dead = self.found[action.name], self.dead[action.name]
+                found, failed = self.found[action.name], dead[action.name]
                 again = bool(schema.condition_needs & changed)  # its effects' conditions may hold now
                 for binding in candidates:
                     key = tuple(binding[p.name] for p in action.parameters)
@@ -305,10 +305,10 @@ class _Grounder:
                         if not again or not unreached or not (unreached := unreached - self.reached):
                             continue
                         pending[(action.name, key)] = unreached
-                    elif key in dead or any(
+                    elif key in failed or any(
                         self.literals(c, binding, relaxed=True) is None for c in schema.static_rest
                     ):
-                        dead.add(key)  # false in every state: not tried again
+                        failed.add(key)  # false in every state: not tried again
                         continue
                     elif any(self.literals(c, binding, relaxed=True) is None for c in schema.fluent_rest):
                         continue
