@@ -318,6 +318,26 @@ def test_a_delete_of_too_many_cases_goes_to_fast_downwards_translator(tmp_path):
     assert report.status == "solved" and report.length == 2, report.message
 
 
+def test_a_quantifier_over_a_static_relation_takes_its_own_type_only(tmp_path):
+    """`near` relates places and tools alike; `open ?p` needs every *place* near ?p lit. The
+    grounder takes ?q from near's facts (not every place), and a tool near p0 is no ?q: p0
+    opens once p1 is lit, though the tool is not (and cannot be)."""
+    domain, problem = written_problem(
+        tmp_path,
+        """(define (domain near) (:requirements :adl) (:types place tool)
+          (:predicates (near ?a ?b - object) (lit ?p - object) (opened ?p - place))
+          (:action light :parameters (?p - place) :precondition (and) :effect (lit ?p))
+          (:action open :parameters (?p - place)
+            :precondition (forall (?q - place) (imply (near ?p ?q) (lit ?q))) :effect (opened ?p)))""",
+        """(define (problem near-1) (:domain near) (:objects p0 p1 - place t0 - tool)
+          (:init (near p0 p1) (near p0 t0)) (:goal (opened p0)))""",
+    )
+    opens = [a for a in ground(domain, problem).actions if a.name == "open" and a.args == ("p0",)]
+    assert len(opens) == 1 and [ground(domain, problem).fluents[f] for f in opens[0].pre] == [("lit", "p1")]
+    report = plan(domain, problem, "fd-lama-first", timeout=60)
+    assert report.plan == ["(light p1)", "(open p0)"], report.message
+
+
 def test_an_effect_condition_reached_late_still_adds(tmp_path):
     """`a` adds r only where q holds, which `b` makes later; the grounder looks at `a` again when
     q is reached, though nothing its precondition reads changed (it once did not: `c`, which
