@@ -346,8 +346,8 @@ def h2_reachable(state: list[int], operators: list[Operator], goal) -> "PairReac
     Geffner's fixpoint over fact pairs, as in Fast Downward's h² preprocessor): a test
     `pairwise(facts)`, False only where no reachable state holds all `facts`, for facts of some
     precondition, effect condition or of the goal. Those are the only facts tracked: a pair of
-    them is derived from pairs of them alone, so the others need not be numbered. None where more than
-    H2_MAX_FACTS facts are tracked (the pairs grow with their square).
+    them is derived from pairs of them alone, so the others need not be numbered. None where
+    more than H2_MAX_FACTS facts are tracked (the pairs grow with their square).
 
     with_[f] is the bit set of the facts reached together with f (f itself once f is reached).
     The effects of one condition (none, for the unconditional ones) are a rule of their own: its
@@ -557,8 +557,9 @@ def mutex_cliques(problem: GroundProblem, variables: Variables, pairwise) -> lis
     span predicates, which mutex_groups (one predicate, one free argument) cannot see, such as
     a block being on another, on the table or held (blocksworld: 41 → 11 variables, as Fast
     Downward's invariant synthesis finds). Only fluents some precondition, effect condition or
-    the goal names are tracked by h², so only those are merged; and only those no action deletes without
-    requiring them, so that no operator gets a conditional effect (which optimal searches refuse)."""
+    the goal names are tracked by h², so only those are merged; and only those no action
+    deletes without requiring them, so that no operator gets a conditional effect (which optimal
+    searches refuse)."""
     kept_binary = variables.binary_only | {f for a in problem.actions for f in set(a.delete) - set(a.pre)}
     bit = {
         f: pairwise.number[fact]

@@ -408,9 +408,7 @@ def test_a_neighbourhood_search_that_cannot_finish_in_the_work_left_is_not_start
     all of it), and the plan stays as it is. With 30,000 units it runs (and generates fewer: it
     meets states twice)."""
     import itertools
-    import sys
 
-    sys.path.insert(0, str(ROOT / "tests"))
     from test_sas import TOKEN_ACTIONS, TOKENS
 
     places = [f"p{i}" for i in range(6)]

@@ -255,6 +255,20 @@ class _Grounder:
                     expanded.append((f.body, {**binding, **inner, **dict(zip(free, values))}))
         return expanded
 
+    def _possible_adds(self, effects, binding: dict[str, str]) -> set[Atom]:
+        """Every atom `effects` add under `binding` where all their conditions hold."""
+        atoms: set[Atom] = set()
+        for effect in effects:
+            if isinstance(effect, ir.Literal):
+                if not effect.negated:
+                    atoms.add((effect.atom.predicate, *(binding.get(t.name, t.name) for t in effect.atom.args)))
+            elif isinstance(effect, ir.ForallEffect):
+                for _, inner in self._expand(ir.Forall(effect.variables, ir.TRUE), binding):
+                    atoms |= self._possible_adds(effect.effects, inner)
+            else:
+                atoms |= self._possible_adds(effect.effects, binding)
+        return atoms
+
     def effects(self, effects, binding: dict[str, str], relaxed: bool, condition=()) -> list[tuple]:
         """(condition literals, adds, deletes) per effect group, the unconditional one first;
         groups whose condition cannot hold are left out."""
@@ -319,7 +333,7 @@ class _Grounder:
                     for _, adds, _ in self.effects(action.effects, binding, relaxed=True):
                         grown.update(a for a in adds if a not in self.reached)
                     if schema.condition_needs and (action.name, key) not in pending:
-                        pending[(action.name, key)] = _possible_adds(action.effects, binding, self) - self.reached
+                        pending[(action.name, key)] = self._possible_adds(action.effects, binding) - self.reached
             self.reached |= grown
             new, first = grown, False
 
@@ -503,21 +517,6 @@ class _Schema:
         if all(isinstance(e, ir.Literal) for e in action.effects):
             self.adds = [_instantiator(e.atom) for e in action.effects if not e.negated]
             self.deletes = [_instantiator(e.atom) for e in action.effects if e.negated]
-
-
-def _possible_adds(effects, binding: dict[str, str], grounder: _Grounder) -> set[Atom]:
-    """Every atom `effects` add under `binding` where all their conditions hold."""
-    atoms: set[Atom] = set()
-    for effect in effects:
-        if isinstance(effect, ir.Literal):
-            if not effect.negated:
-                atoms.add((effect.atom.predicate, *(binding.get(t.name, t.name) for t in effect.atom.args)))
-        elif isinstance(effect, ir.ForallEffect):
-            for _, inner in grounder._expand(ir.Forall(effect.variables, ir.TRUE), binding):
-                atoms |= _possible_adds(effect.effects, inner, grounder)
-        else:
-            atoms |= _possible_adds(effect.effects, binding, grounder)
-    return atoms
 
 
 def _is_fluent(f: ir.Formula, fluents: set[str]) -> bool:
