@@ -23,7 +23,8 @@ task with the moves contracted; it proves rearrangement(10) optima in seconds.
 The tour bound, for objects that travel in more than a hand (a bag): the agent's walk passes
 each object's first pick and goal put in an order where the put follows the pick (Held-Karp's
 dynamic program), and where the hand holds one object at a time, an object whose put does not
-follow its pick at once is let go of and picked up again in between.
+follow its pick at once is let go of and picked up again in between; what those picks and puts
+need that neither they nor the walk make (a receptacle opened) is paid besides.
 """
 
 from __future__ import annotations
@@ -374,7 +375,10 @@ def tour_bound(task, costs: list[int]) -> int | None:
     object's cheapest pick and put. Where the hand holds one object at a time, an object whose
     pick and put are not next to each other in that order is let go of and picked up again in
     between (the hand holds another at the event between): its cheapest drop and pick more.
-    None where there is no moving part or no misplaced object with positions of its own."""
+    And a fact false at the start that every first pick of an object, or every put of a goal,
+    reads (the receptacle it lies in or goes to, opened) is made true before by another
+    operator: the cheapest that does (see _landmarks). None where there is no moving part or no
+    misplaced object with positions of its own."""
     shaped = _misplaced(task)
     if shaped is None:
         return None
@@ -394,11 +398,13 @@ def tour_bound(task, costs: list[int]) -> int | None:
     clean_drops = exclusive is not None and all(_seen_going(operators, o, exclusive) for o in objects)
     clean_drops = clean_drops and not picks & {i for o in objects for i in o.drops}
     steps, kept = 0, []
+    needs = [set(facts) for _, facts, _ in goals]  # what every step of a group reads, of which one happens
     for o in objects:
         held = task.state[o.held[0]] == o.held[1]
         first = o.first_picks(operators, task.state)
         if not held and not first:
             return None  # it cannot be picked up: the search decides
+        needs += [] if held else [_read_by_all(operators, first)]
         puts = puts_of[o.held]
         steps += min(costs[i] for i in puts) + (min(costs[i] for i in first) if count_picks and not held else 0)
         picked = {roads.start} if held else {at for i in first for at in roads.sites(i)}
@@ -416,7 +422,28 @@ def tour_bound(task, costs: list[int]) -> int | None:
             events.append((picked, None, 0))
         events.append((put, None if held else len(events) - 1, let_go))
     walked = _cheapest_order(roads, events, _ends(task, roads))
-    return None if walked is None else walked + steps
+    if walked is None:
+        return None
+    counted = picks | {i for o in objects for i in o.drops} | {i for _, _, puts in goals for i in puts}
+    counted |= {i for i, op in enumerate(operators) if all(var in position for _, var, _ in op.effects)}
+    return walked + steps + _landmarks(task, costs, needs, counted)
+
+
+def _landmarks(task, costs: list[int], needs: list[set[tuple[int, int]]], counted: set[int]) -> int:
+    """What the facts each of `needs` lists cost to make true where false at the start: every
+    step of one group reads them (an object's first picks, a goal's puts; one of each
+    happens), so each such fact is made true before, by an operator none of the `counted` ones
+    (which the bound pays already; an opening of the receptacle an item lies in): the cheapest
+    of them, for each fact whose makers are none of those of the facts taken before."""
+    operators, used, cost = task.operators, set(counted), 0
+    for var, value in sorted(set().union(*needs)):
+        if task.state[var] == value:
+            continue
+        makers = {i for i, op in enumerate(operators) if (var, value) in _effects(op) and op.pre.get(var) != value}
+        if makers and not makers & used:
+            used |= makers
+            cost += min(costs[i] for i in makers)
+    return cost
 
 
 def _cheapest_order(roads: Roads, events: list, ends: list[tuple]) -> int | None:

@@ -32,6 +32,7 @@ def carrying(
     stow: bool = False,
     kinds: bool = False,
     both: bool = False,
+    lids: bool = False,
 ) -> tuple[str, str]:
     """A random carrying problem: a road graph (a ring, some roads one way, some shortcuts), an
     agent with `hands` hands (or, with `bag`, a bag that holds any number), objects to carry to
@@ -39,7 +40,8 @@ def carrying(
     node, which takes it to the last; with `stow`, a sack besides the hand, where the hand
     stows what it holds and takes it back anywhere; with `kinds`, goals that ask for an object
     of a kind put down at a node, any object of it (lifted rearrangement's goals), and with
-    `both` as well as a goal per object, so that one put may make two goals true."""
+    `both` as well as a goal per object, so that one put may make two goals true; with `lids`,
+    nodes under a lid, opened there before anything is picked up or put down there."""
     rng = random.Random(seed)
     costs = rng.random() < 0.5
     nodes = [f"n{k}" for k in range(rng.randint(4, 7))]
@@ -59,6 +61,7 @@ def carrying(
     kind_of = {i: rng.choice(["k0", "k1"]) for i in items}
     kinds = kinds or both
     init += [f"(kind {i} {k})" for i, k in kind_of.items()] if kinds else []
+    init += [f"(closed {n})" for n in nodes if lids and rng.random() < 0.5]
     goal = [] if kinds and not both else [f"(item-at {i} {rng.choice(nodes)})" for i in items]
     if both:
         goal += sorted({f"(served {kind_of[i]} {place[8:-1].split()[1]})" for i, place in zip(items, goal)})
@@ -74,23 +77,27 @@ def carrying(
     chute_action = f"""(:action chute :parameters (?h - hand ?i - item ?a ?b - node)
     :precondition (and (at ?a) (holding ?h ?i) (chute ?a ?b))
     :effect (and (item-at ?i ?b) (not (holding ?h ?i)) {given} {pay(1)}))"""
+    unlidded = "(not (closed ?n))" if lids else ""
+    open_action = f"""(:action open :parameters (?n - node) :precondition (and (at ?n) (closed ?n))
+    :effect (and (not (closed ?n)) {pay(1)}))"""
     domain = f"""(define (domain carrying)
-  (:requirements :strips :typing{" :action-costs" if costs else ""})
+  (:requirements :strips :typing :negative-preconditions{" :action-costs" if costs else ""})
   (:types node item hand kind)
   (:predicates (at ?n - node) (road ?a ?b - node) (item-at ?i - item ?n - node)
                (holding ?h - hand ?i - item) (free ?h - hand) (chute ?a ?b - node) (in-sack ?i - item)
-               (kind ?i - item ?k - kind) (served ?k - kind ?n - node))
+               (kind ?i - item ?k - kind) (served ?k - kind ?n - node) (closed ?n - node))
   {"(:functions (road-cost ?a ?b - node) (total-cost))" if costs else ""}
   (:action move :parameters (?a ?b - node) :precondition (and (at ?a) (road ?a ?b))
     :effect (and (not (at ?a)) (at ?b) {pay("(road-cost ?a ?b)")}))
   (:action pick :parameters (?h - hand ?i - item ?n - node)
-    :precondition (and (at ?n) (item-at ?i ?n) {free})
+    :precondition (and (at ?n) (item-at ?i ?n) {free} {unlidded})
     :effect (and (holding ?h ?i) (not (item-at ?i ?n)) {taken} {pay(1)}))
   (:action drop :parameters (?h - hand ?i - item ?n - node {"?k - kind" if kinds else ""})
-    :precondition (and (at ?n) (holding ?h ?i) {"(kind ?i ?k)" if kinds else ""})
+    :precondition (and (at ?n) (holding ?h ?i) {"(kind ?i ?k)" if kinds else ""} {unlidded})
     :effect (and (item-at ?i ?n) (not (holding ?h ?i)) {given} {"(served ?k ?n)" if kinds else ""} {pay(1)}))
   {chute_action if chute else ""}
-  {stow_actions if stow else ""})
+  {stow_actions if stow else ""}
+  {open_action if lids else ""})
 """
     problem = f"""(define (problem carry-{seed}) (:domain carrying)
   (:objects {" ".join(nodes)} - node {" ".join(items)} - item {" ".join(hand_names)} - hand k0 k1 - kind)
@@ -122,6 +129,16 @@ def bounds(seed: int, tmp_path, **shape) -> tuple[int | None, int | str]:
 
 # a goal per object; goals any object of a kind serves; both, one put making two goals true
 GOALS = {"objects": {}, "kinds": {"kinds": True}, "both": {"both": True}}
+TOURS = {
+    "one hand": {},
+    "a sack": {"stow": True},
+    "a bag": {"bag": True},
+    "a chute": {"chute": True},
+    "kinds, a sack": {"kinds": True, "stow": True},
+    "both, a sack": {"both": True, "stow": True},
+    "lids, a sack": {"lids": True, "stow": True},
+    "lids, a bag": {"lids": True, "bag": True},
+}
 
 
 @pytest.mark.parametrize("goals", GOALS)
@@ -156,11 +173,11 @@ def test_the_bound_and_the_search_against_fast_downwards_optimum(goals, tmp_path
     assert sum(found == optimum for found, optimum in pairs) >= len(pairs) // (2 if goals != "kinds" else 3), pairs
 
 
-@pytest.mark.parametrize("shape", ["one hand", "a sack", "a bag", "a chute", "kinds, a sack", "both, a sack"])
+@pytest.mark.parametrize("shape", TOURS)
 def test_the_tour_bound_never_exceeds_the_optimum(shape, tmp_path):
     """The tour bound (the cheapest order of first picks and goal puts, and letting go of the
-    hand's object between them) holds with a sack or a bag besides the hand, and is mostly the
-    optimum there."""
+    hand's object between them, and the lids opened that picks and puts need) holds with a sack
+    or a bag besides the hand, and is mostly the optimum there."""
     pairs = []
     for seed in range(20):
         files, domain, problem, task, costs = generated(seed, tmp_path / str(seed), **TOURS[shape])
@@ -172,14 +189,6 @@ def test_the_tour_bound_never_exceeds_the_optimum(shape, tmp_path):
     assert sum(bound == optimum for bound, optimum in found) >= len(found) // 2, pairs
 
 
-TOURS = {
-    "one hand": {},
-    "a sack": {"stow": True},
-    "a bag": {"bag": True},
-    "a chute": {"chute": True},
-    "kinds, a sack": {"kinds": True, "stow": True},
-    "both, a sack": {"both": True, "stow": True},
-}
 SHAPES = {"two hands": {"hands": 2}, "a bag": {"bag": True}, "a chute": {"chute": True}}
 
 
