@@ -28,6 +28,10 @@ IMPROVE_WORK_PER_STEP = 4_000  # and per step of the plan: a short plan of a sma
 # benchmarks/plan_quality.py every shorter order came within 2 kicks of the last): a small problem's
 # plan, often optimal already, is not held up by kicks to the end of its work
 IMPROVE_PATIENCE = 4
+# and has this many times the improvement's work besides (its kicks are what shorten courier's
+# plans, where its patience ends them on rearrangement's; the rest of the improvement, where no
+# order is searched, does not wait for it)
+RESTART_WORK = 5
 # with a budget, where one hand carries (tgc.transport), weighted A* over the moves contracted
 # gets this share of what is left of it before iterated local search improves the better plan,
 # where that share is at least BUDGET_SEARCH_LEAST seconds (its SAS+ task alone takes 0.1-0.3 s)
@@ -191,9 +195,10 @@ def attempt(
             before = time.perf_counter()
             work = min(IMPROVE_WORK, IMPROVE_WORK_PER_STEP * max(1, len(steps)))
             if deadline is None:  # the default: a fixed amount of work, the same plan on any machine
-                clock = Clock(work=work, cap=before + IMPROVE_CAP)
+                clock = Clock(work=work, cap=before + IMPROVE_CAP, restarts=RESTART_WORK * work)
             else:  # to the budget's end, and never less than the default's work: never a worse plan
-                clock = Clock(deadline - VALIDATE_RESERVE, floor=work, cap=max(deadline, before + IMPROVE_CAP))
+                floor, cap = (1 + RESTART_WORK) * work, max(deadline, before + IMPROVE_CAP)
+                clock = Clock(deadline - VALIDATE_RESERVE, floor=floor, cap=cap)
             report.first_length = len(steps)
             steps, late = grounding.improved(steps, clock, IMPROVE_PATIENCE if deadline is None else None)
             report.message = "\n".join(filter(None, (report.message, late)))

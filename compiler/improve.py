@@ -9,8 +9,10 @@ rest of the state fixed, as the moves cannot change it), and a stretch of work t
 a state it left (but for the position: an item put down and picked up again) cut out. Where
 no block move helps, objects are swapped in the work (another item to carry where the goal
 names a class, another receptacle to fill: in every step that names either, or in one), each
-step then the action that names the new object and applies where it is reached. With
-restarts, iterated local search goes on kicking the best order (block moves and a swap) and
+step then the action that names the new object and applies where it is reached; where no
+swap helps, a block of later work is done while the item in hand is stashed away (a step that
+applies anywhere and one that undoes it: courier's bag), so that two things travel at once. With
+restarts, iterated local search goes on kicking the best order (block moves, a swap, a stash) and
 descending again until the deadline. Then two classical post-processing steps, repeated while
 they help and time is left:
 - plan-neighbourhood graph search (Nakhost & Müller, ICAPS 2010): a cheapest-path search from the
@@ -30,6 +32,7 @@ from __future__ import annotations
 import functools
 import heapq
 import itertools
+import operator
 import random
 import time
 from collections import defaultdict
@@ -50,14 +53,25 @@ class Clock:
     the machine and its load), after `work` units (states generated, steps replayed: the same
     input gives the same plan on any machine), or at the first of both; a `floor` of units is
     done whatever the deadline (a budget's plan is never worse than the default's), and `cap`
-    ends it all (the default's limit on a slow machine). `timed_out` says whether the wall
-    ended it, `capped` whether the cap did."""
+    ends it all (the default's limit on a slow machine); iterated local search, where it
+    runs, has `restarts` units of work more. `timed_out` says whether the wall ended it,
+    `capped` whether the cap did."""
 
     def __init__(
-        self, deadline: float | None = None, work: int | None = None, floor: int = 0, cap: float | None = None
+        self,
+        deadline: float | None = None,
+        work: int | None = None,
+        floor: int = 0,
+        cap: float | None = None,
+        restarts: int = 0,
     ):
-        self.deadline, self.work, self.floor, self.cap = deadline, work, floor, cap
+        self.deadline, self.work, self.floor, self.cap, self.restarts = deadline, work, floor, cap, restarts
         self.spent, self.timed_out, self.capped = 0, False, False
+
+    def restarting(self) -> None:
+        """Iterated local search starts: the `restarts` units of work it has besides the rest."""
+        if self.work is not None:
+            self.work, self.restarts = self.work + self.restarts, 0
 
     def over(self, units: int = 1) -> bool:
         self.spent += units
@@ -186,8 +200,11 @@ class _Task:
         return states
 
 
-def _cost(plan: list[_Op]) -> int:
-    return sum(op.cost for op in plan)
+_step_cost = operator.attrgetter("cost")
+
+
+def _cost(plan) -> int:
+    return sum(map(_step_cost, plan))
 
 
 def _neighbourhood(task: _Task, states: list[int], depth: int, clock: Clock) -> list[_Op] | None:
@@ -398,10 +415,16 @@ class _Schedule:
     states: list[int]
     spent: list[int]
     legs: list[tuple[_Op, ...]]
+    seen: dict[int, int]  # each state but for the moving fluents -> its index (one each: cycles are cut)
 
     @functools.cached_property
     def cost(self) -> int:
         return self.spent[-1] + _cost(self.legs[-1]) + _cost(self.work)
+
+    @functools.cached_property
+    def work_spent(self) -> list[int]:
+        """Per work step k, what the work steps before it cost (one more entry: all)."""
+        return list(itertools.accumulate(map(_step_cost, self.work), initial=0))
 
     @functools.cached_property
     def needed_after(self) -> list[int]:
@@ -478,9 +501,12 @@ def _realize(task, routes, work, prefix: _Schedule | None, start: int, bound: fl
     spent = prefix.spent[: start + 1] if prefix else [0]
     legs = prefix.legs[:start] if prefix else []
     moving = routes.moving
-    seen = {state & ~moving: k for k, state in enumerate(states)}
-    done_cost, rest_cost = _cost(done), _cost(work[start:])  # rest_cost: a bound, as a cut may drop some
-    for op in [*work[start:], None]:
+    # the states before `limit` are the prefix's, found in its `seen`; those reached here in `seen`
+    kept, limit = (prefix.seen, start) if prefix else ({}, -1)
+    seen = {} if prefix else {task.init & ~moving: 0}
+    done_cost = prefix.work_spent[start] if prefix else 0
+    rest_cost = _cost(itertools.islice(work, start, None))  # a bound, as a cut may drop some
+    for op in itertools.chain(itertools.islice(work, start, None), (None,)):
         state, cost = states[-1], spent[-1]
         if isinstance(op, _Renamed):
             op = op.resolve(routes, state)
@@ -494,19 +520,26 @@ def _realize(task, routes, work, prefix: _Schedule | None, start: int, bound: fl
             return None
         legs.append(found[2])
         if op is None:
-            return _Schedule(done, states, spent, legs)
+            return _Schedule(done, states, spent, legs, {s & ~moving: k for k, s in enumerate(states)})
         rest_cost -= op.cost
         after = task.apply(op, found[1])
-        back = seen.get(after & ~moving)
+        key = after & ~moving
+        back = seen.get(key)
+        if back is None and kept.get(key, limit + 1) <= limit:
+            back = kept[key]
         if back is not None:  # a cycle of work: back to the state before work step `back`
-            for key in [s & ~moving for s in states[back + 1 :]]:
-                seen.pop(key, None)
+            if back <= limit:  # into the prefix's states: none reached here stays
+                limit = back
+                seen.clear()
+            else:
+                for s in states[back + 1 :]:
+                    seen.pop(s & ~moving, None)
             del done[back:], states[back + 1 :], spent[back + 1 :], legs[back:]
             done_cost = _cost(done)
             continue
         done.append(op)
         done_cost += op.cost
-        seen[after & ~moving] = len(states)
+        seen[key] = len(states)
         states.append(after)
         spent.append(cost + found[0])
     raise AssertionError("unreachable: the goal's entry returns")
@@ -529,13 +562,15 @@ class _Reorderer:
         self.named: dict[tuple, _Options] = {}  # options(), kept
         self.links: dict[tuple[_Op, int], frozenset[str]] = {}  # linked(), kept
         self.swap_rng = random.Random(0)
+        self.undoing = _undoing(task.ops.values(), moving)
+        self.stashing = _Options(task, moving, tuple(self.undoing))
 
     def schedule(self, work: list[_Op], bound: float) -> _Schedule | None:
         return _realize(self.task, self.routes, work, None, 0, bound)
 
     def descend(self, best: _Schedule) -> _Schedule:
-        """First improvement over moves of blocks of 1 to MAX_BLOCK work steps, while any
-        helps and time is left."""
+        """First improvement over moves of blocks of 1 to MAX_BLOCK work steps, where none
+        helps over swaps, and where none helps over stashes, while any helps and time is left."""
         self.descent = best  # the best order so far, kept should a route search run out of time
         try:
             return self._descend(best)
@@ -553,7 +588,7 @@ class _Reorderer:
                     for j in range(len(rest) + 1):
                         if self.routes.clock.over(len(rest)):  # a realization replays the work
                             return best
-                        if j == i:
+                        if j == i or not block or self._fails_at_once(best, min(i, j), block[0] if j < i else rest[i]):
                             continue
                         moved = rest[:j] + block + rest[j:]
                         found = _realize(self.task, self.routes, moved, best, min(i, j), best.cost)
@@ -573,7 +608,52 @@ class _Reorderer:
                         best = self.descent = found
                         improving = True
                         break
+            if not improving:
+                for moved, first in self.stashed(best):
+                    if self.routes.clock.over(len(moved)):  # a realization replays the work
+                        return best
+                    found = _realize(self.task, self.routes, moved, best, first, best.cost)
+                    if found is not None:
+                        best = self.descent = found
+                        improving = True
+                        break
         return best
+
+    def _fails_at_once(self, best: _Schedule, start: int, op: _Op) -> bool:
+        """Whether a reorder of `best`'s work whose first changed step is `op`, at `start`, is
+        none cheaper by that step already (what _realize finds there, without building the
+        order): it does not apply there but for the moves, or its route and the work cost
+        as much as `best`."""
+        task, routes, state = self.task, self.routes, best.states[start]
+        if not task.holds(state, op.pre & ~routes.moving, op.pre_false & ~routes.moving):
+            return True
+        found = routes.route(state, op.pre & routes.moving, op.pre_false & routes.moving)
+        return found is None or best.spent[start] + found[0] + best.work_spent[-1] >= best.cost
+
+    def stash_sites(self, schedule: _Schedule) -> list[tuple[int, _Op, _Op]]:
+        """Where the schedule may stash something away before a work step: (the step, a step
+        that applies anywhere, as it reads no moving fluent, and one that undoes it), such as
+        stowing the item in hand in a bag and taking it out again; one stash per action name
+        and step (a bag's slots are alike)."""
+        sites = []
+        for j in range(len(schedule.work)):
+            chosen: dict[str, _Op] = {}
+            for op in self.stashing.applying(schedule.states[j]):
+                chosen.setdefault(op.action.name, op)
+            sites += [(j, stash, self.undoing[stash]) for stash in chosen.values()]
+        return sites
+
+    def stashed(self, schedule: _Schedule):
+        """Orders with a block of work done while something is stashed away: at each stash site,
+        each later block of 1 to MAX_BLOCK work steps brought before the site's step, the stash
+        before it and its undoing after (work with the first changed step). The two cost steps,
+        and pay where carrying two things at once shortens the walk; where nothing comes
+        between them, _realize cuts them out again."""
+        work = schedule.work
+        for j, stash, back in self.stash_sites(schedule):
+            for i in range(j, len(work)):
+                for size in range(1, min(MAX_BLOCK, len(work) - i) + 1):
+                    yield _stashed(work, j, stash, back, i, size), j
 
     def swaps(self, work: list[_Op]):
         """Objects to swap in the work, (one, other, step): in every step (step None) that
@@ -639,14 +719,29 @@ class _Reorderer:
         return (changed, first) if first is not None else None
 
     def kick(self, schedule: _Schedule, rng: random.Random, moves: int = KICK_MOVES) -> _Schedule:
-        """`schedule` after `moves` random block moves and one random swap (a tried few: where
-        none gives a plan, none) that keep it a plan, whatever they cost (fewer where time runs
-        out): where iterated local search restarts its descent. The swap draws from a random
-        stream of its own, so a task with no swaps to make gets the block moves it always got."""
+        """`schedule` after `moves` random block moves, one random swap and one random stash (a
+        tried few each: where none gives a plan, none) that keep it a plan, whatever they cost
+        (fewer where time runs out): where iterated local search restarts its descent. The swap
+        draws from a random stream of its own, and a task with no stash sites draws none, so a
+        task with neither gets the block moves it always got."""
         try:
-            return self._swap_kick(self._kick(schedule, rng, moves))
+            return self._stash_kick(self._swap_kick(self._kick(schedule, rng, moves)), rng)
         except _OutOfTime:
             return schedule
+
+    def _stash_kick(self, schedule: _Schedule, rng: random.Random) -> _Schedule:
+        """`schedule` with one random stash (see stashed) that keeps it a plan, of a tried few."""
+        sites, work = self.stash_sites(schedule), schedule.work
+        for _ in range(KICK_SWAP_TRIES if sites else 0):
+            j, stash, back = rng.choice(sites)
+            i = rng.randrange(j, len(work))
+            moved = _stashed(work, j, stash, back, i, rng.randint(1, min(MAX_BLOCK, len(work) - i)))
+            if self.routes.clock.over(len(moved)):  # a realization replays the work
+                raise _OutOfTime
+            found = _realize(self.task, self.routes, moved, schedule, j, float("inf"))
+            if found is not None:
+                return found
+        return schedule
 
     def _swap_kick(self, schedule: _Schedule) -> _Schedule:
         if self.listed[0] != schedule.work:  # kicks start from the best order, which seldom changes
@@ -678,6 +773,23 @@ class _Reorderer:
             if moved is not None:
                 schedule, moves = moved, moves - 1
         return schedule
+
+
+def _stashed(work: list[_Op], j: int, stash: _Op, back: _Op, i: int, size: int) -> list[_Op]:
+    """`work` with its steps i to i + size done before step j (i >= j), between `stash` and
+    `back`."""
+    return [*work[:j], stash, *work[i : i + size], back, *work[j:i], *work[i + size :]]
+
+
+def _undoing(ops, moving: int) -> dict[_Op, _Op]:
+    """Of the actions that read no moving fluent and have no conditional effects, each that
+    another such undoes (makes true what it makes false and false what it makes true), with one
+    that does."""
+    anywhere = [op for op in ops if op.add and not op.conditional and not (op.pre | op.pre_false | op.delete) & moving]
+    by_change: dict[tuple[int, int], _Op] = {}
+    for op in anywhere:
+        by_change.setdefault((op.add, op.delete), op)
+    return {op: by_change[(op.delete, op.add)] for op in anywhere if (op.delete, op.add) in by_change}
 
 
 def _reorderer(task: _Task, plan: list[_Op], clock: Clock) -> _Reorderer | None:
@@ -750,6 +862,7 @@ def improve(
         else:
             level += 1
     if restarts and reorderer is not None:
+        clock.restarting()
         plan = _eliminate(task, _shorter(plan, _reorder(reorderer, plan, restarts=True, patience=patience)), clock)
     return [(op.action.name, op.action.args) for op in plan]
 

@@ -431,3 +431,92 @@ def test_a_neighbourhood_search_that_cannot_finish_in_the_work_left_is_not_start
     assert short.spent < 1_000
     assert improve(grounded, steps, depth=2, clock=long) == steps
     assert long.spent > 3_000  # the depth-2 search, to its end
+
+
+BAG = DELIVERY / "bag-domain.pddl", DELIVERY / "bag-problem.pddl"
+ONE_AT_A_TIME = """
+move c0 c1
+pick a c1
+move c1 c2
+move c2 c3
+move c3 c4
+move c4 c5
+move c5 c6
+drop a c6
+move c6 c5
+move c5 c4
+move c4 c3
+move c3 c2
+pick b c2
+move c2 c3
+move c3 c4
+move c4 c5
+drop b c5
+"""
+
+
+def test_a_block_of_work_is_done_while_the_item_in_hand_is_stowed():
+    """Parcel a carried to the far end first, then b (17 steps, the best order one at a time):
+    stowing a in the bag while b is carried, and taking it out after, gives 12 steps, which no
+    reorder or neighbourhood (depth 0) reaches; the delivery without a bag has no such step."""
+    from tgc.improve import _reorderer, _Task
+
+    domain, problem = read_pddl(*BAG)
+    first = steps(ONE_AT_A_TIME)
+    assert validate_plan(domain, problem, [Step(*s) for s in first])
+    better = improve(ground(domain, problem), first, time.perf_counter() + 10, depth=0)
+    assert better == steps(
+        """
+move c0 c1
+pick a c1
+stow a
+move c1 c2
+pick b c2
+move c2 c3
+move c3 c4
+move c4 c5
+drop b c5
+take a
+move c5 c6
+drop a c6
+"""
+    )
+    task = _Task(ground(*delivery()))
+    plan = [task.ops[step] for step in SHORTEST]
+    assert not _reorderer(task, plan, Clock(work=1_000)).undoing  # a pick and a drop need a cell
+
+
+def test_a_kick_stows_where_something_can_be_stowed():
+    """Iterated local search's kick makes one random stash too (of a tried few: here 1 of the 7
+    it may draw keeps the work a plan), whatever it costs: from one parcel at a time, b carried
+    while a is stowed; every kick keeps it a plan."""
+    import random
+
+    from tgc.improve import _reorderer, _Task
+
+    domain, problem = read_pddl(*BAG)
+    task = _Task(ground(domain, problem))
+    first = [task.ops[step] for step in steps(ONE_AT_A_TIME)]
+    reorderer = _reorderer(task, first, Clock(work=100_000))
+    start = reorderer.schedule([op for op in first if op.action.name != "move"], 100)
+    kicked = [reorderer.kick(start, random.Random(seed), moves=0) for seed in range(5)]
+    assert all(task.is_goal(task.run(k.plan())[-1]) for k in kicked)
+    stowed = [k for k in kicked if [op.action.name for op in k.work].count("stow") == 1]
+    assert stowed and all(str(k.work[1].action) == "(stow a)" and k.cost == 12 for k in stowed)
+
+
+def test_iterated_local_search_has_work_of_its_own():
+    """A default clock's `restarts` units are iterated local search's besides the rest, granted
+    as it starts (the improvement before it, where no order is searched, does not wait for them);
+    a clock of no work (a budget's) has no more to grant."""
+    clock = Clock(work=10, restarts=20)
+    assert not clock.over(10) and clock.over(1)
+    clock.restarting()
+    assert not clock.over(19) and clock.over(1) and clock.restarts == 0
+    budget = Clock(time.perf_counter() + 60, floor=30)
+    budget.restarting()
+    assert budget.work is None and not budget.over(10)
+    domain, problem = delivery()
+    grounded, counted = ground(domain, problem), Clock(work=40, restarts=100_000)
+    assert improve(grounded, steps(FAR_FIRST), restarts=True, clock=counted) == SHORTEST
+    assert counted.spent > 40  # the restarts ran on their own units: 40 alone end before the reorder's
