@@ -785,7 +785,7 @@ def _undoing(ops, moving: int) -> dict[_Op, _Op]:
     """Of the actions that read no moving fluent and have no conditional effects, each that
     another such undoes (makes true what it makes false and false what it makes true), with one
     that does."""
-    anywhere = [op for op in ops if op.add and not op.conditional and not (op.pre | op.pre_false | op.delete) & moving]
+    anywhere = [op for op in ops if op.add and not op.conditional and not (_reads(op) | _changes(op)) & moving]
     by_change: dict[tuple[int, int], _Op] = {}
     for op in anywhere:
         by_change.setdefault((op.add, op.delete), op)
