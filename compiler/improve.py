@@ -782,8 +782,8 @@ def _stashed(work: list[_Op], j: int, stash: _Op, back: _Op, i: int, size: int) 
 
 
 def _undoing(ops, moving: int) -> dict[_Op, _Op]:
-    """Of the actions that read no moving fluent and have no conditional effects, each that
-    another such undoes (makes true what it makes false and false what it makes true), with one
+    """Of the actions that neither read nor change a moving fluent and have no conditional
+    effects, each that another such undoes (makes true what it makes false and false what it makes true), with one
     that does."""
     anywhere = [op for op in ops if op.add and not op.conditional and not (_reads(op) | _changes(op)) & moving]
     by_change: dict[tuple[int, int], _Op] = {}

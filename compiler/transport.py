@@ -425,7 +425,7 @@ def tour_bound(task, costs: list[int]) -> int | None:
     if walked is None:
         return None
     counted = picks | {i for o in objects for i in o.drops} | {i for _, _, puts in goals for i in puts}
-    counted |= {i for i, op in enumerate(operators) if all(var in position for _, var, _ in op.effects)}
+    counted.update(roads.moves)
     return walked + steps + _landmarks(task, costs, needs, counted)
 
 
@@ -435,11 +435,11 @@ def _landmarks(task, costs: list[int], needs: list[set[tuple[int, int]]], counte
     happens), so each such fact is made true before, by an operator none of the `counted` ones
     (which the bound pays already; an opening of the receptacle an item lies in): the cheapest
     of them, for each fact whose makers are none of those of the facts taken before."""
-    operators, used, cost = task.operators, set(counted), 0
-    for var, value in sorted(set().union(*needs)):
-        if task.state[var] == value:
+    adders, used, cost = _changers(task.operators)[1], set(counted), 0
+    for fact in sorted(set().union(*needs)):
+        if task.state[fact[0]] == fact[1]:
             continue
-        makers = {i for i, op in enumerate(operators) if (var, value) in _effects(op) and op.pre.get(var) != value}
+        makers = adders.get(fact, set())
         if makers and not makers & used:
             used |= makers
             cost += min(costs[i] for i in makers)
@@ -646,15 +646,22 @@ def _ends(task, roads: Roads) -> list[tuple]:
     return [at for at in roads.graph if all(at[k] == value for k, value in asked.items())]
 
 
-def _carried(task, costs: list[int], held: set[tuple[int, int]]) -> list[Carried]:
-    """The object each of the `held` facts says the hand holds."""
-    operators = task.operators
-    changers, adders = defaultdict(set), defaultdict(set)  # variable, fact -> the operators that change, make it
+def _changers(operators) -> tuple[dict[int, set[int]], dict[tuple[int, int], set[int]]]:
+    """Per variable, the operators that change it; per fact, those that make it true (from
+    another value)."""
+    changers, adders = defaultdict(set), defaultdict(set)
     for i, op in enumerate(operators):
         for _, var, value in op.effects:
             changers[var].add(i)
             if op.pre.get(var) != value:
                 adders[(var, value)].add(i)
+    return changers, adders
+
+
+def _carried(task, costs: list[int], held: set[tuple[int, int]]) -> list[Carried]:
+    """The object each of the `held` facts says the hand holds."""
+    operators = task.operators
+    changers, adders = _changers(operators)
     found = []
     for var, value in sorted(held):
         picks = tuple(sorted(adders[(var, value)]))

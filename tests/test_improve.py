@@ -519,4 +519,4 @@ def test_iterated_local_search_has_work_of_its_own():
     domain, problem = delivery()
     grounded, counted = ground(domain, problem), Clock(work=40, restarts=100_000)
     assert improve(grounded, steps(FAR_FIRST), restarts=True, clock=counted) == SHORTEST
-    assert counted.spent > 40  # the restarts ran on their own units: 40 alone end before the reorder's
+    assert counted.spent > 1_000  # the restarts ran on their own units: 40 alone give no shortest plan
