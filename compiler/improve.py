@@ -466,12 +466,13 @@ class _Renamed:
     """A work step with two objects swapped in its arguments (another item to carry, another
     receptacle to fill): which ground action it becomes is chosen where it is reached, as what
     the new object's other arguments are (where it lies, what it is) depends on the state then.
-    Of the actions that name the swapped objects where it does and apply there but for the
-    moves, one that keeps most of the other arguments, then the one reached by the cheapest
-    route."""
+    Of the actions it may become (see _Reorderer.swapped) that apply there but for the moves,
+    one of the step's own action where one applies, then one that keeps most of its other
+    arguments in their places, then the one reached by the cheapest route."""
 
-    args: tuple[str, ...]  # the step's arguments, swapped
-    options: _Options  # the actions of its name that name the new objects there
+    name: str  # the step's action
+    args: tuple[str, ...]  # its arguments, swapped
+    options: _Options  # the actions it may become
 
     @property
     def cost(self) -> int:
@@ -481,7 +482,9 @@ class _Renamed:
         applying = self.options.applying(state)
         if not applying:
             return None
-        kept = {op: sum(a == b for a, b in zip(op.action.args, self.args)) for op in applying}
+        kept = {
+            op: (op.action.name == self.name, sum(a == b for a, b in zip(op.action.args, self.args))) for op in applying
+        }
         most, moving, best = max(kept.values()), routes.moving, None
         for op in applying:
             if kept[op] == most:
@@ -550,17 +553,19 @@ class _Reorderer:
 
     def __init__(self, task: _Task, moving: int, moves: list[_Op], clock: Clock):
         self.task, self.routes = task, _Routes(task, moving, moves, clock)
-        self.slots: dict[tuple[str, int, str], list[_Op]] = defaultdict(list)  # (name, position, object)
+        self.naming: dict[str | int, list[_Op]] = defaultdict(list)  # the work actions that name an object, or a fluent
+        self.fillers: dict[tuple[str, int], set[str]] = defaultdict(set)  # (name, position): objects
         for op in task.ops.values():
             if not _changes(op) & moving:
                 for position, name in enumerate(op.action.args):
-                    self.slots[(op.action.name, position, name)].append(op)
-        self.fillers: dict[tuple[str, int], set[str]] = defaultdict(set)  # (name, position): objects
-        for name, position, filler in self.slots:
-            self.fillers[(name, position)].add(filler)
+                    self.fillers[(op.action.name, position)].add(name)
+                for name in set(op.action.args):
+                    self.naming[name].append(op)
+                for fluent in _bits(op.pre | op.add):
+                    self.naming[fluent].append(op)
+        self.fluent_of = {atom: fluent for fluent, atom in enumerate(task.fluents)}
         self.listed: tuple[list, list] = ([], [])  # a kick's swaps: the work they were last listed for, and they
         self.named: dict[tuple, _Options] = {}  # options(), kept
-        self.links: dict[tuple[_Op, int], frozenset[str]] = {}  # linked(), kept
         self.swap_rng = random.Random(0)
         self.undoing = _undoing(task.ops.values(), moving)
         self.stashing = _Options(task, moving, tuple(self.undoing))
@@ -601,23 +606,26 @@ class _Reorderer:
                     if self.routes.clock.over():
                         return best
                     swapped = self.swapped(best, one, other, only)
-                    if swapped is None or self.routes.clock.over(len(best.work)):  # a realization replays the work
-                        continue
-                    found = _realize(self.task, self.routes, swapped[0], best, swapped[1], best.cost)
+                    found = swapped and self._cheaper(best, *swapped)
                     if found is not None:
                         best = self.descent = found
                         improving = True
                         break
             if not improving:
                 for moved, first in self.stashed(best):
-                    if self.routes.clock.over(len(moved)):  # a realization replays the work
-                        return best
-                    found = _realize(self.task, self.routes, moved, best, first, best.cost)
+                    found = self._cheaper(best, moved, first)
                     if found is not None:
                         best = self.descent = found
                         improving = True
                         break
         return best
+
+    def _cheaper(self, best: _Schedule, work: list, first: int) -> _Schedule | None:
+        """`work` (its first step that differs from `best`'s: `first`) realized, where it costs
+        less than `best`; else None."""
+        if self.routes.clock.over(len(work)):  # a realization replays the work
+            raise _OutOfTime
+        return _realize(self.task, self.routes, work, best, first, best.cost)
 
     def _fails_at_once(self, best: _Schedule, start: int, op: _Op) -> bool:
         """Whether a reorder of `best`'s work whose first changed step is `op`, at `start`, is
@@ -657,8 +665,9 @@ class _Reorderer:
 
     def swaps(self, work: list[_Op]):
         """Objects to swap in the work, (one, other, step): in every step (step None) that
-        names either, each object the work names with every other that fills each place the
-        first fills there; in one step, each object with every other that fills its place.
+        names either, each object the work names with every other that fills a place the first
+        fills there (the step it becomes may be another action: see swapped); in one step,
+        each object with every other that fills its place.
         Objects the goal names are never swapped: the goal needs their own facts."""
         fixed = self.task.goal_objects
         places: dict[str, set[tuple[str, int]]] = defaultdict(set)
@@ -667,7 +676,7 @@ class _Reorderer:
                 places[name].add((op.action.name, position))
         for name, where in places.items():
             if name not in fixed:
-                others = set.intersection(*(self.fillers[place] for place in where)) - fixed - {name}
+                others = set().union(*(self.fillers[place] for place in where)) - fixed - {name}
                 for other in sorted(others):
                     if other not in places or name < other:
                         yield name, other, None
@@ -677,31 +686,48 @@ class _Reorderer:
                     for other in sorted(self.fillers[(op.action.name, position)] - fixed - {name}):
                         yield name, other, k
 
-    def linked(self, op: _Op, needed: int) -> frozenset[str]:
-        """The objects of what links `op` to the plan's other steps (but for the moves): what it
-        needs that is false at first (an earlier step made it true), and what it makes true that
-        later steps need (`needed`)."""
-        key = (op, needed & op.add)
-        if key not in self.links:
-            links = (op.pre & ~self.task.init | op.add & needed) & ~self.routes.moving
-            self.links[key] = frozenset(name for fluent in _bits(links) for name in self.task.fluents[fluent][1:])
-        return self.links[key]
+    def linked(self, op: _Op, needed: int, swap: dict[str, str]) -> tuple[int, int] | None:
+        """What links `op` to the plan's other steps (but for the moves), with the objects of
+        `swap` swapped, as the step that takes its place must keep it: the facts it needs that
+        are false at first (an earlier step made them true) and name a swapped object (the item
+        a put holds; a receptacle an earlier step opened is the new step's to need or not), and
+        those it makes true that later steps need (`needed`). None where a swapped fact is no
+        fluent of the task."""
+        fluents, moving = self.task.fluents, self.routes.moving
+        needs = [f for f in _bits(op.pre & ~self.task.init & ~moving) if not swap.keys().isdisjoint(fluents[f][1:])]
+        pre, add = self.renamed(needs, swap), self.renamed(_bits(op.add & needed & ~moving), swap)
+        return None if pre is None or add is None else (pre, add)
 
-    def options(self, name: str, fixed: tuple[tuple[int, str], ...]) -> _Options:
-        """The work actions called `name` that name each (position, object) of `fixed`."""
-        key = (name, fixed)
+    def renamed(self, fluents: list[int], swap: dict[str, str]) -> int | None:
+        """The mask of `fluents` with the objects of `swap` swapped; None where one is no fluent."""
+        mask = 0
+        for fluent in fluents:
+            atom = self.task.fluents[fluent]
+            found = self.fluent_of.get((atom[0], *(swap.get(name, name) for name in atom[1:])))
+            if found is None:
+                return None
+            mask |= 1 << found
+        return mask
+
+    def options(self, named: frozenset[str], pre: int, add: int) -> _Options:
+        """The work actions, of any name, that name each object of `named`, need the fluents
+        of `pre` and make those of `add` true."""
+        key = (named, pre, add)
         if key not in self.named:
-            shortest = min((self.slots.get((name, p, a), ()) for p, a in fixed), key=len)
-            found = tuple(c for c in shortest if all(c.action.args[p] == a for p, a in fixed))
+            shortest = min((self.naming.get(by, ()) for by in (*named, *_bits(pre | add))), key=len)
+            found = tuple(
+                c for c in shortest if named <= set(c.action.args) and c.pre & pre == pre and c.add & add == add
+            )
             self.named[key] = _Options(self.task, self.routes.moving, found)
         return self.named[key]
 
     def swapped(self, schedule: _Schedule, one: str, other: str, only: int | None) -> tuple[list, int] | None:
         """The schedule's work with `one` and `other` swapped in every step that names either
-        (or in step `only`), each keeping the objects of what links it to the plan's other
-        steps (the item a pick holds for the put after it; see _Renamed), and the first step
-        changed; None where a step has no action to become, or none of the first's applies
-        where it stands (but for the moves)."""
+        (or in step `only`), each step then an action, of its own name or another, that names
+        the swapped objects and keeps what links it to the plan's other steps (see linked and
+        _Renamed: the item a pick holds for the put after it, picked from wherever it lies),
+        and the first step changed; None where a step has no action to become, or none of the
+        first's applies where it stands (but for the moves)."""
         swap = {one: other, other: one}
         changed, first = list(schedule.work), None
         for k, op in enumerate(schedule.work):
@@ -709,13 +735,14 @@ class _Reorderer:
             if (one not in args and other not in args) or (only is not None and k != only):
                 continue
             new = tuple(swap.get(a, a) for a in args)
-            linked = self.linked(op, schedule.needed_after[k + 1])
-            fixed = tuple((p, new[p]) for p, a in enumerate(args) if a in swap or a in linked)
-            options = self.options(op.action.name, fixed)
+            links = self.linked(op, schedule.needed_after[k + 1], swap)
+            if links is None:
+                return None
+            options = self.options(frozenset(swap[a] for a in args if a in swap), *links)
             if not options.candidates or (first is None and not options.applying(schedule.states[k])):
                 return None
             first = k if first is None else first
-            changed[k] = _Renamed(new, options)
+            changed[k] = _Renamed(op.action.name, new, options)
         return (changed, first) if first is not None else None
 
     def kick(self, schedule: _Schedule, rng: random.Random, moves: int = KICK_MOVES) -> _Schedule:

@@ -230,6 +230,17 @@ def test_another_object_serves_a_goal_that_names_none():
     assert better == steps("move c0 c1\npick a c1\nmove c1 c2\nstore a n c2")
 
 
+def test_another_object_picked_up_by_another_action_serves_the_goal():
+    """As above, but the near parcel lies in a box, and another action picks it up there: the
+    swap makes each step an action that names the new parcel and keeps what links it to the
+    others (the parcel held for the store), whatever its name."""
+    domain, problem = choice("any-parcel-boxed")
+    first = steps(FETCH_FAR)
+    assert validate_plan(domain, problem, [Step(*s) for s in first])
+    better = improve(ground(domain, problem), first, time.perf_counter() + 10, depth=0)
+    assert better == steps("move c0 c1\nunbox a x c1\nmove c1 c2\nstore a n c2")
+
+
 def test_another_bin_in_one_step():
     """Both parcels stored in the near bin, walking back for the second: the far bin swapped in
     for that one store alone gives the shortest plan (a swap in every step that names the bin

@@ -1,12 +1,12 @@
 ; A courier on a line of cells who carries one parcel at a time and stores parcels in bins: a goal
 ; that asks for a full bin, or for a parcel stored, leaves the plan to choose which parcel, or
-; which bin.
+; which bin. A parcel may lie in a box: another action picks it up there (taking it out).
 (define (domain choice)
   (:requirements :strips :typing)
-  (:types cell parcel bin)
+  (:types cell parcel bin box)
   (:predicates (at ?c - cell) (next ?a ?b - cell) (parcel-at ?p - parcel ?c - cell)
                (holding ?p - parcel) (free) (bin-at ?b - bin ?c - cell) (full ?b - bin)
-               (stored ?p - parcel))
+               (stored ?p - parcel) (in-box ?p - parcel ?x - box) (box-at ?x - box ?c - cell))
   (:action move :parameters (?a ?b - cell)
     :precondition (and (at ?a) (next ?a ?b))
     :effect (and (not (at ?a)) (at ?b)))
@@ -15,4 +15,7 @@
     :effect (and (not (parcel-at ?p ?c)) (not (free)) (holding ?p)))
   (:action store :parameters (?p - parcel ?b - bin ?c - cell)
     :precondition (and (at ?c) (bin-at ?b ?c) (holding ?p))
-    :effect (and (free) (not (holding ?p)) (full ?b) (stored ?p))))
+    :effect (and (free) (not (holding ?p)) (full ?b) (stored ?p)))
+  (:action unbox :parameters (?p - parcel ?x - box ?c - cell)
+    :precondition (and (at ?c) (box-at ?x ?c) (in-box ?p ?x) (free))
+    :effect (and (not (in-box ?p ?x)) (not (free)) (holding ?p))))
