@@ -12,10 +12,11 @@ is Fast Downward alone's wall on the same problem). Each problem's lower bound i
 (`tgc plan --bound`), found once in --bound seconds. Per suite, split and arm: median
 whole-process wall (and its ratio to Fast Downward's), mean length over the problems solved,
 mean gap to the bound over those with one, what was not solved, and the slowest answer on the
-problems proved unsolvable.
+problems proved unsolvable. With --baseline, another tgc's default is an arm too, run on each
+problem right after this one's (its wall against today's measured side by side).
 
 Usage: python benchmarks/plan_quality.py [--split tuned|untuned|both] [--count N] [--seed S]
-[--budget B|fd] [--bound S] [--limit S] [SUITE ...] (SUITE: official medium suites; by default
+[--budget B|fd] [--bound S] [--limit S] [--baseline PYTHON] [SUITE ...] (SUITE: official medium suites; by default
 rearrangement(10), courier(10, 7) and lifted rearrangement(5).)
 """
 
@@ -39,6 +40,7 @@ SHARED = Path(__file__).resolve().parents[2] / "shared" / "benchmark" / "taskogr
 SUITES = ("taskographyv2medium10", "taskographyv3medium10bagslots7", "taskographyv4medium5")
 FD_ALONE = "Fast Downward alone, authors' SCRUB"
 TGC = [sys.executable, "-m", "tgc"]
+BASELINE = "tgc plan --scrub, --baseline's tgc"
 
 
 def timed(command: list, cwd: Path, limit: float) -> tuple[float, Run | None]:
@@ -48,11 +50,12 @@ def timed(command: list, cwd: Path, limit: float) -> tuple[float, Run | None]:
     return (limit, None) if run.timed_out else (run.wall, run)
 
 
-def tgc_arm(extra: list[str], budgeted: bool = False):
-    """`tgc plan --scrub` with `extra`, or with `--budget` the problem's budget: (wall, status, cost)."""
+def tgc_arm(extra: list[str], budgeted: bool = False, tgc: list[str] = TGC):
+    """`tgc plan --scrub` with `extra`, or with `--budget` the problem's budget, of the tgc that
+    `tgc` runs: (wall, status, cost)."""
 
     def run(domain: Path, problem: Path, work: Path, limit: float, budget: float) -> tuple:
-        command = [*TGC, "plan", domain, problem, "--scrub", "--json", *extra]
+        command = [*tgc, "plan", domain, problem, "--scrub", "--json", *extra]
         command += ["--budget", f"{budget:.2f}"] if budgeted else []
         wall, done = timed(command, work, limit + 10)
         if done is None or not done.stdout.strip():
@@ -130,13 +133,21 @@ def main() -> None:
     parser.add_argument("--budget", default="fd", help="seconds, or fd: Fast Downward alone's wall on the problem")
     parser.add_argument("--bound", type=float, default=30.0, help="seconds for each problem's lower bound")
     parser.add_argument("--limit", type=float, default=30.0)
+    parser.add_argument(
+        "--baseline",
+        metavar="PYTHON",
+        help="an interpreter with another tgc installed (an earlier commit's): its default runs as an arm, "
+        "on each problem right after this tgc's",
+    )
     args = parser.parse_args()
     limit = ["--timeout", str(args.limit)]
     arms = {
         "tgc plan --scrub --planner fd-lama-first": tgc_arm(["--planner", "fd-lama-first", *limit]),
         "tgc plan --scrub": tgc_arm(limit),
-        f"tgc plan --scrub --budget {args.budget}": tgc_arm([], budgeted=True),
     }
+    if args.baseline:
+        arms[BASELINE] = tgc_arm(limit, tgc=[args.baseline, "-m", "tgc"])
+    arms[f"tgc plan --scrub --budget {args.budget}"] = tgc_arm([], budgeted=True)
     for title, domain_file, domain, problems, work in problem_sets(args):
         rows: dict[str, list] = {arm: [] for arm in (FD_ALONE, *arms)}
         bounds = []
@@ -172,6 +183,11 @@ def report(title: str, rows: dict[str, list], bounds: list) -> None:
             f"({len(lengths)})   mean gap {mean_gap:>7s}   not solved {len(others)}"
             + (f" ({', '.join(f'{others.count(s)} {s}' for s in sorted(set(others)))})" if others else "")
             + (f"   unsolvable proved in at most {max(proofs):.2f} s" if proofs else "")
+        )
+    if BASELINE in rows:
+        ratios = [w / b for (w, _, _), (b, _, _) in zip(rows["tgc plan --scrub"], rows[BASELINE])]
+        print(
+            f"  the default's wall against the baseline's, problem by problem: median {statistics.median(ratios):.2f}x"
         )
 
 

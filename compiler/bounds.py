@@ -7,8 +7,9 @@ domain declares to keep an optimal plan (`scrub: optimal:`, which `tgc scrub --c
 the same optimum on fewer objects, so deeper in the same time; else the full problem. Where one
 hand carries the goal's objects one at a time (rearrangement; tgc.transport says when), A* over
 the task with its moves contracted into routes and the transport bound as heuristic goes first,
-for half the seconds at most: where it finishes, and the full problem accepts its plan at the
-same cost, that is the optimum (official rearrangement(10): seconds). Else Fast Downward's A*
+for three quarters of the seconds at most (its f-layers outgrow LM-cut's): where it finishes,
+and the full problem accepts its plan at the same cost, that is the optimum (official
+rearrangement(10): seconds). Else Fast Downward's A*
 with LM-cut, an admissible heuristic, searches with re-opening, so every state it expands has
 f = g + h no greater than the optimal cost: where it finishes, its plan's cost is the optimum;
 where its time ends, the largest f it reached (at least h of the initial state) is a lower
@@ -41,7 +42,7 @@ BLIND_PLANNER = "fd-lama-first"  # only what it is handed (all of ADL): the sear
 LP_SHARE = 0.25  # of the bound's seconds, at most, for LM-cut's landmarks of the counting bound
 COUNTING_SOURCE = "the operator-counting bound (LM-cut's landmarks, the state equation, relaxed plans)"
 TOUR_SOURCE = "the tour bound (the cheapest order of each object's first pick and goal put, and letting go between)"
-TRANSPORT_SHARE = 0.5  # of the bound's seconds, at most, for the transport search (before A* with LM-cut)
+TRANSPORT_SHARE = 0.75  # of the bound's seconds, at most, for the transport search (before A* with LM-cut)
 TRANSPORT_SEARCH = "A* over the moves contracted, with the transport bound"
 STATES_PER_MB = 1000  # states the transport search keeps per MB it may use (about a kilobyte each)
 LATE = 5.0  # seconds past the deadline the counting bound may take before it is not waited for

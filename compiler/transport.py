@@ -15,7 +15,8 @@ one object at a time, so these walks are apart, and what the agent walks besides
 flow from its start and each goal's put to each carry's start and its end. So the optimum is at
 least the cheapest assignment (the Hungarian method) of each goal to where the walk before it
 comes from, costing the cheapest route from there through where its object is picked up to its
-put, with the picks and puts: sound for any plan, putting down on the way included, and on
+put, with the picks and puts, and what those read that only steps the bound does not count
+make true (Prerequisites: a receptacle opened): sound for any plan, putting down on the way included, and on
 rearrangement within a few steps of the optimum, where the state equation and landmarks see
 only the picks and puts, not the carrying. `cheapest_plan` is A* with it as heuristic over the
 task with the moves contracted; it proves rearrangement(10) optima in seconds.
@@ -42,6 +43,7 @@ TOUR_EVENTS = 20  # of the tour bound's dynamic program (an array of 2^n by n: 8
 ANYTIME_WEIGHTS = (2, 1.5, 1.25, 1)  # anytime_plan's weighted A* runs, in turn
 MAX_STATES = 500_000  # that cheapest_plan keeps, at most (a state is a tuple of every variable's value)
 HELD_CHOICES = 64  # of the ways to choose, per goal, which fact its puts read says its object is held
+UNION_CHOICES = 4096  # of the ways to choose an option per goal that Prerequisites.cheapest tries, at most
 
 
 def moving_part(operators) -> set[int] | None:
@@ -197,6 +199,14 @@ class Transport:
         self._watched = [sorted({var for var, _ in o.unmade}) for o in objects]  # what decides its first picks
         self._firsts: dict[tuple, tuple | None] = {}
         self._away: dict[tuple, numpy.ndarray] = {}  # position -> the cheapest routes from it
+        counted = {i for o in objects for i in (*o.picks, *o.drops)}
+        counted.update(i for g in goals for _, ops, _, _ in g.puts for i in ops)
+        self.needs = Prerequisites(task, costs, counted | set(roads.moves), counted)
+        # per goal and object, the puts that read different prerequisites (one of each kind)
+        self._put_kinds = [
+            [(k, list({tuple(self.needs.reads[i]): i for i in ops}.values())) for k, ops, _, _ in g.puts] for g in goals
+        ]
+        self._prerequisites: dict[tuple, int] = {}  # the goals' options -> their cost
         put_sites = {
             (g.goal, k): [self.place[at] for i in ops for at in roads.sites(i)]
             for g in goals
@@ -238,16 +248,16 @@ class Transport:
             self.after.append(tuple(numpy.array([way[i] for way in ways], dtype=numpy.int64) for i in range(3)))
 
     def _first(self, k: int, state):
-        """Where object `k` may be picked up first from `state` (position indices) and the
-        cheapest such pick, found once per value of the variables that decide it; None where
-        nowhere."""
+        """Where object `k` may be picked up first from `state` (position indices), the
+        cheapest such pick and the picks, found once per value of the variables that decide
+        them; None where nowhere."""
         o = self.objects[k]
         key = (k, tuple(state[var] for var in self._watched[k]))
         if key not in self._firsts:
             first = o.first_picks(self.operators, state)
             picked = min((self.costs[i] for i in first), default=0) if self.count_picks else 0
             sites = numpy.array([self.place[at] for i in first for at in self.roads.sites(i)], dtype=numpy.int64)
-            self._firsts[key] = (sites, picked) if len(sites) else None
+            self._firsts[key] = (sites, picked, first) if len(sites) else None
         return self._firsts[key]
 
     def _picked_again(self, k: int, lets_go: bool) -> int:
@@ -296,7 +306,31 @@ class Transport:
             columns.append((sources[:, at] + onward).min(axis=1))
         columns.append((sources + self.to_end).min(axis=1))
         matrix = numpy.minimum(numpy.stack(columns, axis=1), UNREACHABLE)
-        return _assigned(matrix.tolist())
+        assigned = _assigned(matrix.tolist())
+        return None if assigned is None else assigned + self._prerequisite_cost(state, left)
+
+    def _prerequisite_cost(self, state, left: list[int]) -> int:
+        """What the prerequisites of serving the `left` goals cost at least (Prerequisites): per
+        goal, one of its puts, and the first pick of the object it puts (none where held)."""
+        needs, choices = self.needs, []
+        for n in left:
+            options = set()
+            for k, puts in self._put_kinds[n]:
+                o = self.objects[k]
+                if state[o.held[0]] == o.held[1]:
+                    picked = [frozenset()]
+                else:
+                    found = self._first(k, state)
+                    picked = [needs.needed(i, state) for i in found[2]] if found else []
+                options.update(pick | needs.needed(i, state) for pick in picked for i in puts)
+                if frozenset() in options:
+                    break  # this goal may be served with nothing more
+            else:
+                choices.append(frozenset(options))
+        key = tuple(choices)
+        if key not in self._prerequisites:
+            self._prerequisites[key] = needs.cheapest(choices)
+        return self._prerequisites[key]
 
 
 def _assigned(matrix: list[list[int]]) -> int | None:
@@ -375,9 +409,9 @@ def tour_bound(task, costs: list[int]) -> int | None:
     object's cheapest pick and put. Where the hand holds one object at a time, an object whose
     pick and put are not next to each other in that order is let go of and picked up again in
     between (the hand holds another at the event between): its cheapest drop and pick more.
-    And a fact false at the start that every first pick of an object, or every put of a goal,
-    reads (the receptacle it lies in or goes to, opened) is made true before by another
-    operator: the cheapest that does (see _landmarks). None where there is no moving part or no
+    And what the first pick of each object and the put of each goal read that only operators
+    the bound does not count make true (the receptacle it lies in or goes to, opened) costs the
+    least of what their options need (Prerequisites). None where there is no moving part or no
     misplaced object with positions of its own."""
     shaped = _misplaced(task)
     if shaped is None:
@@ -397,14 +431,13 @@ def tour_bound(task, costs: list[int]) -> int | None:
     picks = {i for o in objects for i in o.picks}
     clean_drops = exclusive is not None and all(_seen_going(operators, o, exclusive) for o in objects)
     clean_drops = clean_drops and not picks & {i for o in objects for i in o.drops}
-    steps, kept = 0, []
-    needs = [set(facts) for _, facts, _ in goals]  # what every step of a group reads, of which one happens
+    steps, kept, firsts = 0, [], []
     for o in objects:
         held = task.state[o.held[0]] == o.held[1]
         first = o.first_picks(operators, task.state)
         if not held and not first:
             return None  # it cannot be picked up: the search decides
-        needs += [] if held else [_read_by_all(operators, first)]
+        firsts += [] if held else [first]
         puts = puts_of[o.held]
         steps += min(costs[i] for i in puts) + (min(costs[i] for i in first) if count_picks and not held else 0)
         picked = {roads.start} if held else {at for i in first for at in roads.sites(i)}
@@ -424,26 +457,64 @@ def tour_bound(task, costs: list[int]) -> int | None:
     walked = _cheapest_order(roads, events, _ends(task, roads))
     if walked is None:
         return None
+    groups = firsts + [puts for _, _, puts in goals]  # of each, one step happens
     counted = picks | {i for o in objects for i in o.drops} | {i for _, _, puts in goals for i in puts}
-    counted.update(roads.moves)
-    return walked + steps + _landmarks(task, costs, needs, counted)
+    needs = Prerequisites(task, costs, counted | set(roads.moves), {i for group in groups for i in group})
+    return walked + steps + needs.cheapest([{needs.needed(i, task.state) for i in group} for group in groups])
 
 
-def _landmarks(task, costs: list[int], needs: list[set[tuple[int, int]]], counted: set[int]) -> int:
-    """What the facts each of `needs` lists cost to make true where false at the start: every
-    step of one group reads them (an object's first picks, a goal's puts; one of each
-    happens), so each such fact is made true before, by an operator none of the `counted` ones
-    (which the bound pays already; an opening of the receptacle an item lies in): the cheapest
-    of them, for each fact whose makers are none of those of the facts taken before."""
-    adders, used, cost = _changers(task.operators)[1], set(counted), 0
-    for fact in sorted(set().union(*needs)):
-        if task.state[fact[0]] == fact[1]:
-            continue
-        makers = adders.get(fact, set())
-        if makers and not makers & used:
-            used |= makers
-            cost += min(costs[i] for i in makers)
-    return cost
+class Prerequisites:
+    """What the steps a bound counts read that only steps it does not count make true (a
+    receptacle opened, for a pick from it or a put into it): such facts, false in a state, are
+    made true after it by one of their makers, whose costs the bound has not paid. The facts are
+    grouped so that no two groups share a maker, each group costing its cheapest maker: a plan
+    that makes facts of some groups true pays at least the sum of those groups' costs, beside
+    all the bound counts."""
+
+    def __init__(self, task, costs: list[int], counted: set[int], readers):
+        operators, adders = task.operators, _changers(task.operators)[1]
+        facts = sorted({f for i in readers for f in operators[i].pre.items() if adders[f] and not adders[f] & counted})
+        parent = {f: f for f in facts}  # facts that share a maker, joined
+
+        def root(fact):
+            while parent[fact] != fact:
+                fact = parent[fact]
+            return fact
+
+        owner = {}
+        for fact in facts:
+            for maker in adders[fact]:
+                if maker in owner:
+                    parent[root(fact)] = root(owner[maker])
+                owner.setdefault(maker, fact)
+        index = {r: n for n, r in enumerate(sorted({root(f) for f in facts}))}
+        self.group = {f: index[root(f)] for f in facts}
+        self.cost = [UNREACHABLE] * len(index)
+        for fact, group in self.group.items():
+            self.cost[group] = min(self.cost[group], *(costs[i] for i in adders[fact]))
+        self.reads = {i: [(f, self.group[f]) for f in operators[i].pre.items() if f in self.group] for i in readers}
+        self.variables = sorted({var for var, _ in self.group})
+
+    def needed(self, i: int, state) -> frozenset[int]:
+        """The groups of what operator `i` reads that `state` lacks."""
+        return frozenset(group for (var, value), group in self.reads[i] if state[var] != value)
+
+    def cheapest(self, choices: list[set[frozenset[int]]]) -> int:
+        """The least cost of the groups that one option of each choice needs (of each, one
+        happens: an object's first picks, a goal's puts); exact over the combinations where
+        there are at most UNION_CHOICES, else the dearest choice's cheapest option."""
+        kept = []
+        for options in choices:
+            if options and frozenset() not in options:
+                kept.append([o for o in options if not any(other < o for other in options)])
+        if not kept:
+            return 0
+        if numpy.prod([len(options) for options in kept], dtype=float) > UNION_CHOICES:
+            return max(min(self._paid(o) for o in options) for options in kept)
+        return min(self._paid(frozenset().union(*chosen)) for chosen in itertools.product(*kept))
+
+    def _paid(self, groups: frozenset[int]) -> int:
+        return sum(self.cost[group] for group in groups)
 
 
 def _cheapest_order(roads: Roads, events: list, ends: list[tuple]) -> int | None:

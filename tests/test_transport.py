@@ -127,8 +127,15 @@ def bounds(seed: int, tmp_path, **shape) -> tuple[int | None, int | str]:
     return found, fd_optimum(*files, domain, problem, tmp_path / "fd")
 
 
-# a goal per object; goals any object of a kind serves; both, one put making two goals true
-GOALS = {"objects": {}, "kinds": {"kinds": True}, "both": {"both": True}}
+# a goal per object; goals any object of a kind serves; both, one put making two goals true; and
+# with lids to open, which the bound pays for (without: 3 of 20 and 4 of 24 bounds the optimum)
+GOALS = {
+    "objects": {},
+    "kinds": {"kinds": True},
+    "both": {"both": True},
+    "objects, lids": {"lids": True},
+    "kinds, lids": {"kinds": True, "lids": True},
+}
 TOURS = {
     "one hand": {},
     "a sack": {"stow": True},
@@ -170,7 +177,7 @@ def test_the_bound_and_the_search_against_fast_downwards_optimum(goals, tmp_path
     a_star, weighted = (sum(counts) for counts in zip(*expanded))
     assert weighted < a_star, (a_star, weighted)  # weighting makes for fewer expansions (~110 against 140-270)
     # a kind's goal may take any of its objects: the bound takes the nearest for each at once
-    assert sum(found == optimum for found, optimum in pairs) >= len(pairs) // (2 if goals != "kinds" else 3), pairs
+    assert sum(found == optimum for found, optimum in pairs) >= len(pairs) // (3 if "kinds" in goals else 2), pairs
 
 
 @pytest.mark.parametrize("shape", TOURS)
