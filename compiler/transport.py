@@ -16,9 +16,9 @@ flow from its start and each goal's put to each carry's start and its end. So th
 least the cheapest assignment (the Hungarian method) of each goal to where the walk before it
 comes from, costing the cheapest route from there through where its object is picked up to its
 put, with the picks and puts, and what those read that only steps the bound does not count
-make true (Prerequisites: a receptacle opened): sound for any plan, putting down on the way included, and on
-rearrangement within a few steps of the optimum, where the state equation and landmarks see
-only the picks and puts, not the carrying. `cheapest_plan` is A* with it as heuristic over the
+make true (Prerequisites: a receptacle opened): sound for any plan, putting down on the way
+included, and on rearrangement within a few steps of the optimum, where the state equation and
+landmarks see only the picks and puts, not the carrying. `cheapest_plan` is A* with it as heuristic over the
 task with the moves contracted; it proves rearrangement(10) optima in seconds.
 
 The tour bound, for objects that travel in more than a hand (a bag): the agent's walk passes
@@ -493,7 +493,6 @@ class Prerequisites:
         for fact, group in self.group.items():
             self.cost[group] = min(self.cost[group], *(costs[i] for i in adders[fact]))
         self.reads = {i: [(f, self.group[f]) for f in operators[i].pre.items() if f in self.group] for i in readers}
-        self.variables = sorted({var for var, _ in self.group})
 
     def needed(self, i: int, state) -> frozenset[int]:
         """The groups of what operator `i` reads that `state` lacks."""
