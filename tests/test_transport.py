@@ -13,6 +13,7 @@ import pytest
 from test_bounds import fd_optimum
 
 from conftest import OFFICIAL_PDDL, needs_official
+from tgc import transport as transport_module
 from tgc.backends.sas import Operator
 from tgc.bounds import counted_task, lower_bound
 from tgc.errors import Source
@@ -178,6 +179,17 @@ def test_the_bound_and_the_search_against_fast_downwards_optimum(goals, tmp_path
     assert weighted < a_star, (a_star, weighted)  # weighting makes for fewer expansions (~110 against 140-270)
     # a kind's goal may take any of its objects: the bound takes the nearest for each at once
     assert sum(found == optimum for found, optimum in pairs) >= len(pairs) // (3 if "kinds" in goals else 2), pairs
+
+
+def test_prerequisites_past_their_combinations_are_still_a_bound(monkeypatch, tmp_path):
+    """Where the goals' ways to choose what to open are more than Prerequisites.cheapest tries,
+    it takes the dearest goal's cheapest way alone: a weaker bound, still at most the optimum."""
+    exact = [bounds(seed, tmp_path / str(seed), kinds=True, lids=True) for seed in range(16)]
+    monkeypatch.setattr(transport_module, "UNION_CHOICES", 1)
+    few = [bounds(seed, tmp_path / f"few-{seed}", kinds=True, lids=True)[0] for seed in range(16)]
+    pairs = [(weak, found, optimum) for weak, (found, optimum) in zip(few, exact) if found is not None]
+    assert len(pairs) >= 12 and all(weak <= found <= optimum for weak, found, optimum in pairs), pairs
+    assert any(weak < found for weak, found, _ in pairs), pairs  # the fallback ran, and is weaker
 
 
 @pytest.mark.parametrize("shape", TOURS)
