@@ -579,7 +579,10 @@ def cheapest_plan(task, shaped: Transport, deadline: float, states: int = MAX_ST
     """A* over `task` with its moves contracted (a step goes by the cheapest route to a position
     where an operator that is not a move applies, and applies it) and the transport bound from
     each state as its heuristic: admissible, so with re-opening the first goal it expands is a
-    cheapest plan, and every f it expands is at most the optimum. Stops at `deadline`
+    cheapest plan, and every f it expands is at most the optimum. The heuristic is evaluated
+    only where a state is taken from the queue (most states generated never are): until then
+    its key has the parent's less the step's cost, as admissible (h(parent) ≤ cost + h*(state)),
+    and once evaluated, a state whose key grew goes back in its place. Stops at `deadline`
     (time.perf_counter()) or past `states` states kept. With a `weight` above 1, weighted A*
     (f = g + weight · h): a plan sooner, at most `weight` times the optimum's cost, and no
     bound (`reached` is 0)."""
@@ -593,22 +596,28 @@ def cheapest_plan(task, shaped: Transport, deadline: float, states: int = MAX_ST
         return Search(True, None, None, 0, 0)
     best, came = {start: 0}, {}  # state -> cost so far, and (the state before, operator, site)
     tie = itertools.count()
-    heap = [(weight * first, next(tie), 0, start, False)]
+    heap = [(weight * first, next(tie), 0, start, False, first)]  # (f, tie, g, state, ended, h or None)
     reached = expanded = 0
     while heap:
-        f, _, g, state, ended = heapq.heappop(heap)
+        f, _, g, state, ended, h = heapq.heappop(heap)
         reached = max(reached, f) if weight == 1 else 0
         if ended:  # the goal holds and the last route, where the goal names a position, is walked
             return Search(True, _steps(roads, came, state, shaped.ends), g, reached, expanded)
         if g > best[state]:
             continue
+        if h is None:
+            if (h := shaped.bound(state)) is None:
+                continue  # no route joins what must be joined from here
+            if g + weight * h > f:
+                heapq.heappush(heap, (g + weight * h, next(tie), g, state, False, h))
+                continue
         expanded += 1
         if len(best) > states or (expanded % 16 == 0 and time.perf_counter() > deadline):
             return Search(False, None, None, reached, expanded)
         at = tuple(state[var] for var in roads.order)
         if all(state[var] == value for var, value in goal):
             if (last := roads.cheapest([at], shaped.ends)) < UNREACHABLE:  # else no end is reached from here
-                heapq.heappush(heap, (g + last, next(tie), g + last, state, True))
+                heapq.heappush(heap, (g + last, next(tie), g + last, state, True, 0))
             continue
         distance = roads.route(at)
         for i in work:
@@ -624,10 +633,11 @@ def cheapest_plan(task, shaped: Transport, deadline: float, states: int = MAX_ST
                 for _, var, value in op.effects:
                     after[var] = value
                 after = tuple(after)
-                cost = g + distance[site] + costs[i]
-                if cost < best.get(after, cost + 1) and (estimate := shaped.bound(after)) is not None:
-                    best[after], came[after] = cost, (state, i, site)
-                    heapq.heappush(heap, (cost + weight * estimate, next(tie), cost, after, False))
+                step = distance[site] + costs[i]
+                if g + step < best.get(after, g + step + 1):
+                    best[after], came[after] = g + step, (state, i, site)
+                    estimate = max(0, h - step)
+                    heapq.heappush(heap, (g + step + weight * estimate, next(tie), g + step, after, False, None))
     return Search(True, None, None, reached, expanded)
 
 
