@@ -16,8 +16,8 @@ problems proved unsolvable. With --baseline, another tgc's default is an arm too
 problem right after this one's (its wall against today's measured side by side).
 
 Usage: python benchmarks/plan_quality.py [--split tuned|untuned|both] [--count N] [--seed S]
-[--budget B|fd] [--bound S] [--limit S] [--baseline PYTHON] [SUITE ...] (SUITE: official medium suites; by default
-rearrangement(10), courier(10, 7) and lifted rearrangement(5).)
+[--budget B|fd] [--bound S] [--limit S] [--baseline PYTHON] [SUITE ...] (SUITE: official medium
+suites; by default rearrangement(10), courier(10, 7) and lifted rearrangement(5).)
 """
 
 from __future__ import annotations
@@ -40,7 +40,8 @@ SHARED = Path(__file__).resolve().parents[2] / "shared" / "benchmark" / "taskogr
 SUITES = ("taskographyv2medium10", "taskographyv3medium10bagslots7", "taskographyv4medium5")
 FD_ALONE = "Fast Downward alone, authors' SCRUB"
 TGC = [sys.executable, "-m", "tgc"]
-BASELINE = "tgc plan --scrub, --baseline's tgc"
+DEFAULT = "tgc plan --scrub"
+BASELINE = f"{DEFAULT}, --baseline's tgc"
 
 
 def timed(command: list, cwd: Path, limit: float) -> tuple[float, Run | None]:
@@ -143,7 +144,7 @@ def main() -> None:
     limit = ["--timeout", str(args.limit)]
     arms = {
         "tgc plan --scrub --planner fd-lama-first": tgc_arm(["--planner", "fd-lama-first", *limit]),
-        "tgc plan --scrub": tgc_arm(limit),
+        DEFAULT: tgc_arm(limit),
     }
     if args.baseline:
         arms[BASELINE] = tgc_arm(limit, tgc=[args.baseline, "-m", "tgc"])
@@ -185,7 +186,7 @@ def report(title: str, rows: dict[str, list], bounds: list) -> None:
             + (f"   unsolvable proved in at most {max(proofs):.2f} s" if proofs else "")
         )
     if BASELINE in rows:
-        ratios = [w / b for (w, _, _), (b, _, _) in zip(rows["tgc plan --scrub"], rows[BASELINE])]
+        ratios = [w / b for (w, _, _), (b, _, _) in zip(rows[DEFAULT], rows[BASELINE])]
         print(
             f"  the default's wall against the baseline's, problem by problem: median {statistics.median(ratios):.2f}x"
         )

@@ -18,8 +18,8 @@ comes from, costing the cheapest route from there through where its object is pi
 put, with the picks and puts, and what those read that only steps the bound does not count
 make true (Prerequisites: a receptacle opened): sound for any plan, putting down on the way
 included, and on rearrangement within a few steps of the optimum, where the state equation and
-landmarks see only the picks and puts, not the carrying. `cheapest_plan` is A* with it as heuristic over the
-task with the moves contracted; it proves rearrangement(10) optima in seconds.
+landmarks see only the picks and puts, not the carrying. `cheapest_plan` is A* with it as
+heuristic over the task with the moves contracted; it proves rearrangement(10) optima in seconds.
 
 The tour bound, for objects that travel in more than a hand (a bag): the agent's walk passes
 each object's first pick and goal put in an order where the put follows the pick (Held-Karp's
@@ -473,7 +473,9 @@ class Prerequisites:
 
     def __init__(self, task, costs: list[int], counted: set[int], readers):
         operators, adders = task.operators, _changers(task.operators)[1]
-        facts = sorted({f for i in readers for f in operators[i].pre.items() if adders[f] and not adders[f] & counted})
+        facts = sorted(
+            {f for i in readers for f in operators[i].pre.items() if adders.get(f) and not adders[f] & counted}
+        )
         parent = {f: f for f in facts}  # facts that share a maker, joined
 
         def root(fact):
