@@ -8,7 +8,10 @@ roads. benchmarks/direct_delivery.py searches over them; tgc.bounds bounds the o
 The transport bound, for tasks where one hand carries what the goal asks to move, one object at
 a time (a fact says which object the hand holds; no two such facts hold at once). Each misplaced
 goal is made true by putting an object down, and the object was carried there: from where it
-lay (its first pick, which finds it as it started) or from the goal it served before. Put down
+lay (its first pick, which finds it as it started) or from the goal it served before, unless
+picking it up again undoes that goal (lifted rearrangement's picks undo a class relation): then
+the put that serves a goal last is its object's last, and no other goal's object comes from
+it, so a kind's goals are not all served by one object carried on from one to the next. Put down
 on the way, it is picked up again where it was put, so the walks it is held on join into one
 from that start to the goal's put: at least the cheapest route between the two. The hand holds
 one object at a time, so these walks are apart, and what the agent walks besides them is a
@@ -235,14 +238,16 @@ class Transport:
             self.put_row.append(row)
         # per goal, the ways its object may come from another goal's put, all at once: that
         # goal, where it is picked up again (one of that goal's put positions), and the route
-        # on to this goal's put with the pick again and the put it costs
+        # on to this goal's put with the pick again and the put it costs; none from a goal that
+        # picking the object up again undoes (it served that goal last by no such put)
         self.after = []
         for g in goals:
             ways = [
                 (h, site, self.to_put[(g.goal, k)][site] + self._picked_again(k, lets_go) + put_cost)
                 for k, _, put_cost, _ in g.puts
                 for h, before in enumerate(goals) if before is not g
-                for other, _, _, lets_go in before.puts if other == k
+                for other, puts, _, lets_go in before.puts
+                if other == k and not _undone_when_picked(self.operators, objects[k], puts, before.goal)
                 for site in put_sites[(before.goal, k)]
             ]  # fmt: skip
             self.after.append(tuple(numpy.array([way[i] for way in ways], dtype=numpy.int64) for i in range(3)))
@@ -807,22 +812,36 @@ def _closed(operators, members: set[tuple[int, int]]) -> bool:
 
 
 def _picked_where_put(task, roads: Roads, carried: Carried) -> bool:
-    """Whether every pick of the object that may follow a drop of it (its precondition on the
-    object's own variables agrees with what the drop leaves there; nothing else changes them in
-    between) applies at one position only, the one where the drop does: the walks the object
-    is held on then join."""
-    operators, own = task.operators, carried.own
-
-    def left(i: int) -> dict[int, int]:
-        known = {var: value for var, value in operators[i].pre.items() if var in own}
-        known.update((var, value) for _, var, value in operators[i].effects if var in own)
-        return known
-
+    """Whether every pick of the object that may follow a drop of it applies at one position
+    only, the one where the drop does: the walks the object is held on then join."""
     for drop in carried.drops:
-        after = left(drop)
-        for pick in carried.picks:
-            if all(after.get(var, value) == value for var, value in operators[pick].pre.items() if var in own):
-                where = roads.sites(pick)
-                if len(where) > 1 or roads.sites(drop) != where:
-                    return False
+        for pick in _next_picks(task.operators, carried, drop):
+            where = roads.sites(pick)
+            if len(where) > 1 or roads.sites(drop) != where:
+                return False
     return True
+
+
+def _next_picks(operators, carried: Carried, drop: int) -> list[int]:
+    """The picks of the object that may be the next after `drop`: those whose precondition on
+    the object's own variables agrees with what the drop leaves there (nothing else changes
+    them until the object is picked up again)."""
+    left = {var: value for var, value in operators[drop].pre.items() if var in carried.own}
+    left.update((var, value) for _, var, value in operators[drop].effects if var in carried.own)
+    return [
+        pick
+        for pick in carried.picks
+        if all(left.get(var, value) == value for var, value in operators[pick].pre.items() if var in carried.own)
+    ]
+
+
+def _undone_when_picked(operators, carried: Carried, puts, goal: tuple[int, int]) -> bool:
+    """Whether the object, put down by any of `puts` (which make `goal` true), makes the goal
+    false again when next picked up: then the put that serves the goal last is the object's
+    last, and the object serves no other goal after it."""
+    var, value = goal
+    return all(
+        any(v == var and x != value for _, v, x in operators[pick].effects)
+        for put in puts
+        for pick in _next_picks(operators, carried, put)
+    )

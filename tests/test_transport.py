@@ -34,6 +34,7 @@ def carrying(
     kinds: bool = False,
     both: bool = False,
     lids: bool = False,
+    undo: bool = False,
 ) -> tuple[str, str]:
     """A random carrying problem: a road graph (a ring, some roads one way, some shortcuts), an
     agent with `hands` hands (or, with `bag`, a bag that holds any number), objects to carry to
@@ -41,8 +42,10 @@ def carrying(
     node, which takes it to the last; with `stow`, a sack besides the hand, where the hand
     stows what it holds and takes it back anywhere; with `kinds`, goals that ask for an object
     of a kind put down at a node, any object of it (lifted rearrangement's goals), and with
-    `both` as well as a goal per object, so that one put may make two goals true; with `lids`,
-    nodes under a lid, opened there before anything is picked up or put down there."""
+    `both` as well as a goal per object, so that one put may make two goals true, and with
+    `undo` picking an object up makes its kind's goal false where it lay (lifted rearrangement's
+    picks: then one object serves one goal only); with `lids`, nodes under a lid, opened there
+    before anything is picked up or put down there."""
     rng = random.Random(seed)
     costs = rng.random() < 0.5
     nodes = [f"n{k}" for k in range(rng.randint(4, 7))]
@@ -60,12 +63,14 @@ def carrying(
     init += [f"(= (road-cost {a} {b}) {rng.randint(1, 3)})" for a, b in sorted(roads)] if costs else []
     init += ["(= (total-cost) 0)"] if costs else []
     kind_of = {i: rng.choice(["k0", "k1"]) for i in items}
-    kinds = kinds or both
+    kinds = kinds or both or undo
     init += [f"(kind {i} {k})" for i, k in kind_of.items()] if kinds else []
     init += [f"(closed {n})" for n in nodes if lids and rng.random() < 0.5]
     goal = [] if kinds and not both else [f"(item-at {i} {rng.choice(nodes)})" for i in items]
     if both:
         goal += sorted({f"(served {kind_of[i]} {place[8:-1].split()[1]})" for i, place in zip(items, goal)})
+    elif undo:  # a goal per object of its kind, any of which may serve it (more make it unsolvable)
+        goal = sorted({f"(served {kind_of[i]} {rng.choice(nodes)})" for i in items})
     elif kinds:
         goal = sorted({f"(served {rng.choice(list(kind_of.values()))} {rng.choice(nodes)})" for _ in items})
     goal += [f"(at {rng.choice(nodes)})"] if rng.random() < 0.3 else []
@@ -90,9 +95,9 @@ def carrying(
   {"(:functions (road-cost ?a ?b - node) (total-cost))" if costs else ""}
   (:action move :parameters (?a ?b - node) :precondition (and (at ?a) (road ?a ?b))
     :effect (and (not (at ?a)) (at ?b) {pay("(road-cost ?a ?b)")}))
-  (:action pick :parameters (?h - hand ?i - item ?n - node)
-    :precondition (and (at ?n) (item-at ?i ?n) {free} {unlidded})
-    :effect (and (holding ?h ?i) (not (item-at ?i ?n)) {taken} {pay(1)}))
+  (:action pick :parameters (?h - hand ?i - item ?n - node {"?k - kind" if undo else ""})
+    :precondition (and (at ?n) (item-at ?i ?n) {free} {unlidded} {"(kind ?i ?k)" if undo else ""})
+    :effect (and (holding ?h ?i) (not (item-at ?i ?n)) {taken} {"(not (served ?k ?n))" if undo else ""} {pay(1)}))
   (:action drop :parameters (?h - hand ?i - item ?n - node {"?k - kind" if kinds else ""})
     :precondition (and (at ?n) (holding ?h ?i) {"(kind ?i ?k)" if kinds else ""} {unlidded})
     :effect (and (item-at ?i ?n) (not (holding ?h ?i)) {given} {"(served ?k ?n)" if kinds else ""} {pay(1)}))
@@ -136,6 +141,7 @@ GOALS = {
     "both": {"both": True},
     "objects, lids": {"lids": True},
     "kinds, lids": {"kinds": True, "lids": True},
+    "kinds, undone": {"undo": True},
 }
 TOURS = {
     "one hand": {},
@@ -190,6 +196,19 @@ def test_prerequisites_past_their_combinations_are_still_a_bound(monkeypatch, tm
     pairs = [(weak, found, optimum) for weak, (found, optimum) in zip(few, exact) if found is not None]
     assert len(pairs) >= 12 and all(weak <= found <= optimum for weak, found, optimum in pairs), pairs
     assert any(weak < found for weak, found, _ in pairs), pairs  # the fallback ran, and is weaker
+
+
+def test_no_goal_takes_its_object_from_a_goal_that_picking_it_up_undoes(monkeypatch, tmp_path):
+    """Where picking an object up makes its kind's goal there false (lifted rearrangement), the
+    put that serves a goal last is its object's last: no other goal's object comes on from that
+    put, which makes the bound tighter (than with those ways) on some problems, never above the
+    optimum; where the goal stays (`kinds`), it is no such rule (see the GOALS test)."""
+    tight = [bounds(seed, tmp_path / str(seed), undo=True, lids=seed % 2 == 1) for seed in range(24)]
+    monkeypatch.setattr(transport_module, "_undone_when_picked", lambda *_: False)
+    loose = [bounds(seed, tmp_path / f"loose-{seed}", undo=True, lids=seed % 2 == 1)[0] for seed in range(24)]
+    triples = [(weak, found, optimum) for weak, (found, optimum) in zip(loose, tight) if found is not None]
+    assert len(triples) >= 20 and all(weak <= found <= optimum for weak, found, optimum in triples), triples
+    assert sum(weak < found for weak, found, _ in triples) >= 3, triples
 
 
 @pytest.mark.parametrize("shape", TOURS)
