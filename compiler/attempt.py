@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from tgc import ir
-from tgc.bounds import Bound, as_fields
+from tgc.bounds import Bound, as_fields, counted_of
 from tgc.errors import Source, TgcError
 from tgc.validate import parse_plan, validate_plan
 
@@ -36,6 +36,10 @@ RESTART_WORK = 5
 # gets this share of what is left of it before iterated local search improves the better plan,
 # where that share is at least BUDGET_SEARCH_LEAST seconds (its SAS+ task alone takes 0.1-0.3 s)
 BUDGET_SEARCH_SHARE, BUDGET_SEARCH_LEAST = 0.5, 0.25
+# with a budget, the ground actions at most of a task the grounding thread makes a SAS+ task of and
+# walks a tour of (courier's medium problems SCRUBbed: 5,000 to 6,000 actions, 0.3-0.5 s, 0.1-0.6 s
+# the walk)
+TOUR_ACTIONS = 20_000
 IMPROVE_CAP = 10.0  # seconds: where the default improvement's work takes longer, it stops, and says so
 VALIDATE_RESERVE = 0.03  # with a budget: the time left to validate the improved plan
 
@@ -84,22 +88,34 @@ class PlanReport:
 
 class _Grounding(threading.Thread):
     """The target's ground task, made while the planner runs (its process has a core of its own),
-    for improving the plan it returns. What it runs is imported first, here: a thread that
-    holds a module's import lock when the planner is forked would leave the child waiting on it."""
+    for improving the plan it returns, and with a budget (`deadline`) its SAS+ task; where that
+    is carried in a bag (no transport bound's shape, a tour's), the walk of the tour's cheapest
+    order by the deadline (tgc.transport's tour_plan), improved in place of the planner's where
+    cheaper. What it runs is imported first, here: a thread that holds a module's import lock
+    when the planner is forked would leave the child waiting on it."""
 
-    def __init__(self, domain: ir.Domain, target: ir.Problem):
-        from tgc import improve  # noqa: F401 - imported before the fork, as the grounder is
+    def __init__(self, domain: ir.Domain, target: ir.Problem, deadline: float | None):
+        from tgc import improve, transport  # noqa: F401 - imported before the fork, as the grounder is
+        from tgc.backends import sas  # noqa: F401
         from tgc.passes.ground import ground
 
         super().__init__(daemon=True)  # a run that ends without a plan does not wait for it
         self.domain, self.target, self.grounded, self.ground = domain, target, None, ground
+        self.counted, self.toured, self.deadline = None, None, deadline
         self.start()
 
     def run(self) -> None:
+        from tgc.transport import tour_plan, transport
+
         try:
             self.grounded = self.ground(self.domain, self.target)
         except TgcError:
-            pass  # the grounder declines the problem: the plan stays as it is
+            return  # the grounder declines the problem: the plan stays as it is
+        if self.deadline is None or len(self.grounded.actions) > TOUR_ACTIONS:
+            return
+        self.counted = counted_of(self.grounded)
+        if self.counted is not None and transport(*self.counted) is None:
+            self.toured = tour_plan(self.counted, max(self.deadline, time.perf_counter() + IMPROVE_CAP))
 
     def improved(self, steps: list, clock, patience: int | None) -> tuple[list, str]:
         """`steps` (a plan of the target) improved until `clock` ends (tgc.improve, with
@@ -117,16 +133,24 @@ class _Grounding(threading.Thread):
                 steps,
                 "the ground task for improving the plan was not ready within the cap: not improved" if late else "",
             )
-        plan = [(s.action, s.args) for s in steps]
-        others = ()
-        if clock.deadline is not None:  # a budget: weighted A* over the moves contracted, for a share of it
-            from tgc.transport import anytime_plan
+        from tgc.transport import anytime_plan
 
+        plan = [(s.action, s.args) for s in steps]
+        others = [self.toured]
+        if clock.deadline is not None:  # a budget: weighted A* over the moves contracted, for a share of it
             share = BUDGET_SEARCH_SHARE * (clock.deadline - time.perf_counter())
             if share >= BUDGET_SEARCH_LEAST:
-                others = tuple(filter(None, [anytime_plan(self.grounded, time.perf_counter() + share)]))
+                made = len(self.grounded.actions) <= TOUR_ACTIONS  # by the thread, with the budget
+                counted = self.counted if made else counted_of(self.grounded)
+                others.append(anytime_plan(counted, time.perf_counter() + share))
         better = improve(
-            self.grounded, plan, depth=IMPROVE_DEPTH, restarts=True, clock=clock, patience=patience, others=others
+            self.grounded,
+            plan,
+            depth=IMPROVE_DEPTH,
+            restarts=True,
+            clock=clock,
+            patience=patience,
+            others=tuple(filter(None, others)),
         )
         note = ""
         if clock.capped:
@@ -176,7 +200,7 @@ def attempt(
     def ready():
         nonlocal grounding
         report.compile_seconds += time.perf_counter() - start
-        grounding = _Grounding(domain, improve_on) if improve_on is not None else None
+        grounding = _Grounding(domain, improve_on, deadline) if improve_on is not None else None
 
     with tempfile.TemporaryDirectory(prefix="tgc-plan-") as tmp:
         result, note, handed = run_engine(engine, domain, target, workdir or Path(tmp), timeout, memory_mb, ready)

@@ -46,6 +46,8 @@ TOUR_EVENTS = 20  # of the tour bound's dynamic program (an array of 2^n by n: 8
 ANYTIME_WEIGHTS = (2, 1.5, 1.25, 1)  # anytime_plan's weighted A* runs, in turn
 MAX_STATES = 500_000  # that cheapest_plan keeps, at most (a state is a tuple of every variable's value)
 HELD_CHOICES = 64  # of the ways to choose, per goal, which fact its puts read says its object is held
+TOUR_PLAN_TRIES = 8  # orders tour_plan walks, each keeping apart the objects the one before could not carry
+ARRANGE_STATES = 5_000  # that tour_plan's search for the steps before a pick or put settles, at most
 UNION_CHOICES = 4096  # of the ways to choose an option per goal that Prerequisites.cheapest tries, at most
 
 
@@ -418,6 +420,82 @@ def tour_bound(task, costs: list[int]) -> int | None:
     the bound does not count make true (the receptacle it lies in or goes to, opened) costs the
     least of what their options need (Prerequisites). None where there is no moving part or no
     misplaced object with positions of its own."""
+    tour = _tour(task, costs)
+    ordered = None if tour is None else _TourOrders(task, costs, tour).cheapest()
+    if ordered is None:
+        return None
+    objects, goals = tour.objects, tour.goals
+    groups = [first for first in tour.firsts if first is not None] + [puts for _, _, puts in goals]
+    counted = {i for o in objects for i in (*o.picks, *o.drops)} | {i for _, _, puts in goals for i in puts}
+    needs = Prerequisites(task, costs, counted | set(tour.roads.moves), {i for group in groups for i in group})
+    return ordered[0] + needs.cheapest([{needs.needed(i, task.state) for i in group} for group in groups])
+
+
+class _TourOrders:
+    """The events of a tour's objects with one pick and one put position (the TOUR_EVENTS of
+    them with the longest carries at most) and the cheapest orders of them: per event its
+    position, its pick's event (None for a pick or the put of one held at the start), the cost
+    of letting go of its object where its put does not follow its pick at once, and its object
+    (`owners`: an index into the tour's); `complete` where every object's events are in it."""
+
+    def __init__(self, task, costs: list[int], tour: _Tour):
+        operators, roads, objects = task.operators, tour.roads, tour.objects
+        exclusive = _exclusive(task, {o.held for o in objects})
+        count_picks = _picks_count(objects, {i for puts in tour.puts for i in puts})
+        # a drop counts where every operator that lets an object go is one, and none picks another up
+        picks = {i for o in objects for i in o.picks}
+        clean_drops = exclusive is not None and all(_seen_going(operators, o, exclusive) for o in objects)
+        clean_drops = clean_drops and not picks & {i for o in objects for i in o.drops}
+        self.steps, kept = 0, []  # the objects' picks and puts
+        for k, (o, first, puts) in enumerate(zip(objects, tour.firsts, tour.puts)):
+            held = first is None
+            self.steps += min(costs[i] for i in puts)
+            self.steps += min(costs[i] for i in first) if count_picks and not held else 0
+            picked = {roads.start} if held else {at for i in first for at in roads.sites(i)}
+            put = {at for i in puts for at in roads.sites(i)}
+            if len(picked) == 1 and len(put) == 1:
+                let_go = (min(costs[i] for i in o.drops) if clean_drops else 0) + (o.pick_cost if count_picks else 0)
+                let_go = let_go if exclusive is not None else 0  # two may be held at once: none let go
+                kept.append((roads.cheapest(picked, put), k, held, picked.pop(), put.pop(), let_go))
+        kept.sort(key=lambda object_: -object_[0])
+        self.events, self.owners = [], []
+        for _, k, held, picked, put, let_go in kept:
+            if len(self.events) + (1 if held else 2) > TOUR_EVENTS:
+                break
+            if not held:
+                self.events.append((picked, None, 0))
+                self.owners.append(k)
+            self.events.append((put, None if held else len(self.events) - 1, let_go))
+            self.owners.append(k)
+        self.complete = len(set(self.owners)) == len(objects)
+        self.putting = [j for j, k in enumerate(self.owners) if self.events[j][1] is not None or tour.firsts[k] is None]
+        self._walks = _event_walks(roads, self.events, _ends(task, roads))
+
+    def cheapest(self, apart: tuple[frozenset[int], ...] = ()) -> tuple[int, list[int]] | None:
+        """The cheapest order's cost (its walk, the letting go and the objects' picks and
+        puts) and its events, where no set of objects in `apart` is carried all at once; None
+        where no order reaches an end."""
+        together = [[j for j in self.putting if self.owners[j] in carried] for carried in apart]
+        found = _cheapest_order(self.events, self._walks, together)
+        return None if found is None else (found[0] + self.steps, found[1])
+
+
+@dataclass(frozen=True)
+class _Tour:
+    """What the tour bound and plan walk by: the roads, the misplaced goals (as _misplaced
+    gives them), and per object that serves one, its first picks (None where held at the
+    start) and the puts of the goal it serves."""
+
+    roads: Roads
+    goals: list
+    objects: list[Carried]
+    firsts: list[list[int] | None]
+    puts: list[list[int]]
+
+
+def _tour(task, costs: list[int]) -> _Tour | None:
+    """`task` as a tour walks it; None where there is no moving part, no misplaced object
+    with positions of its own, or one that cannot be picked up (the search decides)."""
     shaped = _misplaced(task)
     if shaped is None:
         return None
@@ -428,44 +506,14 @@ def tour_bound(task, costs: list[int]) -> int | None:
             puts_of.setdefault(facts[0], puts)
     if not puts_of:
         return None
-    operators, roads = task.operators, Roads(task, costs, position)
     objects = _carried(task, costs, set(puts_of))
-    exclusive = _exclusive(task, set(puts_of))
-    count_picks = _picks_count(objects, {i for puts in puts_of.values() for i in puts})
-    # a drop counts where every operator that lets an object go is one, and none picks another up
-    picks = {i for o in objects for i in o.picks}
-    clean_drops = exclusive is not None and all(_seen_going(operators, o, exclusive) for o in objects)
-    clean_drops = clean_drops and not picks & {i for o in objects for i in o.drops}
-    steps, kept, firsts = 0, [], []
+    firsts = []
     for o in objects:
-        held = task.state[o.held[0]] == o.held[1]
-        first = o.first_picks(operators, task.state)
-        if not held and not first:
-            return None  # it cannot be picked up: the search decides
-        firsts += [] if held else [first]
-        puts = puts_of[o.held]
-        steps += min(costs[i] for i in puts) + (min(costs[i] for i in first) if count_picks and not held else 0)
-        picked = {roads.start} if held else {at for i in first for at in roads.sites(i)}
-        put = {at for i in puts for at in roads.sites(i)}
-        if len(picked) == 1 and len(put) == 1:
-            let_go = (min(costs[i] for i in o.drops) if clean_drops else 0) + (o.pick_cost if count_picks else 0)
-            let_go = let_go if exclusive is not None else 0  # two may be held at once: none let go
-            kept.append((roads.cheapest(picked, put), held, picked.pop(), put.pop(), let_go))
-    kept.sort(key=lambda object_: -object_[0])
-    events = []  # (position, its pick's event: None for a pick or the put of one held at the start, let go)
-    for _, held, picked, put, let_go in kept:
-        if len(events) + (1 if held else 2) > TOUR_EVENTS:
-            break
-        if not held:
-            events.append((picked, None, 0))
-        events.append((put, None if held else len(events) - 1, let_go))
-    walked = _cheapest_order(roads, events, _ends(task, roads))
-    if walked is None:
-        return None
-    groups = firsts + [puts for _, _, puts in goals]  # of each, one step happens
-    counted = picks | {i for o in objects for i in o.drops} | {i for _, _, puts in goals for i in puts}
-    needs = Prerequisites(task, costs, counted | set(roads.moves), {i for group in groups for i in group})
-    return walked + steps + needs.cheapest([{needs.needed(i, task.state) for i in group} for group in groups])
+        first = None if task.state[o.held[0]] == o.held[1] else o.first_picks(task.operators, task.state)
+        if first == []:
+            return None
+        firsts.append(first)
+    return _Tour(Roads(task, costs, position), goals, objects, firsts, [puts_of[o.held] for o in objects])
 
 
 class Prerequisites:
@@ -523,15 +571,11 @@ class Prerequisites:
         return sum(self.cost[group] for group in groups)
 
 
-def _cheapest_order(roads: Roads, events: list, ends: list[tuple]) -> int | None:
-    """The cheapest walk from the agent's start through every event's position in an order
-    where each put comes after its pick, plus the cost of letting go of an object whose put
-    does not come right after its pick (or, held at the start, is not the first event), and on
-    to the nearest of `ends`; None where no such walk exists. Held-Karp's dynamic program over
-    subsets of the events, a numpy array of 2^n by n."""
-    count = len(events)
-    if count == 0:
-        return 0
+def _event_walks(roads: Roads, events: list, ends: list[tuple]) -> tuple:
+    """The cheapest routes from the agent's start to each event's position, from each to each
+    (with the cost of letting go of an object whose put does not come right after its pick, or,
+    held at the start, is not the first event) and from each to the nearest of `ends`; of the
+    integer type no sum of them overflows, and its sentinel for no route."""
     where = [at for at, _, _ in events]
     start = numpy.array([roads.cheapest([roads.start], [at]) for at in where], dtype=numpy.int64)
     step = numpy.array([[roads.cheapest([a], [b]) for b in where] for a in where], dtype=numpy.int64)
@@ -543,30 +587,80 @@ def _cheapest_order(roads: Roads, events: list, ends: list[tuple]) -> int | None
     last = numpy.array([roads.cheapest([at], ends) for at in where], dtype=numpy.int64)
     # 32-bit where no sum of finite costs can reach the sentinel (half the memory), else 64-bit
     finite = [a[a < UNREACHABLE] for a in (start, step, last)]
-    longest = sum(int(a.max(initial=0)) for a in finite) + int(finite[1].max(initial=0)) * count
+    longest = sum(int(a.max(initial=0)) for a in finite) + int(finite[1].max(initial=0)) * len(events)
     kind, infinite = (numpy.int32, 2**29) if longest < 2**28 else (numpy.int64, 2**61)
-    start, step, last = (numpy.minimum(a, infinite).astype(kind) for a in (start, step, last))
-    full = 1 << count
-    best = numpy.full((full, count), infinite, dtype=kind)
+    return *(numpy.minimum(a, infinite).astype(kind) for a in (start, step, last)), kind, infinite
+
+
+def _cheapest_order(events: list, walks: tuple, apart=()) -> tuple[int, list[int]] | None:
+    """The cheapest walk from the agent's start through every event's position in an order
+    where each put comes after its pick, and on to an end (`walks`: _event_walks'): its cost
+    and the events in that order; None where no such walk exists. Held-Karp's dynamic program
+    over the sets of events done that hold each put's pick (3^n of them for n objects, not
+    2^2n), an array of them by the last event; no set is done where the objects of a list of
+    puts in `apart` are all picked up and none put down."""
+    count = len(events)
+    if count == 0:
+        return 0, []
+    start, step, last, kind, infinite = walks
+    sets = _precedent_sets(events)  # sorted: a set's row is its index here
+    for puts in apart:
+        carried = numpy.ones(len(sets), dtype=bool)
+        for j in puts:
+            if events[j][1] is not None:
+                carried &= (sets >> events[j][1]) & 1 == 1
+            carried &= (sets >> j) & 1 == 0
+        sets = sets[~carried]
+    best = numpy.full((len(sets), count), infinite, dtype=kind)
+
+    def rows(masks):  # the rows of these sets, and which of them are rows (not kept apart)
+        at = numpy.minimum(numpy.searchsorted(sets, masks), len(sets) - 1)
+        return at, sets[at] == masks
+
     for j, (_, pick, _) in enumerate(events):
-        if pick is None:  # a pick, or the put of an object held at the start
-            best[1 << j, j] = start[j]
-    masks = numpy.arange(full)
-    size = numpy.zeros(full, dtype=numpy.int64)
+        row, kept = rows(numpy.array([1 << j]))
+        if pick is None and kept[0]:  # a pick, or the put of an object held at the start
+            best[row[0], j] = start[j]
+    size = numpy.zeros(len(sets), dtype=numpy.int64)
     for bit in range(count):
-        size += (masks >> bit) & 1
+        size += (sets >> bit) & 1
     for layer in range(1, count):
-        subsets = masks[size == layer]
+        subsets = sets[size == layer]
         for j, (_, pick, _) in enumerate(events):
             chosen = subsets[(subsets >> j) & 1 == 0]
             if pick is not None:
                 chosen = chosen[(chosen >> pick) & 1 == 1]
+            grown, kept = rows(chosen | (1 << j))
+            chosen, grown = chosen[kept], grown[kept]
             if len(chosen):
-                reached = (best[chosen] + step[:, j]).min(axis=1)
-                grown = chosen | (1 << j)
+                reached = (best[numpy.searchsorted(sets, chosen)] + step[:, j]).min(axis=1)
                 best[grown, j] = numpy.minimum(best[grown, j], reached)
-    walked = int((best[full - 1] + last).min())
-    return None if walked >= infinite else walked
+    ended = best[-1] + last
+    walked = int(ended.min())
+    if walked >= infinite:
+        return None
+    order, done, j = [], int(sets[-1]), int(ended.argmin())
+    while True:  # back from the last event, each time to one before it that the table's cost came by
+        order.append(j)
+        before = done ^ (1 << j)
+        if not before:
+            return walked, order[::-1]
+        row, came = best[numpy.searchsorted(sets, before)], best[numpy.searchsorted(sets, done), j]
+        j = next(i for i in range(count) if before >> i & 1 and row[i] + step[i, j] == came)
+        done = before
+
+
+def _precedent_sets(events: list) -> numpy.ndarray:
+    """The sets of events (as bit masks, sorted) that hold the pick of every put they hold."""
+    sets = numpy.zeros(1, dtype=numpy.int64)
+    for j, (_, pick, _) in enumerate(events):
+        if pick is None and any(other == j for _, other, _ in events):
+            continue  # a pick: added with its put
+        grown = [sets, sets | (1 << j)]
+        if pick is not None:
+            grown = [sets, sets | (1 << pick), sets | (1 << pick) | (1 << j)]
+        sets = numpy.concatenate(grown)
+    return numpy.sort(sets)
 
 
 @dataclass(frozen=True)
@@ -648,15 +742,13 @@ def cheapest_plan(task, shaped: Transport, deadline: float, states: int = MAX_ST
     return Search(True, None, None, reached, expanded)
 
 
-def anytime_plan(grounded, deadline: float) -> list[tuple[str, tuple[str, ...]]] | None:
-    """The cheapest plan of `grounded` (a tgc.passes.ground task) that weighted A* over its
-    moves contracted finds by `deadline`, with the weights ANYTIME_WEIGHTS in turn (the last,
-    1, is A*: where it finishes, its plan is the task's optimum), as (action, args) steps, moves
-    included; None where the task is not shaped as the transport bound needs, or no plan is
-    found in time."""
-    from tgc.bounds import counted_of
-
-    if (counted := counted_of(grounded)) is None:
+def anytime_plan(counted, deadline: float) -> list[tuple[str, tuple[str, ...]]] | None:
+    """The cheapest plan of `counted` (a SAS+ task and its costs: tgc.bounds.counted_of) that
+    weighted A* over its moves contracted finds by `deadline`, with the weights ANYTIME_WEIGHTS
+    in turn (the last, 1, is A*: where it finishes, its plan is the task's optimum), as (action,
+    args) steps, moves included; None where there is no task, it is not shaped as the transport
+    bound needs, or no plan is found in time."""
+    if counted is None:
         return None
     task, costs = counted
     shaped = transport(task, costs)
@@ -671,8 +763,122 @@ def anytime_plan(grounded, deadline: float) -> list[tuple[str, tuple[str, ...]]]
             break  # a lower weight would take longer still
     if best is None:
         return None
-    names = [task.operators[i].name.split() for i in best.plan]
+    return _named(task, best.plan)
+
+
+def _named(task, plan: list[int]) -> list[tuple[str, tuple[str, ...]]]:
+    """A plan of the task's operators as (action, args) steps."""
+    names = [task.operators[i].name.split() for i in plan]
     return [(name[0], tuple(name[1:])) for name in names]
+
+
+def tour_plan(counted, deadline: float) -> list[tuple[str, tuple[str, ...]]] | None:
+    """A plan of `counted` (a SAS+ task and its costs: tgc.bounds.counted_of) that walks the
+    tour bound's cheapest order of the objects' picks and puts: before each, the cheapest steps
+    after which it applies (moves, an opening, stowing what the hand holds, taking the object
+    out of a bag: of the steps that pick up or let go of an object, only those that apply
+    anywhere), then it; where no steps do (the bag is full), the order again with the objects
+    then carried kept apart, TOUR_PLAN_TRIES orders at most. As (action, args) steps; None where
+    there is no task, it is not so shaped, or no order is walked by `deadline`."""
+    if counted is None:
+        return None
+    task, costs = counted
+    if (tour := _tour(task, costs)) is None:
+        return None
+    orders, apart = _TourOrders(task, costs, tour), []
+    for _ in range(TOUR_PLAN_TRIES if orders.complete else 0):
+        if time.perf_counter() >= deadline or (ordered := orders.cheapest(tuple(apart))) is None:
+            return None
+        walked = _walked(task, costs, tour, orders, ordered[1], deadline)
+        if not isinstance(walked, frozenset):
+            return None if walked is None else _named(task, walked)
+        apart.append(walked)
+    return None
+
+
+def _walked(task, costs: list[int], tour: _Tour, orders: _TourOrders, order: list[int], deadline: float):
+    """The operators of the walk through the events in `order` (see tour_plan); where a pick
+    or put cannot be made to apply, the objects then carried (that one among them: a
+    frozenset); None where the goal does not hold at the end."""
+    operators, roads = task.operators, tour.roads
+    carried_ops = {i for o in tour.objects for i in (*o.picks, *o.drops)} | {i for puts in tour.puts for i in puts}
+    # per position and what it reads of the hand (None: nothing), the steps that may apply there:
+    # the moves, and of the picks and drops those that apply anywhere (a bag's)
+    hands, helpers = sorted({o.held[0] for o in tour.objects}), defaultdict(list)
+    for at, ways in roads.graph.items():
+        helpers[(at, None)] += [move for _, _, move in ways]
+    for i in range(len(operators)):
+        if i not in roads.moves and (i not in carried_ops or len(roads.sites(i)) > 1):
+            read = next(((var, operators[i].pre[var]) for var in hands if var in operators[i].pre), None)
+            for at in roads.sites(i):
+                helpers[(at, read)].append(i)
+    state, plan, carried = tuple(task.state), [], set()
+    for j in order:
+        k = orders.owners[j]
+        targets = tour.puts[k] if j in orders.putting else tour.firsts[k]
+        way = _arranged(task, costs, roads, state, (hands, helpers), targets, deadline)
+        if way is None:
+            return frozenset(carried | {k})
+        for i in way:
+            state = _applied(state, operators[i])
+        plan += way
+        carried.symmetric_difference_update({k})
+    at = tuple(state[var] for var in roads.order)
+    distance = roads.route(at)
+    end = min(_ends(task, roads), key=lambda end: distance.get(end, UNREACHABLE))
+    if distance.get(end, UNREACHABLE) >= UNREACHABLE:
+        return None
+    for i in roads.path(at, end):
+        state = _applied(state, operators[i])
+    plan += roads.path(at, end)
+    return plan if all(state[var] == value for var, value in task.goal) else None
+
+
+def _applied(state: tuple, op) -> tuple:
+    after = list(state)
+    for _, var, value in op.effects:
+        after[var] = value
+    return tuple(after)
+
+
+def _arranged(task, costs: list[int], roads: Roads, state: tuple, helping: tuple, targets, deadline: float):
+    """The cheapest steps of the helpers from `state` after which one of `targets` applies, and
+    that one: A* with the cheapest route to where one applies as its heuristic, ARRANGE_STATES
+    states at most; None where none is found. `helping`: the hand's variables, and the helpers
+    per position and what they read of them."""
+    operators, (hands, helpers) = task.operators, helping
+    place = {at: n for n, at in enumerate(roads.positions)}
+    to_target = roads.towards([at for i in targets for at in roads.sites(i)])
+
+    def applies(i: int, here: tuple) -> bool:
+        return all(here[var] == value for var, value in operators[i].pre.items())
+
+    def position(here: tuple) -> tuple:
+        return tuple(here[var] for var in roads.order)
+
+    def estimate(here: tuple) -> int:
+        return int(to_target[place[position(here)]])
+
+    best, came, tie = {state: 0}, {}, itertools.count()
+    heap = [(estimate(state), next(tie), 0, state)]
+    while heap and len(best) <= ARRANGE_STATES and time.perf_counter() < deadline:
+        _, _, g, here = heapq.heappop(heap)
+        if g > best[here]:
+            continue
+        if (done := next((i for i in targets if applies(i, here)), None)) is not None:
+            way = [done]
+            while here in came:
+                here, i = came[here]
+                way.append(i)
+            return way[::-1]
+        at = position(here)
+        for i in (i for read in [None, *((var, here[var]) for var in hands)] for i in helpers.get((at, read), ())):
+            if applies(i, here):
+                after = _applied(here, operators[i])
+                if g + costs[i] < best.get(after, g + costs[i] + 1) and (h := estimate(after)) < UNREACHABLE:
+                    best[after], came[after] = g + costs[i], (here, i)
+                    heapq.heappush(heap, (g + costs[i] + h, next(tie), g + costs[i], after))
+    return None
 
 
 def _steps(roads: Roads, came: dict, state: tuple, ends: list[tuple]) -> list[int]:

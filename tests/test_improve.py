@@ -302,7 +302,7 @@ def test_a_budget_searches_over_the_moves_contracted_and_the_default_does_not(mo
 
     calls = []
 
-    def recorded(grounded, deadline):
+    def recorded(counted, deadline):
         calls.append(deadline - time.perf_counter())
         return None
 
@@ -531,3 +531,25 @@ def test_iterated_local_search_has_work_of_its_own():
     grounded, counted = ground(domain, problem), Clock(work=40, restarts=100_000)
     assert improve(grounded, steps(FAR_FIRST), restarts=True, clock=counted) == SHORTEST
     assert counted.spent > 1_000  # the restarts ran on their own units: 40 alone give no shortest plan
+
+
+def test_a_budget_walks_a_bags_tour_and_the_default_does_not(monkeypatch):
+    """With a budget, where a bag carries (no transport bound's shape), the grounding thread
+    walks the tour bound's cheapest order (tgc.transport.tour_plan) and the cheaper plan is
+    improved; the default walks none (its wall would grow by the SAS+ task and the walk)."""
+    import tgc.transport
+    from tgc.planning import plan
+
+    walked, calls = tgc.transport.tour_plan, []
+
+    def recorded(counted, deadline):
+        calls.append(walked(counted, deadline))
+        return calls[-1]
+
+    monkeypatch.setattr(tgc.transport, "tour_plan", recorded)
+    domain = load_domain(str(BAG[0]))
+    problem = load_problem(BAG[1], domain)
+    assert plan(domain, problem, timeout=30).length == 12 and not calls
+    budgeted = plan(domain, problem, timeout=30, budget=3)
+    assert len(calls) == 1 and len(calls[0]) == 12 and budgeted.length == 12
+    assert validate_plan(domain, problem, [Step(*step) for step in calls[0]]).cost == 12

@@ -18,10 +18,17 @@ from tgc.backends.sas import Operator
 from tgc.bounds import counted_task, lower_bound
 from tgc.errors import Source
 from tgc.loading import load_domain, load_problem
-from tgc.passes.ground import ground
 from tgc.passes.scrub import scrub
 from tgc.planning import plan
-from tgc.transport import anytime_plan, cheapest_plan, moving_part, tour_bound, transport, transport_bound
+from tgc.transport import (
+    anytime_plan,
+    cheapest_plan,
+    moving_part,
+    tour_bound,
+    tour_plan,
+    transport,
+    transport_bound,
+)
 from tgc.validate import Step, parse_plan, validate_plan
 
 
@@ -35,17 +42,18 @@ def carrying(
     both: bool = False,
     lids: bool = False,
     undo: bool = False,
+    one_slot: bool = False,
 ) -> tuple[str, str]:
     """A random carrying problem: a road graph (a ring, some roads one way, some shortcuts), an
     agent with `hands` hands (or, with `bag`, a bag that holds any number), objects to carry to
     their goals; with `chute`, one more way to put an object down: into a chute at the first
     node, which takes it to the last; with `stow`, a sack besides the hand, where the hand
-    stows what it holds and takes it back anywhere; with `kinds`, goals that ask for an object
-    of a kind put down at a node, any object of it (lifted rearrangement's goals), and with
-    `both` as well as a goal per object, so that one put may make two goals true, and with
-    `undo` picking an object up makes its kind's goal false where it lay (lifted rearrangement's
-    picks: then one object serves one goal only); with `lids`, nodes under a lid, opened there
-    before anything is picked up or put down there."""
+    stows what it holds and takes it back anywhere (with `one_slot`, one object at a time);
+    with `kinds`, goals that ask for an object of a kind put down at a node, any object of it
+    (lifted rearrangement's goals), and with `both` as well as a goal per object, so that one
+    put may make two goals true, and with `undo` picking an object up makes its kind's goal
+    false where it lay (lifted rearrangement's picks: then one object serves one goal only);
+    with `lids`, nodes under a lid, opened there before anything is picked up or put down there."""
     rng = random.Random(seed)
     costs = rng.random() < 0.5
     nodes = [f"n{k}" for k in range(rng.randint(4, 7))]
@@ -66,6 +74,7 @@ def carrying(
     kinds = kinds or both or undo
     init += [f"(kind {i} {k})" for i, k in kind_of.items()] if kinds else []
     init += [f"(closed {n})" for n in nodes if lids and rng.random() < 0.5]
+    init += ["(sack-empty)"] if one_slot else []
     goal = [] if kinds and not both else [f"(item-at {i} {rng.choice(nodes)})" for i in items]
     if both:
         goal += sorted({f"(served {kind_of[i]} {place[8:-1].split()[1]})" for i, place in zip(items, goal)})
@@ -76,10 +85,11 @@ def carrying(
     goal += [f"(at {rng.choice(nodes)})"] if rng.random() < 0.3 else []
     pay = (lambda amount: f"(increase (total-cost) {amount})") if costs else (lambda amount: "")
     free, taken, given = ("", "", "") if bag else ("(free ?h)", "(not (free ?h))", "(free ?h)")
-    stow_actions = f"""(:action stow :parameters (?h - hand ?i - item) :precondition (holding ?h ?i)
-    :effect (and (in-sack ?i) (not (holding ?h ?i)) {given} {pay(1)}))
+    room, filled, emptied = ("(sack-empty)", "(not (sack-empty))", "(sack-empty)") if one_slot else ("", "", "")
+    stow_actions = f"""(:action stow :parameters (?h - hand ?i - item) :precondition (and (holding ?h ?i) {room})
+    :effect (and (in-sack ?i) (not (holding ?h ?i)) {given} {filled} {pay(1)}))
   (:action take :parameters (?h - hand ?i - item) :precondition (and (in-sack ?i) {free})
-    :effect (and (holding ?h ?i) (not (in-sack ?i)) {taken} {pay(1)}))"""
+    :effect (and (holding ?h ?i) (not (in-sack ?i)) {taken} {emptied} {pay(1)}))"""
     chute_action = f"""(:action chute :parameters (?h - hand ?i - item ?a ?b - node)
     :precondition (and (at ?a) (holding ?h ?i) (chute ?a ?b))
     :effect (and (item-at ?i ?b) (not (holding ?h ?i)) {given} {pay(1)}))"""
@@ -91,7 +101,7 @@ def carrying(
   (:types node item hand kind)
   (:predicates (at ?n - node) (road ?a ?b - node) (item-at ?i - item ?n - node)
                (holding ?h - hand ?i - item) (free ?h - hand) (chute ?a ?b - node) (in-sack ?i - item)
-               (kind ?i - item ?k - kind) (served ?k - kind ?n - node) (closed ?n - node))
+               (kind ?i - item ?k - kind) (served ?k - kind ?n - node) (closed ?n - node) (sack-empty))
   {"(:functions (road-cost ?a ?b - node) (total-cost))" if costs else ""}
   (:action move :parameters (?a ?b - node) :precondition (and (at ?a) (road ?a ?b))
     :effect (and (not (at ?a)) (at ?b) {pay("(road-cost ?a ?b)")}))
@@ -152,6 +162,8 @@ TOURS = {
     "both, a sack": {"both": True, "stow": True},
     "lids, a sack": {"lids": True, "stow": True},
     "lids, a bag": {"lids": True, "bag": True},
+    "a one-slot sack": {"stow": True, "one_slot": True},
+    "lids, a one-slot sack": {"lids": True, "stow": True, "one_slot": True},
 }
 
 
@@ -178,7 +190,7 @@ def test_the_bound_and_the_search_against_fast_downwards_optimum(goals, tmp_path
         weighted = cheapest_plan(task, shaped, time.perf_counter() + 30, weight=2)
         assert optimum <= weighted.cost <= 2 * optimum and weighted.reached == 0, seed  # no bound
         expanded.append((found.expanded, weighted.expanded))
-        anytime = anytime_plan(ground(domain, problem), time.perf_counter() + 30)  # A* last: the optimum
+        anytime = anytime_plan((task, costs), time.perf_counter() + 30)  # A* last: the optimum
         assert validate_plan(domain, problem, [Step(*step) for step in anytime]).cost == optimum, seed
     assert len(pairs) >= 20 and all(0 < found <= optimum for found, optimum in pairs), pairs
     a_star, weighted = (sum(counts) for counts in zip(*expanded))
@@ -212,19 +224,30 @@ def test_no_goal_takes_its_object_from_a_goal_that_picking_it_up_undoes(monkeypa
 
 
 @pytest.mark.parametrize("shape", TOURS)
-def test_the_tour_bound_never_exceeds_the_optimum(shape, tmp_path):
+def test_the_tour_bound_never_exceeds_the_optimum_and_its_walk_is_a_plan(shape, tmp_path):
     """The tour bound (the cheapest order of first picks and goal puts, and letting go of the
     hand's object between them, and the lids opened that picks and puts need) holds with a sack
-    or a bag besides the hand, and is mostly the optimum there."""
-    pairs = []
+    or a bag besides the hand, and is mostly the optimum there; tour_plan's walk of that order
+    is a plan the problem accepts, mostly the optimum, and with a sack that holds one object,
+    where the order carries two at once, the walk of an order that keeps them apart."""
+    pairs, walks = [], []
     for seed in range(20):
         files, domain, problem, task, costs = generated(seed, tmp_path / str(seed), **TOURS[shape])
         if task.verdict is None:
-            pairs.append((tour_bound(task, costs), fd_optimum(*files, domain, problem, tmp_path / str(seed) / "fd")))
+            optimum = fd_optimum(*files, domain, problem, tmp_path / str(seed) / "fd")
+            pairs.append((tour_bound(task, costs), optimum))
+            walked = tour_plan((task, costs), time.perf_counter() + 30)
+            if walked is not None and optimum != 0:
+                verdict = validate_plan(domain, problem, [Step(*step) for step in walked])
+                assert verdict and verdict.cost >= optimum, (seed, walked)
+                walks.append((verdict.cost, optimum))
     pairs = [(found, optimum) for found, optimum in pairs if optimum != 0]  # the goal holds: nothing to bound
     found = [(bound, optimum) for bound, optimum in pairs if bound is not None]  # a kind's goal has no position
     assert len(found) >= 10 and all(0 < bound <= optimum for bound, optimum in found), pairs
     assert sum(bound == optimum for bound, optimum in found) >= len(found) // 2, pairs
+    assert len(walks) >= len(found) // 3 and sum(cost == optimum for cost, optimum in walks) >= len(walks) * 9 // 10
+    if "one-slot" in shape:  # (without keeping apart: 18 of 20, 15 of 16)
+        assert len(walks) == len(pairs), walks
 
 
 SHAPES = {"two hands": {"hands": 2}, "a bag": {"bag": True}, "a chute": {"chute": True}}
