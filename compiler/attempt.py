@@ -88,34 +88,38 @@ class PlanReport:
 
 class _Grounding(threading.Thread):
     """The target's ground task, made while the planner runs (its process has a core of its own),
-    for improving the plan it returns, and with a budget (`deadline`) its SAS+ task; where that
+    for improving the plan it returns, and with a budget (`budgeted`) its SAS+ task; where that
     is carried in a bag (no transport bound's shape, a tour's), the walk of the tour's cheapest
-    order by the deadline (tgc.transport's tour_plan), improved in place of the planner's where
-    cheaper. What it runs is imported first, here: a thread that holds a module's import lock
-    when the planner is forked would leave the child waiting on it."""
+    order (tgc.transport's tour_plan), improved in place of the planner's where cheaper: within
+    the default's cap however early the budget ends, as the default's work is. What it runs is
+    imported first, here: a thread that holds a module's import lock when the planner is forked
+    would leave the child waiting on it."""
 
-    def __init__(self, domain: ir.Domain, target: ir.Problem, deadline: float | None):
-        from tgc import improve, transport  # noqa: F401 - imported before the fork, as the grounder is
-        from tgc.backends import sas  # noqa: F401
+    def __init__(self, domain: ir.Domain, target: ir.Problem, budgeted: bool):
+        from tgc import improve  # noqa: F401 - imported before the fork, as the grounder is
         from tgc.passes.ground import ground
+
+        if budgeted:  # and what the budget's walk runs (numpy's import: 0.1-0.3 s the default saves)
+            from tgc import transport  # noqa: F401
+            from tgc.backends import sas  # noqa: F401
 
         super().__init__(daemon=True)  # a run that ends without a plan does not wait for it
         self.domain, self.target, self.grounded, self.ground = domain, target, None, ground
-        self.counted, self.toured, self.deadline = None, None, deadline
+        self.counted, self.toured, self.budgeted = None, None, budgeted
         self.start()
 
     def run(self) -> None:
-        from tgc.transport import tour_plan, transport
-
         try:
             self.grounded = self.ground(self.domain, self.target)
         except TgcError:
             return  # the grounder declines the problem: the plan stays as it is
-        if self.deadline is None or len(self.grounded.actions) > TOUR_ACTIONS:
+        if not self.budgeted or len(self.grounded.actions) > TOUR_ACTIONS:
             return
+        from tgc.transport import tour_plan, transport
+
         self.counted = counted_of(self.grounded)
         if self.counted is not None and transport(*self.counted) is None:
-            self.toured = tour_plan(self.counted, max(self.deadline, time.perf_counter() + IMPROVE_CAP))
+            self.toured = tour_plan(self.counted, time.perf_counter() + IMPROVE_CAP)
 
     def improved(self, steps: list, clock, patience: int | None) -> tuple[list, str]:
         """`steps` (a plan of the target) improved until `clock` ends (tgc.improve, with
@@ -200,7 +204,7 @@ def attempt(
     def ready():
         nonlocal grounding
         report.compile_seconds += time.perf_counter() - start
-        grounding = _Grounding(domain, improve_on, deadline) if improve_on is not None else None
+        grounding = _Grounding(domain, improve_on, deadline is not None) if improve_on is not None else None
 
     with tempfile.TemporaryDirectory(prefix="tgc-plan-") as tmp:
         result, note, handed = run_engine(engine, domain, target, workdir or Path(tmp), timeout, memory_mb, ready)

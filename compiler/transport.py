@@ -28,7 +28,9 @@ The tour bound, for objects that travel in more than a hand (a bag): the agent's
 each object's first pick and goal put in an order where the put follows the pick (Held-Karp's
 dynamic program), and where the hand holds one object at a time, an object whose put does not
 follow its pick at once is let go of and picked up again in between; what those picks and puts
-need that neither they nor the walk make (a receptacle opened) is paid besides.
+need that neither they nor the walk make (a receptacle opened) is paid besides. `tour_plan`
+walks the cheapest such order as a plan (courier's: within a step or two of the bound), where
+a full bag cannot, an order that keeps apart what it could not carry at once.
 """
 
 from __future__ import annotations
@@ -42,7 +44,7 @@ from dataclasses import dataclass
 import numpy
 
 UNREACHABLE = 10**9  # an assignment's cost where no route exists
-TOUR_EVENTS = 20  # of the tour bound's dynamic program (an array of 2^n by n: 84 MB at 20)
+TOUR_EVENTS = 20  # of the tour bound's dynamic program (an array of 3^(n/2) sets by n events: 4.7 MB at 20)
 ANYTIME_WEIGHTS = (2, 1.5, 1.25, 1)  # anytime_plan's weighted A* runs, in turn
 MAX_STATES = 500_000  # that cheapest_plan keeps, at most (a state is a tuple of every variable's value)
 HELD_CHOICES = 64  # of the ways to choose, per goal, which fact its puts read says its object is held
