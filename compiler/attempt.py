@@ -137,13 +137,13 @@ class _Grounding(threading.Thread):
                 steps,
                 "the ground task for improving the plan was not ready within the cap: not improved" if late else "",
             )
-        from tgc.transport import anytime_plan
-
         plan = [(s.action, s.args) for s in steps]
         others = [self.toured]
         if clock.deadline is not None:  # a budget: weighted A* over the moves contracted, for a share of it
             share = BUDGET_SEARCH_SHARE * (clock.deadline - time.perf_counter())
             if share >= BUDGET_SEARCH_LEAST:
+                from tgc.transport import anytime_plan
+
                 made = len(self.grounded.actions) <= TOUR_ACTIONS  # by the thread, with the budget
                 counted = self.counted if made else counted_of(self.grounded)
                 others.append(anytime_plan(counted, time.perf_counter() + share))

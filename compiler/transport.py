@@ -788,24 +788,23 @@ def tour_plan(counted, deadline: float) -> list[tuple[str, tuple[str, ...]]] | N
     if (tour := _tour(task, costs)) is None:
         return None
     orders, apart = _TourOrders(task, costs, tour), []
+    helping = _helpers(task, tour) if orders.complete else None
     for _ in range(TOUR_PLAN_TRIES if orders.complete else 0):
         if time.perf_counter() >= deadline or (ordered := orders.cheapest(tuple(apart))) is None:
             return None
-        walked = _walked(task, costs, tour, orders, ordered[1], deadline)
+        walked = _walked(task, costs, tour, orders, ordered[1], helping, deadline)
         if not isinstance(walked, frozenset):
             return None if walked is None else _named(task, walked)
         apart.append(walked)
     return None
 
 
-def _walked(task, costs: list[int], tour: _Tour, orders: _TourOrders, order: list[int], deadline: float):
-    """The operators of the walk through the events in `order` (see tour_plan); where a pick
-    or put cannot be made to apply, the objects then carried (that one among them: a
-    frozenset); None where the goal does not hold at the end."""
+def _helpers(task, tour: _Tour) -> tuple[list[int], dict]:
+    """The steps a tour's walk may take before a pick or put: the hand's variables, and per
+    position and what a step reads of them (None: nothing), the steps that may apply there: the
+    moves, and of the picks and drops those that apply anywhere (a bag's)."""
     operators, roads = task.operators, tour.roads
     carried_ops = {i for o in tour.objects for i in (*o.picks, *o.drops)} | {i for puts in tour.puts for i in puts}
-    # per position and what it reads of the hand (None: nothing), the steps that may apply there:
-    # the moves, and of the picks and drops those that apply anywhere (a bag's)
     hands, helpers = sorted({o.held[0] for o in tour.objects}), defaultdict(list)
     for at, ways in roads.graph.items():
         helpers[(at, None)] += [move for _, _, move in ways]
@@ -814,11 +813,20 @@ def _walked(task, costs: list[int], tour: _Tour, orders: _TourOrders, order: lis
             read = next(((var, operators[i].pre[var]) for var in hands if var in operators[i].pre), None)
             for at in roads.sites(i):
                 helpers[(at, read)].append(i)
-    state, plan, carried = tuple(task.state), [], set()
+    return hands, helpers
+
+
+def _walked(task, costs: list[int], tour: _Tour, orders: _TourOrders, order: list[int], helping, deadline: float):
+    """The operators of the walk through the events in `order` (see tour_plan) with the steps
+    `helping` gives (_helpers); where a pick or put cannot be made to apply, the objects then
+    carried (that one among them: a frozenset); None where the goal does not hold at the end."""
+    operators, roads = task.operators, tour.roads
+    state, plan = tuple(task.state), []
+    carried = {k for k, first in enumerate(tour.firsts) if first is None}  # held at the start
     for j in order:
         k = orders.owners[j]
         targets = tour.puts[k] if j in orders.putting else tour.firsts[k]
-        way = _arranged(task, costs, roads, state, (hands, helpers), targets, deadline)
+        way = _arranged(task, costs, roads, state, helping, targets, deadline)
         if way is None:
             return frozenset(carried | {k})
         for i in way:

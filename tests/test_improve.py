@@ -553,3 +553,22 @@ def test_a_budget_walks_a_bags_tour_and_the_default_does_not(monkeypatch):
     budgeted = plan(domain, problem, timeout=30, budget=3)
     assert len(calls) == 1 and len(calls[0]) == 12 and budgeted.length == 12
     assert validate_plan(domain, problem, [Step(*step) for step in calls[0]]).cost == 12
+
+
+def test_the_default_imports_no_numpy():
+    """The default plan's path imports nothing of the budget's searches (numpy's import alone is
+    0.1-0.3 s of a plan that takes ~1 s); a budget's does."""
+    import subprocess
+    import sys
+
+    script = (
+        "import sys\n"
+        "from tgc.loading import load_domain, load_problem\n"
+        "from tgc.planning import plan\n"
+        f"domain = load_domain({str(BAG[0])!r})\n"
+        f"problem = load_problem({str(BAG[1])!r}, domain)\n"
+        "print(plan(domain, problem, timeout=30).length, 'numpy' in sys.modules)\n"
+        "print(plan(domain, problem, timeout=30, budget=2).length, 'numpy' in sys.modules)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
+    assert done.stdout.split() == ["12", "False", "12", "True"], done.stdout
