@@ -106,6 +106,9 @@ def lower_bound(domain: ir.Domain, problem: ir.Problem, seconds: float, memory_m
     optimum, reached = _transport_search(domain, problem, counted, start + seconds * TRANSPORT_SHARE, memory_mb)
     if optimum is not None:
         return Bound(optimum, True, f"optimum: {TRANSPORT_SEARCH} solved {where}", time.perf_counter() - start)
+    if reached is None and (met := _tour_met(domain, problem, counted, deadline)) is not None:
+        how = f"optimum: {TOUR_SOURCE}, met by a walk of its order, of {where}"
+        return Bound(met, True, how, time.perf_counter() - start)
     found = (reached, f"{TRANSPORT_SEARCH}: the f-layer reached") if reached else (None, None)
     counting = _Counting(counted, found, seconds * LP_SHARE, deadline, memory_mb)
 
@@ -227,6 +230,19 @@ def _transport_search(domain: ir.Domain, problem: ir.Problem, counted, until: fl
         if verdict and verdict.cost == found.cost:
             return found.cost, None
     return None, found.reached
+
+
+def _tour_met(domain: ir.Domain, problem: ir.Problem, counted, until: float) -> int | None:
+    """The tour bound of `counted` where tgc.transport's tour_plan walks its order by `until` in
+    a plan the full problem accepts at that cost (the bound is then the optimum); else None."""
+    from tgc.transport import tour_bound, tour_plan
+    from tgc.validate import Step, validate_plan
+
+    if counted is None or counted[0].verdict is not None or (bound := tour_bound(*counted)) is None:
+        return None
+    walked = tour_plan(counted, until)
+    verdict = walked is not None and validate_plan(domain, problem, [Step(*step) for step in walked])
+    return bound if verdict and verdict.cost == bound else None
 
 
 def counted_task(domain: ir.Domain, problem: ir.Problem):

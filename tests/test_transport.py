@@ -289,3 +289,17 @@ def test_no_moving_part_where_every_step_reads_what_another_changes():
     switch = Operator("switch", {0: 1, 1: 0}, [([], 1, 1)])
     assert moving_part([walk, back, switch]) is None
     assert moving_part([Operator("walk", {0: 0}, [([], 0, 1)]), Operator("back", {0: 1}, [([], 0, 0)]), switch]) == {0}
+
+
+def test_a_tour_bound_its_walk_meets_is_the_optimum(tmp_path):
+    """Where a sack carries besides the hand (no transport search), lower_bound gives the tour
+    bound as the optimum where tour_plan's walk of its order is a plan of that cost: Fast
+    Downward's optimum on each."""
+    met = []
+    for seed in range(8):
+        files, domain, problem, task, costs = generated(seed, tmp_path / str(seed), stow=True)
+        if task.verdict is None and transport(task, costs) is None:
+            bound = lower_bound(domain, problem, 10)
+            if bound.optimum and "met by a walk" in bound.source:
+                met.append((bound.value, fd_optimum(*files, domain, problem, tmp_path / str(seed) / "fd")))
+    assert len(met) >= 5 and all(value == optimum for value, optimum in met), met
