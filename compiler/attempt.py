@@ -37,9 +37,9 @@ RESTART_WORK = 5
 # where that share is at least BUDGET_SEARCH_LEAST seconds (its SAS+ task alone takes 0.1-0.3 s)
 BUDGET_SEARCH_SHARE, BUDGET_SEARCH_LEAST = 0.5, 0.25
 # with a budget, the ground actions at most of a task the grounding thread makes a SAS+ task of and
-# walks a tour of (courier's medium problems SCRUBbed: 5,000 to 6,000 actions, 0.3-0.5 s, 0.1-0.6 s
-# the walk)
-TOUR_ACTIONS = 20_000
+# walks a tour of, as the plan's improvement waits for it: the SAS+ task takes ~0.1 s per 1,000
+# (courier's medium problems SCRUBbed: 5,000 to 6,000 actions, 0.3-0.6 s, and 0.1-0.6 s the walk)
+TOUR_ACTIONS = 10_000
 IMPROVE_CAP = 10.0  # seconds: where the default improvement's work takes longer, it stops, and says so
 VALIDATE_RESERVE = 0.03  # with a budget: the time left to validate the improved plan
 
