@@ -113,13 +113,17 @@ class _Grounding(threading.Thread):
             self.grounded = self.ground(self.domain, self.target)
         except TgcError:
             return  # the grounder declines the problem: the plan stays as it is
-        if not self.budgeted or len(self.grounded.actions) > TOUR_ACTIONS:
+        if not self._translates():
             return
         from tgc.transport import tour_plan, transport
 
         self.counted = counted_of(self.grounded)
         if self.counted is not None and transport(*self.counted) is None:
             self.toured = tour_plan(self.counted, time.perf_counter() + IMPROVE_CAP)
+
+    def _translates(self) -> bool:
+        """Whether the thread makes the SAS+ task (with a budget, of at most TOUR_ACTIONS)."""
+        return self.budgeted and len(self.grounded.actions) <= TOUR_ACTIONS
 
     def improved(self, steps: list, clock, patience: int | None) -> tuple[list, str]:
         """`steps` (a plan of the target) improved until `clock` ends (tgc.improve, with
@@ -144,8 +148,7 @@ class _Grounding(threading.Thread):
             if share >= BUDGET_SEARCH_LEAST:
                 from tgc.transport import anytime_plan
 
-                made = len(self.grounded.actions) <= TOUR_ACTIONS  # by the thread, with the budget
-                counted = self.counted if made else counted_of(self.grounded)
+                counted = self.counted if self._translates() else counted_of(self.grounded)
                 others.append(anytime_plan(counted, time.perf_counter() + share))
         better = improve(
             self.grounded,

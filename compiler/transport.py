@@ -100,6 +100,7 @@ class Roads:
                 self.graph[at] = [(to, costs[i], i) for i in self.moves if (to := self.after(i, at)) is not None]
                 frontier += [to for to, _, _ in self.graph[at] if to not in self.graph]
         self.positions = list(self.graph)
+        self.place = {at: n for n, at in enumerate(self.positions)}  # position -> its index in `positions`
         self._routes: dict[tuple, tuple[dict, dict]] = {}  # source -> (cost to, last move to)
         self._sites: dict[int, list[tuple]] = {}
 
@@ -202,7 +203,6 @@ class Transport:
         self.operators, self.costs, self.roads, self.objects, self.goals = task.operators, costs, roads, objects, goals
         self.ends = _ends(task, roads)
         self.count_picks = _picks_count(objects, {i for g in goals for _, ops, _, _ in g.puts for i in ops})
-        self.place = {at: n for n, at in enumerate(roads.positions)}  # position -> its index in the arrays below
         self._watched = [sorted({var for var, _ in o.unmade}) for o in objects]  # what decides its first picks
         self._firsts: dict[tuple, tuple | None] = {}
         self._away: dict[tuple, numpy.ndarray] = {}  # position -> the cheapest routes from it
@@ -215,7 +215,7 @@ class Transport:
         ]
         self._prerequisites: dict[tuple, int] = {}  # the goals' options -> their cost
         put_sites = {
-            (g.goal, k): [self.place[at] for i in ops for at in roads.sites(i)]
+            (g.goal, k): [roads.place[at] for i in ops for at in roads.sites(i)]
             for g in goals
             for k, ops, _, _ in g.puts
         }
@@ -265,7 +265,7 @@ class Transport:
         if key not in self._firsts:
             first = o.first_picks(self.operators, state)
             picked = min((self.costs[i] for i in first), default=0) if self.count_picks else 0
-            sites = numpy.array([self.place[at] for i in first for at in self.roads.sites(i)], dtype=numpy.int64)
+            sites = numpy.array([self.roads.place[at] for i in first for at in self.roads.sites(i)], dtype=numpy.int64)
             self._firsts[key] = (sites, picked, first) if len(sites) else None
         return self._firsts[key]
 
@@ -287,7 +287,7 @@ class Transport:
         owners, sites, picks = [], [], []
         for k, o in enumerate(self.objects):
             if state[o.held[0]] == o.held[1]:
-                found = numpy.array([self.place[here]]), 0
+                found = numpy.array([roads.place[here]]), 0
             elif (found := self._first(k, state)) is None:
                 continue
             owners += [k] * len(found[0])
@@ -857,7 +857,6 @@ def _arranged(task, costs: list[int], roads: Roads, state: tuple, helping: tuple
     states at most; None where none is found. `helping`: the hand's variables, and the helpers
     per position and what they read of them."""
     operators, (hands, helpers) = task.operators, helping
-    place = {at: n for n, at in enumerate(roads.positions)}
     to_target = roads.towards([at for i in targets for at in roads.sites(i)])
 
     def applies(i: int, here: tuple) -> bool:
@@ -867,7 +866,7 @@ def _arranged(task, costs: list[int], roads: Roads, state: tuple, helping: tuple
         return tuple(here[var] for var in roads.order)
 
     def estimate(here: tuple) -> int:
-        return int(to_target[place[position(here)]])
+        return int(to_target[roads.place[position(here)]])
 
     best, came, tie = {state: 0}, {}, itertools.count()
     heap = [(estimate(state), next(tie), 0, state)]
